@@ -1,0 +1,20 @@
+//! tlp-surge: dragged surge vibration of a 2D tension-leg platform in linear
+//! waves (eigenfunction matching, taut elastic tethers, Lorentz drag).
+//!
+//! Modules flow one way: [`waves`] → [`fluid`] → [`tether`] → [`platform`]
+//! → [`sweep`] → bindings / CLI. [`monolithic`] is the paper's (4N+1) system,
+//! kept as a reference path. Conventions are stated in each module; the
+//! model is `shared/MODEL.md`.
+
+pub mod fluid;
+pub mod monolithic;
+pub mod params;
+pub mod platform;
+pub mod sweep;
+pub mod tether;
+pub mod waves;
+
+#[cfg(target_arch = "wasm32")]
+pub mod bindings;
+
+pub use num_complex::Complex64;

@@ -1,0 +1,275 @@
+//! Inputs, their validation, and the derived mooring quantities.
+//!
+//! SI units throughout, everything per metre of platform (2D). The fluid
+//! problem depends only on [`Geometry`] (h, d, b, g, N); everything in
+//! [`Dynamics`] (mass, wave amplitude, tether material and size, Morison
+//! coefficients, damping, inset, water density) is applied afterwards.
+//!
+//! Validation refuses physically invalid inputs with a [`ParamError`] that
+//! names the parameter and its valid range, never a NaN downstream. The
+//! bounds are deliberately wide; they exist to keep the numerics meaningful
+//! (e.g. `d > d0`: tethers must be in tension).
+
+use std::fmt;
+
+/// An input outside its valid range. `parameter` is the name used by the CLI
+/// flag and the JS field (e.g. "draft", "mass", "inset").
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The offending parameter's name.
+    pub parameter: &'static str,
+    /// Human-readable explanation with the valid range.
+    pub message: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.parameter, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn err(parameter: &'static str, message: String) -> ParamError {
+    ParamError { parameter, message }
+}
+
+/// Checks that `value` is finite and lies in `(lo, hi]` (or `[lo, hi]` when
+/// `closed_lo`).
+fn check_range(
+    parameter: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    closed_lo: bool,
+    unit: &str,
+) -> Result<(), ParamError> {
+    let ok_lo = if closed_lo { value >= lo } else { value > lo };
+    if !value.is_finite() || !ok_lo || value > hi {
+        let open = if closed_lo { "[" } else { "(" };
+        return Err(err(
+            parameter,
+            format!("{value} {unit} is out of range; valid range is {open}{lo}, {hi}] {unit}").replace("  ", " "),
+        ));
+    }
+    Ok(())
+}
+
+/// Largest number of modes accepted for plain matching.
+pub const MAX_MODES: usize = 2000;
+
+/// What the fluid problem depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// Water depth h (m).
+    pub depth: f64,
+    /// Draft after pretension d (m).
+    pub draft: f64,
+    /// Half-width b (m).
+    pub half_width: f64,
+    /// Gravity g (m/s²).
+    pub gravity: f64,
+    /// Modes N kept in every series.
+    pub modes: usize,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15 }
+    }
+}
+
+impl Geometry {
+    /// Tether length ℓ = h - d (m).
+    pub fn gap(&self) -> f64 {
+        self.depth - self.draft
+    }
+
+    /// Validates the geometry alone.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("depth", self.depth, 0.0, 1.0e4, false, "m")?;
+        check_range("half-width", self.half_width, 0.0, 1.0e4, false, "m")?;
+        check_range("gravity", self.gravity, 0.0, 100.0, false, "m/s²")?;
+        if !self.draft.is_finite() || self.draft <= 0.0 || self.draft >= self.depth {
+            return Err(err(
+                "draft",
+                format!(
+                    "{} m is out of range; valid range is (0, depth = {} m) exclusive (the platform must float above the seabed)",
+                    self.draft, self.depth
+                ),
+            ));
+        }
+        if self.gap() < 1e-6 * self.depth {
+            return Err(err("draft", format!("{} m leaves a gap under the platform thinner than 1e-6 of the depth; valid range is (0, {} m)", self.draft, self.depth * (1.0 - 1e-6))));
+        }
+        if self.modes < 1 || self.modes > MAX_MODES {
+            return Err(err("modes", format!("{} is out of range; valid range is 1 to {MAX_MODES}", self.modes)));
+        }
+        Ok(())
+    }
+}
+
+/// A tether material preset (MODEL.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Name as used by `--material`.
+    pub name: &'static str,
+    /// Young's modulus E (Pa).
+    pub youngs: f64,
+    /// Density ρt (kg/m³).
+    pub density: f64,
+}
+
+/// The paper's three tether materials (E from the paper, typical densities).
+pub const MATERIALS: [Material; 3] = [
+    Material { name: "polyethylene", youngs: 0.7e9, density: 950.0 },
+    Material { name: "nylon", youngs: 2.0e9, density: 1140.0 },
+    Material { name: "gfrp", youngs: 7.0e9, density: 2000.0 },
+];
+
+/// Looks a material preset up by name (case-insensitive).
+pub fn material(name: &str) -> Result<Material, ParamError> {
+    MATERIALS
+        .iter()
+        .find(|m| m.name.eq_ignore_ascii_case(name))
+        .copied()
+        .ok_or_else(|| err("material", format!("'{name}' is unknown; valid values are polyethylene, nylon, gfrp")))
+}
+
+/// Everything applied after the fluid problem is solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics {
+    /// Platform mass per metre M (kg/m).
+    pub mass: f64,
+    /// Incident wave amplitude A (m).
+    pub amplitude: f64,
+    /// Tether Young's modulus E (Pa).
+    pub youngs: f64,
+    /// Tether density ρt (kg/m³).
+    pub tether_density: f64,
+    /// Tether diameter D (m).
+    pub diameter: f64,
+    /// Drag coefficient Cd.
+    pub cd: f64,
+    /// Inertia coefficient Cm.
+    pub cm: f64,
+    /// Tether structural damping per metre C (N s/m²).
+    pub damping: f64,
+    /// Tether inset from the wall ε (m): tethers at x = ∓(b - ε).
+    pub inset: f64,
+    /// Water density ρw (kg/m³).
+    pub water_density: f64,
+}
+
+impl Default for Dynamics {
+    fn default() -> Self {
+        Dynamics {
+            mass: 1000.0,
+            amplitude: 0.1,
+            youngs: 2.0e9,
+            tether_density: 1140.0,
+            diameter: 0.0508,
+            cd: 1.0,
+            cm: 2.0,
+            damping: 0.0,
+            inset: 0.1,
+            water_density: 1025.0,
+        }
+    }
+}
+
+/// Derived mooring quantities (eqs 37-38).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mooring {
+    /// Draft before pretension d0 = M/(2ρw b) (m).
+    pub d0: f64,
+    /// Pretension per tether T* = ρw g b (d - d0) (N).
+    pub pretension: f64,
+    /// Tether cross-section At = πD²/4 (m²).
+    pub area: f64,
+    /// Stiffness ratio μ = (E At/ℓ)/(2ρw g b).
+    pub mu: f64,
+    /// Equivalent surge stiffness K* (N/m per m).
+    pub stiffness: f64,
+    /// Tether mass plus added mass per length m_e = ρt At + ρw At (Cm - 1) (kg/m).
+    pub effective_mass: f64,
+}
+
+impl Dynamics {
+    /// Validates the dynamic inputs against a (valid) geometry.
+    pub fn validate(&self, geometry: &Geometry) -> Result<(), ParamError> {
+        check_range("water-density", self.water_density, 0.0, 1.0e5, false, "kg/m³")?;
+        check_range("mass", self.mass, 0.0, 1.0e9, false, "kg/m")?;
+        check_range("amplitude", self.amplitude, 0.0, 1.0e3, false, "m")?;
+        check_range("youngs", self.youngs, 0.0, 1.0e13, false, "Pa")?;
+        check_range("tether-density", self.tether_density, 0.0, 1.0e5, false, "kg/m³")?;
+        check_range("diameter", self.diameter, 0.0, 100.0, false, "m")?;
+        check_range("cd", self.cd, 0.0, 100.0, true, "")?;
+        check_range("cm", self.cm, 0.0, 100.0, true, "")?;
+        check_range("damping", self.damping, 0.0, 1.0e12, true, "N s/m²")?;
+        let b = geometry.half_width;
+        if !self.inset.is_finite() || self.inset <= 0.0 || self.inset >= b {
+            return Err(err(
+                "inset",
+                format!("{} m is out of range; valid range is (0, half-width = {b} m) exclusive", self.inset),
+            ));
+        }
+        let d0 = self.mass / (2.0 * self.water_density * b);
+        if geometry.draft <= d0 * (1.0 + 1e-9) {
+            return Err(err(
+                "mass",
+                format!(
+                    "{} kg/m floats the platform at d0 = {:.6} m without pretension, not above the draft {} m, so the tethers go slack; valid range is (0, {:.6}) kg/m for this draft and half-width (or increase the draft above {:.6} m)",
+                    self.mass,
+                    d0,
+                    geometry.draft,
+                    2.0 * self.water_density * b * geometry.draft,
+                    d0
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// d0, T*, At, μ, K*, m_e for this geometry.
+    pub fn mooring(&self, geometry: &Geometry) -> Mooring {
+        let rho = self.water_density;
+        let g = geometry.gravity;
+        let b = geometry.half_width;
+        let l = geometry.gap();
+        let d0 = self.mass / (2.0 * rho * b);
+        let pretension = rho * g * b * (geometry.draft - d0);
+        let area = std::f64::consts::PI * self.diameter * self.diameter / 4.0;
+        let mu = (self.youngs * area / l) / (2.0 * rho * g * b);
+        let stiffness = (2.0 * rho * g * b / l) * (geometry.draft - d0) * mu / (mu + 1.0);
+        let effective_mass = self.tether_density * area + rho * area * (self.cm - 1.0);
+        Mooring { d0, pretension, area, mu, stiffness, effective_mass }
+    }
+}
+
+/// Validates a list of wave periods (s): non-empty, each finite and positive.
+pub fn validate_periods(periods: &[f64]) -> Result<(), ParamError> {
+    if periods.is_empty() {
+        return Err(err("periods", "the list is empty; give at least one period in (0, 1e4] s".into()));
+    }
+    for &t in periods {
+        check_range("periods", t, 0.0, 1.0e4, false, "s")?;
+    }
+    Ok(())
+}
+
+/// `points` periods evenly spaced from `min` to `max`, both ends included.
+pub fn period_range(min: f64, max: f64, points: usize) -> Result<Vec<f64>, ParamError> {
+    check_range("period-min", min, 0.0, 1.0e4, false, "s")?;
+    check_range("period-max", max, 0.0, 1.0e4, false, "s")?;
+    if max < min {
+        return Err(err("period-max", format!("{max} s is below period-min = {min} s; valid range is [{min}, 1e4] s")));
+    }
+    if points < 1 || points > 100_000 {
+        return Err(err("points", format!("{points} is out of range; valid range is 1 to 100000")));
+    }
+    if points == 1 {
+        return Ok(vec![min]);
+    }
+    Ok((0..points).map(|i| min + (max - min) * i as f64 / (points - 1) as f64).collect())
+}

@@ -1,0 +1,318 @@
+//! Platform surge response at one period: the coupled surge equation
+//! `(K* - σ² M) S = F_w + F_d1 + F_d2` (eqs 36, 51) with the Lorentz drag
+//! coefficients Rd1, Rd2 found by a fixed-point iteration.
+//!
+//! Conventions: `ζ = Re[S e^{-iσt}]` (m); `F_w = A F_exc + S F_rad`; tether j
+//! sits at x_j = ∓(b - ε) and sees the flow `U_j = A U_j^sc + S U_j^rad`.
+//! Phase of S is reported relative to the incident elevation at x = 0,
+//! `η_inc(0) = -iA`, in degrees.
+//!
+//! For fixed Rd every term is linear in S, so S is one division; the fluid
+//! solution is reused unchanged for every iteration and every dynamic input.
+//!
+//! Failure modes: the fixed point may fail to converge in
+//! [`MAX_ITERATIONS`] (reported, `converged = false`); an undamped tether
+//! string resonance is reported as [`PointStatus::TetherResonance`].
+
+use crate::fluid::FluidSolution;
+use crate::params::{Dynamics, Geometry, Mooring};
+use crate::tether::{Deflection, StringResponse, TetherGrid, TetherModel};
+use num_complex::Complex64 as C64;
+
+/// Relative tolerance of the Rd fixed point.
+pub const RD_TOLERANCE: f64 = 1e-12;
+/// Iteration cap of the Rd fixed point.
+pub const MAX_ITERATIONS: usize = 500;
+
+/// Outcome of the drag iteration at one period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointStatus {
+    /// Converged to [`RD_TOLERANCE`].
+    Converged,
+    /// Hit [`MAX_ITERATIONS`]; the last iterate is reported.
+    NotConverged,
+    /// The undamped tether string is resonant: no drag solution.
+    TetherResonance,
+}
+
+impl PointStatus {
+    /// Short name used in JSON ("converged", "not_converged", "tether_resonance").
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            PointStatus::Converged => "converged",
+            PointStatus::NotConverged => "not_converged",
+            PointStatus::TetherResonance => "tether_resonance",
+        }
+    }
+}
+
+/// The response at one period.
+#[derive(Clone, Debug)]
+pub struct PointResponse {
+    /// Period T (s).
+    pub period: f64,
+    /// σ (rad/s).
+    pub omega: f64,
+    /// k (1/m).
+    pub k: f64,
+    /// Surge amplitude S with tether drag (m, complex).
+    pub surge: C64,
+    /// Surge amplitude without tether loads (m, complex).
+    pub surge_no_drag: C64,
+    /// Reflected amplitude a_1 with drag (m, complex).
+    pub reflected: C64,
+    /// Transmitted amplitude c_1 with drag (m, complex).
+    pub transmitted: C64,
+    /// Reflected amplitude without tether loads.
+    pub reflected_no_drag: C64,
+    /// Transmitted amplitude without tether loads.
+    pub transmitted_no_drag: C64,
+    /// Rd of tether 1 (x = -b + ε) and tether 2 (x = b - ε) (m).
+    pub rd: [f64; 2],
+    /// Fixed-point iterations used.
+    pub iterations: usize,
+    /// Outcome of the iteration.
+    pub status: PointStatus,
+    /// Tether loads F_d1, F_d2 (N/m).
+    pub tether_loads: [C64; 2],
+    /// Wave force on the walls F_w (N/m).
+    pub wave_force: C64,
+}
+
+impl PointResponse {
+    /// Whether the drag iteration converged.
+    pub fn converged(&self) -> bool {
+        self.status == PointStatus::Converged
+    }
+}
+
+/// Frequency-independent constants of one dynamic configuration.
+#[derive(Clone, Debug)]
+pub struct DynamicSetup {
+    /// Geometry.
+    pub geometry: Geometry,
+    /// Dynamic inputs.
+    pub dynamics: Dynamics,
+    /// Derived K*, T*, ...
+    pub mooring: Mooring,
+    /// Tether constants.
+    pub tether: TetherModel,
+}
+
+impl DynamicSetup {
+    /// Collects the constants (inputs must be validated).
+    pub fn new(geometry: &Geometry, dynamics: &Dynamics) -> Self {
+        let mooring = dynamics.mooring(geometry);
+        DynamicSetup { geometry: *geometry, dynamics: *dynamics, mooring, tether: TetherModel::new(geometry, dynamics, &mooring) }
+    }
+
+    /// Tether x positions (m).
+    pub fn tether_positions(&self) -> [f64; 2] {
+        let b = self.geometry.half_width;
+        [-b + self.dynamics.inset, b - self.dynamics.inset]
+    }
+}
+
+/// Flow at both tethers, as (scattering per unit A, radiation per unit S).
+#[derive(Clone, Debug)]
+pub struct TetherFlow {
+    /// Per tether: scattering modal amplitudes times A (m/s).
+    pub scatter: [Vec<C64>; 2],
+    /// Per tether: radiation modal amplitudes per unit S (1/s).
+    pub radiation: [Vec<C64>; 2],
+}
+
+impl TetherFlow {
+    /// Evaluates the gap flow of `fluid` at the tether positions.
+    pub fn new(fluid: &FluidSolution, setup: &DynamicSetup) -> Self {
+        let [x1, x2] = setup.tether_positions();
+        let a = setup.dynamics.amplitude;
+        let (mut s1, r1) = fluid.gap_velocity(x1);
+        let (mut s2, r2) = fluid.gap_velocity(x2);
+        s1.iter_mut().for_each(|v| *v *= a);
+        s2.iter_mut().for_each(|v| *v *= a);
+        TetherFlow { scatter: [s1, s2], radiation: [r1, r2] }
+    }
+}
+
+/// One evaluation of the coupled equation at fixed (Rd1, Rd2).
+pub struct Coupled {
+    /// S (m).
+    pub surge: C64,
+    /// String transfers of both tethers.
+    pub strings: [StringResponse; 2],
+    /// Total flow modes at each tether, A U^sc + S U^rad (m/s).
+    pub flow: [Vec<C64>; 2],
+    /// Deflections of both tethers.
+    pub deflections: [Deflection; 2],
+    /// Tether loads (N/m).
+    pub loads: [C64; 2],
+}
+
+/// Solves the platform equation for fixed Rd (one division).
+pub fn coupled_at(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, rd: [f64; 2]) -> Result<Coupled, crate::tether::TetherError> {
+    let omega = fluid.omega;
+    let rho = setup.dynamics.water_density;
+    let a = setup.dynamics.amplitude;
+    let nm = flow.scatter[0].len();
+    let s0 = StringResponse::new(&setup.tether, omega, rd[0], nm)?;
+    let s1 = StringResponse::new(&setup.tether, omega, rd[1], nm)?;
+    let strings = [s0, s1];
+    let zero = C64::new(0.0, 0.0);
+    let one = C64::new(1.0, 0.0);
+    let mut f0 = zero; // loads at S = 0
+    let mut f1 = zero; // loads per unit S
+    for j in 0..2 {
+        let d0 = strings[j].solve(&flow.scatter[j], zero);
+        f0 += strings[j].load(&flow.scatter[j], &d0);
+        let d1 = strings[j].solve(&flow.radiation[j], one);
+        f1 += strings[j].load(&flow.radiation[j], &d1);
+    }
+    let lhs = C64::new(setup.mooring.stiffness - omega * omega * setup.dynamics.mass, 0.0) - fluid.radiation * rho - f1;
+    let surge = (fluid.excitation * (rho * a) + f0) / lhs;
+    let total = |j: usize| -> Vec<C64> { flow.scatter[j].iter().zip(&flow.radiation[j]).map(|(s, r)| s + r * surge).collect() };
+    let flows = [total(0), total(1)];
+    let d = [strings[0].solve(&flows[0], surge), strings[1].solve(&flows[1], surge)];
+    let loads = [strings[0].load(&flows[0], &d[0]), strings[1].load(&flows[1], &d[1])];
+    Ok(Coupled { surge, strings, flow: flows, deflections: d, loads })
+}
+
+/// Platform response without tether loads (Lee & Lee's model with the
+/// elastic K*): `S = A F_exc / (K* - σ²M - F_rad)`.
+pub fn surge_without_drag(fluid: &FluidSolution, setup: &DynamicSetup) -> C64 {
+    let rho = setup.dynamics.water_density;
+    let omega = fluid.omega;
+    let lhs = C64::new(setup.mooring.stiffness - omega * omega * setup.dynamics.mass, 0.0) - fluid.radiation * rho;
+    fluid.excitation * (rho * setup.dynamics.amplitude) / lhs
+}
+
+/// One step of the fixed-point map Rd → Rd'.
+fn lorentz_map(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, grid: &TetherGrid, rd: [f64; 2]) -> Result<([f64; 2], Coupled), crate::tether::TetherError> {
+    let c = coupled_at(fluid, setup, flow, rd)?;
+    let cd = setup.dynamics.cd;
+    let next = [
+        c.strings[0].lorentz_rd(cd, grid, &c.flow[0], &c.deflections[0]),
+        c.strings[1].lorentz_rd(cd, grid, &c.flow[1], &c.deflections[1]),
+    ];
+    Ok((next, c))
+}
+
+/// Solves the response at one period. `start` warm-starts the Rd iteration
+/// (e.g. from the previous slider position); `None` starts from Rd = 0.
+pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
+    let flow = TetherFlow::new(fluid, setup);
+    let a = setup.dynamics.amplitude;
+    let s_nd = surge_without_drag(fluid, setup);
+    let rho = setup.dynamics.water_density;
+    let far = |s: C64| (fluid.scatter_reflected * a + fluid.radiation_reflected * s, fluid.scatter_transmitted * a + fluid.radiation_transmitted * s);
+    let (r_nd, t_nd) = far(s_nd);
+    let mut out = PointResponse {
+        period: fluid.period,
+        omega: fluid.omega,
+        k: fluid.k,
+        surge: C64::new(f64::NAN, f64::NAN),
+        surge_no_drag: s_nd,
+        reflected: C64::new(f64::NAN, f64::NAN),
+        transmitted: C64::new(f64::NAN, f64::NAN),
+        reflected_no_drag: r_nd,
+        transmitted_no_drag: t_nd,
+        rd: [f64::NAN; 2],
+        iterations: 0,
+        status: PointStatus::TetherResonance,
+        tether_loads: [C64::new(f64::NAN, f64::NAN); 2],
+        wave_force: C64::new(f64::NAN, f64::NAN),
+    };
+    let mut rd = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
+    let mut relax: f64 = 1.0;
+    let mut prev_change = f64::INFINITY;
+    let mut result: Option<Coupled> = None;
+    let mut status = PointStatus::NotConverged;
+    let mut iterations = 0;
+    // Two-point secant (Aitken-like) acceleration per component, applied
+    // when successive steps shrink geometrically.
+    let mut hist: Vec<[f64; 2]> = Vec::new();
+    while iterations < MAX_ITERATIONS {
+        iterations += 1;
+        let (next, c) = match lorentz_map(fluid, setup, &flow, grid, rd) {
+            Ok(v) => v,
+            Err(_) => {
+                // Undamped resonance exactly at the current Rd (only possible at
+                // Rd = 0 with no structural damping): nudge Rd once.
+                if rd == [0.0, 0.0] && iterations == 1 && setup.dynamics.cd > 0.0 {
+                    rd = [1e-9 * setup.dynamics.diameter; 2];
+                    continue;
+                }
+                out.iterations = iterations;
+                return out;
+            }
+        };
+        let scale = next[0].abs().max(next[1].abs()).max(1e-300);
+        let change = (next[0] - rd[0]).abs().max((next[1] - rd[1]).abs()) / scale;
+        result = Some(c);
+        if change <= RD_TOLERANCE || setup.dynamics.cd == 0.0 {
+            rd = next;
+            status = PointStatus::Converged;
+            break;
+        }
+        if change > prev_change {
+            relax = (relax * 0.5).max(0.05);
+        }
+        prev_change = change;
+        let mut new_rd = [rd[0] + relax * (next[0] - rd[0]), rd[1] + relax * (next[1] - rd[1])];
+        hist.push(new_rd);
+        if hist.len() == 3 {
+            // Aitken Δ² on each component.
+            let mut acc = new_rd;
+            let mut ok = true;
+            for j in 0..2 {
+                let (x0, x1, x2) = (hist[0][j], hist[1][j], hist[2][j]);
+                let d2 = x2 - 2.0 * x1 + x0;
+                if d2.abs() > 1e-300 {
+                    let v = x2 - (x2 - x1) * (x2 - x1) / d2;
+                    if v.is_finite() && v > 0.0 {
+                        acc[j] = v;
+                    } else {
+                        ok = false;
+                    }
+                } else {
+                    ok = false;
+                }
+            }
+            if ok {
+                new_rd = acc;
+            }
+            hist.clear();
+        }
+        rd = new_rd;
+    }
+    // Re-evaluate at the accepted Rd so every reported quantity belongs to it.
+    let c = match coupled_at(fluid, setup, &flow, rd) {
+        Ok(c) => c,
+        Err(_) => match result {
+            Some(c) => c,
+            None => {
+                out.iterations = iterations;
+                return out;
+            }
+        },
+    };
+    let (r, t) = far(c.surge);
+    out.surge = c.surge;
+    out.reflected = r;
+    out.transmitted = t;
+    out.rd = rd;
+    out.iterations = iterations;
+    out.status = status;
+    out.tether_loads = c.loads;
+    out.wave_force = (fluid.excitation * a + fluid.radiation * c.surge) * rho;
+    out
+}
+
+/// Tether deflection Z_j(z) (m, complex) at heights `z` (m, -h ≤ z ≤ -d) for
+/// the converged response `point`; `tether` is 0 (x = -b + ε) or 1 (x = b - ε).
+pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &PointResponse, tether: usize, z: &[f64]) -> Result<Vec<C64>, crate::tether::TetherError> {
+    let flow = TetherFlow::new(fluid, setup);
+    let c = coupled_at(fluid, setup, &flow, point.rd)?;
+    let h = setup.geometry.depth;
+    Ok(z.iter().map(|&zz| c.strings[tether].deflection_at(&c.deflections[tether], zz + h)).collect())
+}

@@ -1,0 +1,324 @@
+//! Pretensioned elastic tethers as taut strings under linearised Morison loads.
+//!
+//! Conventions: time factor `e^{-iσt}`; s = z + h ∈ [0, ℓ] is height above the
+//! seabed; the tether deflection is `χ(z,t) = Re[Z(z) e^{-iσt}]` (m); the flow
+//! at the tether is `U(z) = Σ u_m Y_m(z)` (m/s), Y_m = cos λ_m s.
+//!
+//! String equation (MODEL.md, eq 47 corrected):
+//! `T* Z'' + (σ² m_e + iσ c) Z = -f U`, `c = C + ρw D σ Rd`,
+//! `f = ρw D σ (Rd - i(π/4) D Cm)`, with `Z(-h) = 0`, `Z(-d) = S`.
+//! Closed form: `Z = Σ α_m Y_m + B1 sinh(a s) + B2 sinh(a(ℓ - s))` with
+//! `a² = -(σ² m_e + iσ c)/T*`, `α_m = f u_m / (T*(λ_m² + a²))`. The sinh
+//! ratios are evaluated as exponentials with Re a ≥ 0 so nothing overflows.
+//!
+//! Load passed to the platform (eqs 40-42):
+//! `F_d = ∫ [f U + ρw D σ² ((π/4) D (Cm-1) + i Rd) Z] dz`
+//! `    = f u_1 ℓ + ρw D σ² (…) [α_1 ℓ + (S - Z_p(ℓ) - Z_p(0)) tanh(aℓ/2)/a]`.
+//!
+//! Lorentz equivalent linearisation (eq 41):
+//! `Rd = (4 Cd/(3πσ)) ∫|V|³ dz / ∫|V|² dz`, `V = U + iσ Z` (relative velocity),
+//! integrated by composite Gauss–Legendre on a grid fixed by the geometry.
+//!
+//! Failure mode: a string resonance (undamped, `sinh aℓ = 0` or
+//! `λ_m² + a² = 0`) has no bounded solution; it is reported as
+//! [`TetherError::StringResonance`], never divided by zero.
+
+use crate::params::{Dynamics, Geometry, Mooring};
+use crate::waves;
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+
+/// Why a tether could not be solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TetherError {
+    /// Undamped string resonance at this frequency (rad/s).
+    StringResonance {
+        /// Angular frequency σ (rad/s).
+        omega: f64,
+    },
+}
+
+impl std::fmt::Display for TetherError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TetherError::StringResonance { omega } => write!(
+                f,
+                "tether string resonance at σ = {omega} rad/s (T = {} s): the undamped string has no bounded response; add tether damping or change the period",
+                2.0 * PI / omega
+            ),
+        }
+    }
+}
+
+/// `e^z - 1` without cancellation for small |z|.
+pub fn expm1c(z: C64) -> C64 {
+    let (s, c) = z.im.sin_cos();
+    let h = (0.5 * z.im).sin();
+    C64::new(z.re.exp_m1() * c - 2.0 * h * h, z.re.exp() * s)
+}
+
+/// Composite Gauss–Legendre nodes on the tether, with the gap modes
+/// tabulated at the nodes. Depends on the geometry only.
+#[derive(Clone, Debug)]
+pub struct TetherGrid {
+    /// Heights above the seabed s = z + h (m).
+    pub s: Vec<f64>,
+    /// Quadrature weights (m).
+    pub weights: Vec<f64>,
+    /// cos(λ_m s_q), row-major q * modes + m.
+    pub cos_table: Vec<f64>,
+    /// Gap modes tabulated.
+    pub modes: usize,
+    /// Tether length ℓ (m).
+    pub length: f64,
+}
+
+/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n.div_ceil(2) {
+        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            // After the recurrence p1 = P_n(z), p0 = P_{n-1}(z).
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let kf = k as f64;
+                let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[i] = wi;
+        w[n - 1 - i] = wi;
+    }
+    (x, w)
+}
+
+/// Gauss points per panel of the tether quadrature.
+const GAUSS_ORDER: usize = 8;
+
+impl TetherGrid {
+    /// Grid for `modes` gap modes on a tether of length ℓ: panels of at most
+    /// a quarter wavelength of the highest mode, at least 8 panels.
+    pub fn new(gap_length: f64, modes: usize) -> Self {
+        let panels = modes.max(8);
+        Self::with_panels(gap_length, modes, panels)
+    }
+
+    /// Grid with an explicit panel count (used by convergence tests).
+    pub fn with_panels(gap_length: f64, modes: usize, panels: usize) -> Self {
+        let (gx, gw) = gauss_legendre(GAUSS_ORDER);
+        let h = gap_length / panels as f64;
+        let mut s = Vec::with_capacity(panels * GAUSS_ORDER);
+        let mut weights = Vec::with_capacity(panels * GAUSS_ORDER);
+        for p in 0..panels {
+            let a = p as f64 * h;
+            for (xi, wi) in gx.iter().zip(&gw) {
+                s.push(a + 0.5 * h * (xi + 1.0));
+                weights.push(0.5 * h * wi);
+            }
+        }
+        let mut cos_table = Vec::with_capacity(s.len() * modes);
+        for &sq in &s {
+            for m in 0..modes {
+                cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
+            }
+        }
+        TetherGrid { s, weights, cos_table, modes, length: gap_length }
+    }
+}
+
+/// Tether constants that do not depend on frequency.
+#[derive(Clone, Copy, Debug)]
+pub struct TetherModel {
+    /// Pretension T* (N).
+    pub pretension: f64,
+    /// m_e = ρt At + ρw At (Cm - 1) (kg/m).
+    pub effective_mass: f64,
+    /// Diameter D (m).
+    pub diameter: f64,
+    /// Cd.
+    pub cd: f64,
+    /// Cm.
+    pub cm: f64,
+    /// Structural damping C (N s/m²).
+    pub damping: f64,
+    /// Water density ρw (kg/m³).
+    pub water_density: f64,
+    /// Length ℓ = h - d (m).
+    pub length: f64,
+}
+
+impl TetherModel {
+    /// Collects the constants from validated inputs.
+    pub fn new(geometry: &Geometry, dynamics: &Dynamics, mooring: &Mooring) -> Self {
+        TetherModel {
+            pretension: mooring.pretension,
+            effective_mass: mooring.effective_mass,
+            diameter: dynamics.diameter,
+            cd: dynamics.cd,
+            cm: dynamics.cm,
+            damping: dynamics.damping,
+            water_density: dynamics.water_density,
+            length: geometry.gap(),
+        }
+    }
+}
+
+/// The string's transfer from (flow modes, top motion) to deflection and
+/// load, at one frequency and one drag coefficient Rd. Linear in (u, S).
+#[derive(Clone, Debug)]
+pub struct StringResponse {
+    /// σ (rad/s).
+    pub omega: f64,
+    /// Rd (m).
+    pub rd: f64,
+    /// a with Re a ≥ 0 (1/m).
+    pub a: C64,
+    /// f = ρw D σ (Rd - i(π/4) D Cm) (kg/m² ... N s/m² per m/s).
+    pub forcing: C64,
+    /// 1/(T*(λ_m² + a²)) per mode.
+    pub modal_gain: Vec<C64>,
+    /// ρw D σ² ((π/4) D (Cm-1) + i Rd): load per unit deflection (N/m²).
+    pub deflection_load: C64,
+    /// tanh(aℓ/2)/a (m).
+    pub half_tanh: C64,
+    /// 1 - e^{-2aℓ} (nonzero away from resonance).
+    pub denom: C64,
+    length: f64,
+}
+
+/// A solved tether: particular amplitudes and homogeneous coefficients.
+#[derive(Clone, Debug)]
+pub struct Deflection {
+    /// α_m (m).
+    pub alpha: Vec<C64>,
+    /// Top displacement S (m).
+    pub top: C64,
+    /// Z_p at the seabed, Σ α_m (m).
+    pub zp_bottom: C64,
+    /// Z_p at the top, Σ α_m (-1)^(m-1) (m).
+    pub zp_top: C64,
+}
+
+impl StringResponse {
+    /// Prepares the transfer for `modes` gap modes.
+    pub fn new(model: &TetherModel, omega: f64, rd: f64, modes: usize) -> Result<Self, TetherError> {
+        let t = model.pretension;
+        let c = model.damping + model.water_density * model.diameter * omega * rd;
+        let a2 = -C64::new(omega * omega * model.effective_mass, omega * c) / t;
+        let mut a = a2.sqrt();
+        if a.re < 0.0 {
+            a = -a;
+        }
+        let l = model.length;
+        let denom = -expm1c(-2.0 * a * l);
+        // 1 - e^{-2aℓ} ≈ 2aℓ as a → 0 (a static string, not a resonance).
+        if denom.norm() < 1e-10 * (2.0 * (a * l).norm()).min(1.0) {
+            return Err(TetherError::StringResonance { omega });
+        }
+        let mut modal_gain = Vec::with_capacity(modes);
+        for m in 0..modes {
+            let lam = waves::gap_wavenumber(m, l);
+            let d = (a2 + lam * lam) * t;
+            if d.norm() < 1e-11 * t * (lam * lam + a2.norm()) {
+                return Err(TetherError::StringResonance { omega });
+            }
+            modal_gain.push(1.0 / d);
+        }
+        let rho = model.water_density;
+        let dia = model.diameter;
+        let forcing = C64::new(rho * dia * omega * rd, -rho * dia * omega * 0.25 * PI * dia * model.cm);
+        let deflection_load = C64::new(0.25 * PI * dia * (model.cm - 1.0), rd) * (rho * dia * omega * omega);
+        let x = a * (0.5 * l);
+        let half_tanh = if x.norm() < 1e-3 {
+            // tanh x / x ≈ 1 - x²/3 + 2x⁴/15
+            let x2 = x * x;
+            (C64::new(1.0, 0.0) - x2 / 3.0 + x2 * x2 * (2.0 / 15.0)) * (0.5 * l)
+        } else {
+            let e = expm1c(-2.0 * x);
+            (-e / (e + 2.0)) / a
+        };
+        Ok(StringResponse { omega, rd, a, forcing, modal_gain, deflection_load, half_tanh, denom, length: l })
+    }
+
+    /// Solves the string for flow modes `u` (m/s) and top motion `top` (m).
+    pub fn solve(&self, u: &[C64], top: C64) -> Deflection {
+        let mut alpha = Vec::with_capacity(u.len());
+        let mut zb = C64::new(0.0, 0.0);
+        let mut zt = C64::new(0.0, 0.0);
+        for (m, (um, gm)) in u.iter().zip(&self.modal_gain).enumerate() {
+            let am = self.forcing * um * gm;
+            zb += am;
+            if m % 2 == 0 {
+                zt += am;
+            } else {
+                zt -= am;
+            }
+            alpha.push(am);
+        }
+        Deflection { alpha, top, zp_bottom: zb, zp_top: zt }
+    }
+
+    /// Load F_d on the platform (N/m) from the tether with flow `u` and the
+    /// solved deflection.
+    pub fn load(&self, u: &[C64], defl: &Deflection) -> C64 {
+        let l = self.length;
+        let integral = defl.alpha[0] * l + (defl.top - defl.zp_top - defl.zp_bottom) * self.half_tanh;
+        self.forcing * u[0] * l + self.deflection_load * integral
+    }
+
+    /// sinh(a s)/sinh(a ℓ) for 0 ≤ s ≤ ℓ.
+    #[inline]
+    pub fn sinh_ratio(&self, s: f64) -> C64 {
+        let num = -expm1c(-2.0 * self.a * s);
+        (self.a * (s - self.length)).exp() * num / self.denom
+    }
+
+    /// Deflection Z at height s above the seabed (m).
+    pub fn deflection_at(&self, defl: &Deflection, s: f64) -> C64 {
+        let mut z = C64::new(0.0, 0.0);
+        for (m, am) in defl.alpha.iter().enumerate() {
+            z += am * (waves::gap_wavenumber(m, self.length) * s).cos();
+        }
+        z + (defl.top - defl.zp_top) * self.sinh_ratio(s) - defl.zp_bottom * self.sinh_ratio(self.length - s)
+    }
+
+    /// The Lorentz drag coefficient implied by flow `u` and deflection,
+    /// `(4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m), integrated on `grid`.
+    pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
+        let nm = u.len().min(grid.modes);
+        let iw = C64::new(0.0, self.omega);
+        // Modal relative velocity: u_m + iσ α_m.
+        let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
+        let top = iw * (defl.top - defl.zp_top);
+        let bottom = iw * defl.zp_bottom;
+        let (mut num, mut den) = (0.0, 0.0);
+        for (q, (&s, &w)) in grid.s.iter().zip(&grid.weights).enumerate() {
+            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
+            let mut v = C64::new(0.0, 0.0);
+            for (vm, c) in v_modal.iter().zip(row) {
+                v += vm * c;
+            }
+            v += top * self.sinh_ratio(s) - bottom * self.sinh_ratio(self.length - s);
+            let v2 = v.norm_sqr();
+            den += w * v2;
+            num += w * v2 * v2.sqrt();
+        }
+        if den == 0.0 {
+            return 0.0;
+        }
+        4.0 * cd / (3.0 * PI * self.omega) * num / den
+    }
+}

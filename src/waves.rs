@@ -1,0 +1,228 @@
+//! Linear water waves over a flat bed: dispersion roots and vertical modes.
+//!
+//! Conventions (MODEL.md): time factor `e^{-iσt}`, z up from the still water
+//! line, seabed at z = -h. σ in rad/s, wavenumbers in 1/m, lengths in m.
+//!
+//! * Propagating root k > 0 of `σ² = g k tanh(kh)`.
+//! * Evanescent roots K_n, n = 2..N, of `σ² = -g K_n tan(K_n h)` with
+//!   `(n - 3/2)π < K_n h < (n - 1)π`, found as the root of
+//!   `x + atan(νh/x) - (n-1)π = 0` (x = K_n h, ν = σ²/g), which is increasing
+//!   in x, so Newton from a point inside the bracket is safeguarded by it.
+//!
+//! Vertical modes are kept in *scaled* form so nothing overflows in deep water
+//! (kh up to several hundred) and nothing vanishes at high frequency:
+//! `Z̃_1 = cosh k(z+h)/cosh kh` (equal to 1 at the surface, the paper's Z_1)
+//! and `Z̃_n = cos K_n(z+h)` for n ≥ 2 (not divided by cos K_n h, which tends
+//! to 0 as σ → ∞). Gap modes are `Y_m = cos λ_m(z+h)`, `λ_m = (m-1)π/(h-d)`.
+//!
+//! Failure modes: none for finite positive σ, h, g; callers validate inputs.
+
+/// Propagating wavenumber k (1/m) solving `σ² = g k tanh(kh)`.
+pub fn propagating_wavenumber(omega: f64, depth: f64, gravity: f64) -> f64 {
+    let c = omega * omega * depth / gravity; // = x tanh x, x = kh
+    // Bracket: x > max(c, sqrt c) (tanh x < min(1, x)) and
+    // x < (c + sqrt(c² + 4c))/2 (tanh x > x/(1+x)).
+    let mut lo = c.max(c.sqrt());
+    let mut hi = 0.5 * (c + (c * c + 4.0 * c).sqrt());
+    if hi <= lo {
+        hi = lo * (1.0 + 1e-15) + 1e-300;
+    }
+    let f = |x: f64| x * x.tanh() - c;
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..200 {
+        let t = x.tanh();
+        let fx = x * t - c;
+        if fx == 0.0 {
+            break;
+        }
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let dfx = t + x * (1.0 - t * t);
+        let mut xn = x - fx / dfx;
+        if !(xn > lo && xn < hi) {
+            xn = 0.5 * (lo + hi);
+        }
+        if (xn - x).abs() <= 1e-16 * x {
+            x = xn;
+            break;
+        }
+        x = xn;
+    }
+    // One polishing step, kept only if it reduces the residual.
+    let t = x.tanh();
+    let xp = x - f(x) / (t + x * (1.0 - t * t));
+    if f(xp).abs() < f(x).abs() {
+        x = xp;
+    }
+    x / depth
+}
+
+/// Evanescent wavenumbers K_2..K_{count+1} (1/m), `σ² = -g K tan(K h)`.
+/// Returns `count` values, the n-th in `((n-3/2)π, (n-1)π)/h`.
+pub fn evanescent_wavenumbers(omega: f64, depth: f64, gravity: f64, count: usize) -> Vec<f64> {
+    let c = omega * omega * depth / gravity;
+    let pi = std::f64::consts::PI;
+    (0..count)
+        .map(|i| {
+            let n1 = (i + 1) as f64 * pi; // (n-1)π
+            let lo = n1 - 0.5 * pi;
+            let f = |x: f64| x + (c / x).atan() - n1;
+            let df = |x: f64| 1.0 - c / (x * x + c * c);
+            let mut x = n1 - (c / n1).atan();
+            let mut a = lo;
+            let mut b = n1;
+            for _ in 0..100 {
+                let fx = f(x);
+                if fx > 0.0 {
+                    b = x;
+                } else if fx < 0.0 {
+                    a = x;
+                } else {
+                    break;
+                }
+                let mut xn = x - fx / df(x);
+                if !(xn > a && xn < b) {
+                    xn = 0.5 * (a + b);
+                }
+                if (xn - x).abs() <= 2e-16 * x {
+                    x = xn;
+                    break;
+                }
+                x = xn;
+            }
+            x / depth
+        })
+        .collect()
+}
+
+/// Group velocity c_g = (σ/2k)(1 + 2kh/sinh 2kh) in m/s, overflow-free.
+pub fn group_velocity(omega: f64, k: f64, depth: f64) -> f64 {
+    let x = 2.0 * k * depth;
+    // 2kh / sinh 2kh = 2x e^{-x} / (1 - e^{-2x}); series for tiny x.
+    let ratio = if x < 1e-4 {
+        1.0 - x * x / 6.0
+    } else {
+        2.0 * x * (-x).exp() / (-(-2.0 * x).exp_m1())
+    };
+    omega / (2.0 * k) * (1.0 + ratio)
+}
+
+/// `sinh(k a) / cosh(k h)` for 0 ≤ a ≤ h, without overflow.
+pub fn sinh_over_cosh(k: f64, a: f64, h: f64) -> f64 {
+    // e^{k(a-h)} (1 - e^{-2ka}) / (1 + e^{-2kh})
+    (k * (a - h)).exp() * (-(-2.0 * k * a).exp_m1()) / (1.0 + (-2.0 * k * h).exp())
+}
+
+/// `cosh(k a) / cosh(k h)` for 0 ≤ a ≤ h, without overflow.
+pub fn cosh_over_cosh(k: f64, a: f64, h: f64) -> f64 {
+    (k * (a - h)).exp() * (1.0 + (-2.0 * k * a).exp()) / (1.0 + (-2.0 * k * h).exp())
+}
+
+/// sin(x)/x with the limit 1 at x = 0.
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 6.0 * (1.0 - x * x / 20.0)
+    } else {
+        x.sin() / x
+    }
+}
+
+/// The vertical eigenfunctions of one frequency and their integrals.
+///
+/// Index 0 is the propagating mode (the paper's n = 1), index n ≥ 1 the
+/// evanescent mode n + 1. `kx[n]` is the horizontal decay rate K_n used in
+/// `e^{±K_n x}`; for the propagating mode K_1 = -ik is kept as `k` and the
+/// caller applies the factor -i.
+#[derive(Clone, Debug)]
+pub struct VerticalModes {
+    /// Propagating wavenumber k (1/m).
+    pub k: f64,
+    /// K_n (1/m) for every mode; `kx[0] = k` (meaning K_1 = -ik).
+    pub kx: Vec<f64>,
+    /// N_n = ∫_{-h}^0 Z̃_n² dz (m).
+    pub norm: Vec<f64>,
+    /// W_n = ∫_{-d}^0 Z̃_n dz (m): projection on the wetted wall.
+    pub wall: Vec<f64>,
+    /// G[n][m] = ∫_{-h}^{-d} Z̃_n Y_m dz (m), stored row-major n * gap + m.
+    pub gap_inner: Vec<f64>,
+    /// Number of gap modes (columns of `gap_inner`).
+    pub gap_count: usize,
+}
+
+impl VerticalModes {
+    /// Builds `count` full-depth modes and their inner products with
+    /// `gap_count` gap modes for depth h, draft d.
+    pub fn new(omega: f64, depth: f64, draft: f64, gravity: f64, count: usize, gap_count: usize) -> Self {
+        let h = depth;
+        let l = depth - draft;
+        let k = propagating_wavenumber(omega, h, gravity);
+        let mut kx = Vec::with_capacity(count);
+        kx.push(k);
+        kx.extend(evanescent_wavenumbers(omega, h, gravity, count.saturating_sub(1)));
+        let pi = std::f64::consts::PI;
+        let mut norm = Vec::with_capacity(count);
+        let mut wall = Vec::with_capacity(count);
+        let mut gap_inner = vec![0.0; count * gap_count];
+        for (n, &kn) in kx.iter().enumerate() {
+            if n == 0 {
+                // (h/2)/cosh²kh + tanh(kh)/(2k)
+                let e = (-2.0 * kn * h).exp();
+                let sech2 = 4.0 * e / ((1.0 + e) * (1.0 + e));
+                let tanh = (-(-2.0 * kn * h).exp_m1()) / (1.0 + e);
+                norm.push(0.5 * h * sech2 + tanh / (2.0 * kn));
+                wall.push((tanh - sinh_over_cosh(kn, l, h)) / kn);
+                let s = sinh_over_cosh(kn, l, h);
+                for m in 0..gap_count {
+                    let lam = m as f64 * pi / l;
+                    let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
+                    gap_inner[n * gap_count + m] = sign * kn * s / (kn * kn + lam * lam);
+                }
+            } else {
+                norm.push(0.5 * h + (2.0 * kn * h).sin() / (4.0 * kn));
+                wall.push(((kn * h).sin() - (kn * l).sin()) / kn);
+                for m in 0..gap_count {
+                    let lam = m as f64 * pi / l;
+                    // ∫_0^ℓ cos K s cos λ s ds = K ℓ sinc((K-λ)ℓ)/(K+λ), exact
+                    // because λℓ is a multiple of π; no 0/0 at K = λ.
+                    gap_inner[n * gap_count + m] = kn * l * sinc((kn - lam) * l) / (kn + lam);
+                }
+            }
+        }
+        VerticalModes { k, kx, norm, wall, gap_inner, gap_count }
+    }
+
+    /// G_nm (0-based indices).
+    #[inline]
+    pub fn g(&self, n: usize, m: usize) -> f64 {
+        self.gap_inner[n * self.gap_count + m]
+    }
+
+    /// Number of full-depth modes.
+    pub fn len(&self) -> usize {
+        self.kx.len()
+    }
+
+    /// True when no modes are kept.
+    pub fn is_empty(&self) -> bool {
+        self.kx.is_empty()
+    }
+}
+
+/// Gap-mode wavenumber λ_m = (m-1)π/ℓ for 0-based index m (1/m).
+#[inline]
+pub fn gap_wavenumber(m: usize, gap_length: f64) -> f64 {
+    m as f64 * std::f64::consts::PI / gap_length
+}
+
+/// ∫_{-h}^{-d} Y_m² dz: ℓ for the uniform mode, ℓ/2 otherwise (0-based m).
+#[inline]
+pub fn gap_norm(m: usize, gap_length: f64) -> f64 {
+    if m == 0 {
+        gap_length
+    } else {
+        0.5 * gap_length
+    }
+}
