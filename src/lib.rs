@@ -7,6 +7,7 @@
 //! model is `shared/MODEL.md`.
 
 pub mod fluid;
+pub mod inputs;
 pub mod monolithic;
 pub mod params;
 pub mod platform;

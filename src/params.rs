@@ -58,6 +58,14 @@ fn check_range(
 /// Largest number of modes accepted for plain matching.
 pub const MAX_MODES: usize = 2000;
 
+/// Which fluid solver computes the per-period [`crate::fluid::FluidSolution`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FluidMethod {
+    /// The paper's plain eigenfunction matching with N modes per series.
+    #[default]
+    Plain,
+}
+
 /// What the fluid problem depends on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
@@ -69,13 +77,15 @@ pub struct Geometry {
     pub half_width: f64,
     /// Gravity g (m/s²).
     pub gravity: f64,
-    /// Modes N kept in every series.
+    /// Modes N kept in every series (plain matching).
     pub modes: usize,
+    /// Fluid solver.
+    pub method: FluidMethod,
 }
 
 impl Default for Geometry {
     fn default() -> Self {
-        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15 }
+        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15, method: FluidMethod::Plain }
     }
 }
 

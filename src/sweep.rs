@@ -1,0 +1,268 @@
+//! Curves over many periods, with the fluid solutions cached.
+//!
+//! A [`Solver`] keeps the per-period [`FluidSolution`]s of the last geometry
+//! and period list. A change of anything in [`Dynamics`] re-runs only the
+//! cheap platform/tether dynamics; a change of [`Geometry`] or the periods
+//! re-solves the fluid problem. `fluid_solves` counts the periods actually
+//! solved, so callers (the page's debug state, tests) can see the cache work.
+//! The drag iteration is warm-started from the previous Rd at each period.
+//!
+//! Output records use the CLI's JSON field names. Quantities that do not
+//! exist (drag response at a tether string resonance) are `None` → `null`.
+
+use crate::fluid::FluidSolution;
+use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
+use crate::platform::{respond, tether_profile, DynamicSetup, PointResponse, PointStatus};
+use crate::tether::TetherGrid;
+use serde::Serialize;
+
+/// One point of `tlp curve` (response = |S|/A).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct CurvePoint {
+    /// T (s).
+    pub period: f64,
+    /// σ (rad/s).
+    pub omega: f64,
+    /// k (1/m).
+    pub k: f64,
+    /// R with tether drag.
+    pub reflection: Option<f64>,
+    /// T with tether drag.
+    pub transmission: Option<f64>,
+    /// |S|/A with tether drag.
+    pub response: Option<f64>,
+    /// Phase of S relative to η_inc(0) = -iA, with drag (degrees).
+    pub phase: Option<f64>,
+    /// R without tether loads.
+    pub reflection_no_drag: f64,
+    /// T without tether loads.
+    pub transmission_no_drag: f64,
+    /// |S|/A without tether loads.
+    pub response_no_drag: f64,
+    /// Rd of tether 1 at x = -b + ε (m).
+    pub rd1: Option<f64>,
+    /// Rd of tether 2 at x = b - ε (m).
+    pub rd2: Option<f64>,
+    /// Drag fixed-point iterations.
+    pub iterations: usize,
+    /// Whether the drag iteration converged.
+    pub converged: bool,
+    /// "converged", "not_converged" or "tether_resonance".
+    pub status: &'static str,
+}
+
+/// One point of `tlp hydro`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct HydroPoint {
+    /// T (s).
+    pub period: f64,
+    /// σ (rad/s).
+    pub omega: f64,
+    /// k (1/m).
+    pub k: f64,
+    /// Added mass μa (kg/m).
+    pub added_mass: f64,
+    /// Radiation damping λr (N s/m²).
+    pub radiation_damping: f64,
+    /// |F_exc|/A (N/m²).
+    pub excitation_force: f64,
+    /// Fixed-body R.
+    pub fixed_reflection: f64,
+    /// Fixed-body T.
+    pub fixed_transmission: f64,
+}
+
+/// Tether deflection amplitude profile at one period.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Profile {
+    /// T (s).
+    pub period: f64,
+    /// Heights z (m), from the seabed -h to the platform bottom -d.
+    pub z: Vec<f64>,
+    /// |Z_1(z)| at x = -b + ε (m).
+    pub tether1: Vec<f64>,
+    /// |Z_2(z)| at x = b - ε (m).
+    pub tether2: Vec<f64>,
+    /// Re Z_1 (m): deflection at the instant the incident crest passes... t = 0.
+    pub tether1_re: Vec<f64>,
+    /// Re Z_2 (m).
+    pub tether2_re: Vec<f64>,
+    /// |S| (m).
+    pub surge: f64,
+}
+
+fn to_point(p: &PointResponse, a: f64) -> CurvePoint {
+    let ok = p.status != PointStatus::TetherResonance;
+    let opt = |v: f64| if ok && v.is_finite() { Some(v) } else { None };
+    let phase = (p.surge / num_complex::Complex64::new(0.0, -a)).arg().to_degrees();
+    CurvePoint {
+        period: p.period,
+        omega: p.omega,
+        k: p.k,
+        reflection: opt(p.reflected.norm() / a),
+        transmission: opt(p.transmitted.norm() / a),
+        response: opt(p.surge.norm() / a),
+        phase: opt(phase),
+        reflection_no_drag: p.reflected_no_drag.norm() / a,
+        transmission_no_drag: p.transmitted_no_drag.norm() / a,
+        response_no_drag: p.surge_no_drag.norm() / a,
+        rd1: opt(p.rd[0]),
+        rd2: opt(p.rd[1]),
+        iterations: p.iterations,
+        converged: p.converged(),
+        status: p.status.as_str(),
+    }
+}
+
+/// Hydrodynamic point from a fluid solution.
+pub fn hydro_point(f: &FluidSolution, water_density: f64) -> HydroPoint {
+    HydroPoint {
+        period: f.period,
+        omega: f.omega,
+        k: f.k,
+        added_mass: f.added_mass(water_density),
+        radiation_damping: f.radiation_damping(water_density),
+        excitation_force: f.excitation_force(water_density).norm(),
+        fixed_reflection: f.fixed_reflection(),
+        fixed_transmission: f.fixed_transmission(),
+    }
+}
+
+/// A stateful solver that caches the fluid solutions of the last geometry.
+#[derive(Default)]
+pub struct Solver {
+    geometry: Option<Geometry>,
+    periods: Vec<f64>,
+    fluid: Vec<FluidSolution>,
+    grid: Option<TetherGrid>,
+    warm: Vec<Option<[f64; 2]>>,
+    last: Vec<PointResponse>,
+    /// Number of single-period fluid problems solved so far.
+    pub fluid_solves: u64,
+    /// Number of curve evaluations that reused the cached fluid solutions.
+    pub cache_hits: u64,
+}
+
+impl Solver {
+    /// An empty solver.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Solves (or reuses) the fluid problem for `geometry` at `periods`.
+    pub fn fluid(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<&[FluidSolution], ParamError> {
+        geometry.validate()?;
+        validate_periods(periods)?;
+        if self.geometry.as_ref() == Some(geometry) && self.periods == periods {
+            self.cache_hits += 1;
+        } else {
+            self.fluid = periods.iter().map(|&t| crate::fluid::solve(geometry, t)).collect();
+            self.fluid_solves += periods.len() as u64;
+            self.geometry = Some(*geometry);
+            self.periods = periods.to_vec();
+            self.warm = vec![None; periods.len()];
+        }
+        Ok(&self.fluid)
+    }
+
+    /// Hydrodynamic coefficients at `periods`.
+    pub fn hydro(&mut self, geometry: &Geometry, periods: &[f64], water_density: f64) -> Result<Vec<HydroPoint>, ParamError> {
+        if !(water_density.is_finite() && water_density > 0.0 && water_density <= 1e5) {
+            return Err(ParamError { parameter: "water-density", message: format!("{water_density} kg/m³ is out of range; valid range is (0, 100000] kg/m³") });
+        }
+        Ok(self.fluid(geometry, periods)?.iter().map(|f| hydro_point(f, water_density)).collect())
+    }
+
+    /// The response curve at `periods`, with and without tether drag.
+    pub fn curve(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64]) -> Result<Vec<CurvePoint>, ParamError> {
+        geometry.validate()?;
+        dynamics.validate(geometry)?;
+        self.fluid(geometry, periods)?;
+        let setup = DynamicSetup::new(geometry, dynamics);
+        let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
+        for f in self.fluid.iter_mut() {
+            f.ensure_gap_modes(wanted);
+        }
+        let modes = self.fluid[0].gap_modes();
+        if self.grid.as_ref().map(|g| (g.length, g.modes)) != Some((geometry.gap(), modes)) {
+            self.grid = Some(TetherGrid::new(geometry.gap(), modes));
+        }
+        let grid = self.grid.as_ref().expect("grid built above");
+        let mut out = Vec::with_capacity(periods.len());
+        self.last.clear();
+        for (i, f) in self.fluid.iter().enumerate() {
+            let p = respond(f, &setup, grid, self.warm[i]);
+            if p.converged() {
+                self.warm[i] = Some(p.rd);
+            }
+            out.push(to_point(&p, dynamics.amplitude));
+            self.last.push(p);
+        }
+        Ok(out)
+    }
+
+    /// Tether deflection profiles at the cached period nearest `period`,
+    /// after [`Solver::curve`] with the same inputs; `points` heights.
+    pub fn profile(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, points: usize) -> Result<Profile, ParamError> {
+        if !(period.is_finite() && period > 0.0) {
+            return Err(ParamError { parameter: "period", message: format!("{period} s is out of range; valid range is (0, 1e4] s") });
+        }
+        let mut all = periods.to_vec();
+        let idx = match periods.iter().position(|&t| t == period) {
+            Some(i) => i,
+            None => {
+                all.push(period);
+                all.len() - 1
+            }
+        };
+        geometry.validate()?;
+        dynamics.validate(geometry)?;
+        validate_periods(&all)?;
+        // A single-period fluid solve for an off-grid period keeps the cache of
+        // the curve intact.
+        let mut fluid = if idx < periods.len() {
+            self.fluid(geometry, periods)?;
+            self.fluid[idx].clone()
+        } else {
+            self.fluid_solves += 1;
+            crate::fluid::solve(geometry, period)
+        };
+        fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
+        let setup = DynamicSetup::new(geometry, dynamics);
+        let grid = TetherGrid::new(geometry.gap(), fluid.gap_modes());
+        let p = respond(&fluid, &setup, &grid, None);
+        let n = points.clamp(2, 10_000);
+        let (h, d) = (geometry.depth, geometry.draft);
+        let z: Vec<f64> = (0..n).map(|i| -h + (h - d) * i as f64 / (n - 1) as f64).collect();
+        let (z1, z2) = match (tether_profile(&fluid, &setup, &p, 0, &z), tether_profile(&fluid, &setup, &p, 1, &z)) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => {
+                return Err(ParamError { parameter: "period", message: format!("{period} s is a tether string resonance; the undamped tether has no bounded deflection there (add tether damping or pick another period)") })
+            }
+        };
+        Ok(Profile {
+            period,
+            tether1: z1.iter().map(|v| v.norm()).collect(),
+            tether2: z2.iter().map(|v| v.norm()).collect(),
+            tether1_re: z1.iter().map(|v| v.re).collect(),
+            tether2_re: z2.iter().map(|v| v.re).collect(),
+            surge: p.surge.norm(),
+            z,
+        })
+    }
+
+    /// The full responses of the last [`Solver::curve`] call.
+    pub fn last_responses(&self) -> &[PointResponse] {
+        &self.last
+    }
+}
+
+/// One-shot curve (no caching across calls).
+pub fn curve(geometry: &Geometry, dynamics: &Dynamics, periods: &[f64]) -> Result<Vec<CurvePoint>, ParamError> {
+    Solver::new().curve(geometry, dynamics, periods)
+}
+
+/// One-shot hydrodynamic coefficients.
+pub fn hydro(geometry: &Geometry, periods: &[f64], water_density: f64) -> Result<Vec<HydroPoint>, ParamError> {
+    Solver::new().hydro(geometry, periods, water_density)
+}

@@ -169,5 +169,6 @@ pub fn solve(geometry: &Geometry, period: f64) -> FluidSolution {
         gap_scatter: gap_flow_from(&xs, n, geometry),
         gap_radiation: gap_flow_from(&xr, n, geometry),
         geometry: *geometry,
+        gap_source: None,
     }
 }

@@ -57,6 +57,16 @@ impl GapFlow {
     }
 }
 
+/// A fluid solver whose gap flow can be extended to any number of gap modes
+/// after the solve, cheaply and without re-solving (the Galerkin solver: its
+/// gap amplitudes are projections of the solved interface velocity).
+pub trait GapSource: Send + Sync + std::fmt::Debug {
+    /// Gap flows (scattering per unit A, radiation per unit S) with `modes` modes.
+    fn flows(&self, modes: usize) -> (GapFlow, GapFlow);
+    /// How many gap modes a tether at inset ε (m) needs.
+    fn wanted_modes(&self, inset: f64) -> usize;
+}
+
 /// Everything the dynamics needs from the fluid at one period.
 #[derive(Clone, Debug)]
 pub struct FluidSolution {
@@ -87,6 +97,9 @@ pub struct FluidSolution {
     pub gap_radiation: GapFlow,
     /// The geometry solved.
     pub geometry: Geometry,
+    /// Extension of the gap flow to more modes (None: the modes are fixed,
+    /// as in plain matching where they are the N unknowns of region II).
+    pub gap_source: Option<std::sync::Arc<dyn GapSource>>,
 }
 
 impl FluidSolution {
@@ -115,6 +128,33 @@ impl FluidSolution {
         water_density * self.radiation.im / self.omega
     }
 
+    /// Number of gap modes currently held.
+    pub fn gap_modes(&self) -> usize {
+        self.gap_scatter.left.len()
+    }
+
+    /// Gap modes a tether at inset ε needs (plain matching: its N).
+    pub fn wanted_gap_modes(&self, inset: f64) -> usize {
+        match &self.gap_source {
+            Some(src) => src.wanted_modes(inset),
+            None => self.gap_modes(),
+        }
+    }
+
+    /// Extends (or trims) the held gap flow to `modes` modes when the solver
+    /// supports it; returns whether anything changed.
+    pub fn ensure_gap_modes(&mut self, modes: usize) -> bool {
+        match &self.gap_source {
+            Some(src) if modes != self.gap_modes() => {
+                let (s, r) = src.flows(modes);
+                self.gap_scatter = s;
+                self.gap_radiation = r;
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// Tether-flow modal amplitudes at x: `U(z) = -∂φ/∂x = Σ u_m Y_m(z)`
     /// (m/s), as (scattering per unit A, radiation per unit S).
     pub fn gap_velocity(&self, x: f64) -> (Vec<C64>, Vec<C64>) {
@@ -124,6 +164,13 @@ impl FluidSolution {
         let s = self.gap_scatter.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
         let r = self.gap_radiation.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
         (s, r)
+    }
+}
+
+/// Solves the fluid problem of one period with the geometry's method.
+pub fn solve(geometry: &Geometry, period: f64) -> FluidSolution {
+    match geometry.method {
+        crate::params::FluidMethod::Plain => split::solve(geometry, period),
     }
 }
 

@@ -182,5 +182,6 @@ pub(crate) fn solve_with(setup: &PeriodSetup, geometry: &Geometry, period: f64) 
         gap_scatter: gap_flow(Some(&even.gap[0]), &odd.gap[0], b, l),
         gap_radiation: gap_flow(None, &odd.gap[1], b, l),
         geometry: *geometry,
+        gap_source: None,
     }
 }

@@ -1,0 +1,147 @@
+//! One flat, named set of user inputs shared by the CLI and the page, with
+//! the paper's base case as defaults, resolved into validated
+//! [`Geometry`], [`Dynamics`] and a period list.
+//!
+//! Field names are the CLI flags with `_` for `-` (`half_width`,
+//! `tether_density`, ...). A material preset sets E and ρt unless `youngs` /
+//! `tether_density` are given. Periods come either as an explicit list or as
+//! `period_min..period_max` with `points` values (both ends included).
+
+use crate::params::{material, period_range, Dynamics, Geometry, ParamError};
+use serde::Deserialize;
+
+/// Raw inputs (SI units), every field optional in JSON.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct Inputs {
+    /// h (m).
+    pub depth: f64,
+    /// d (m).
+    pub draft: f64,
+    /// b (m).
+    pub half_width: f64,
+    /// M (kg/m).
+    pub mass: f64,
+    /// A (m).
+    pub amplitude: f64,
+    /// "polyethylene", "nylon" or "gfrp".
+    pub material: String,
+    /// E override (Pa).
+    pub youngs: Option<f64>,
+    /// ρt override (kg/m³).
+    pub tether_density: Option<f64>,
+    /// D (m).
+    pub diameter: f64,
+    /// Cd.
+    pub cd: f64,
+    /// Cm.
+    pub cm: f64,
+    /// C (N s/m²).
+    pub damping: f64,
+    /// ε (m).
+    pub inset: f64,
+    /// N.
+    pub modes: f64,
+    /// ρw (kg/m³).
+    pub water_density: f64,
+    /// g (m/s²).
+    pub gravity: f64,
+    /// Explicit periods (s); overrides the range.
+    pub periods: Option<Vec<f64>>,
+    /// Range start (s).
+    pub period_min: f64,
+    /// Range end (s).
+    pub period_max: f64,
+    /// Range point count.
+    pub points: f64,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        let g = Geometry::default();
+        let d = Dynamics::default();
+        Inputs {
+            depth: g.depth,
+            draft: g.draft,
+            half_width: g.half_width,
+            mass: d.mass,
+            amplitude: d.amplitude,
+            material: "nylon".into(),
+            youngs: None,
+            tether_density: None,
+            diameter: d.diameter,
+            cd: d.cd,
+            cm: d.cm,
+            damping: d.damping,
+            inset: d.inset,
+            modes: g.modes as f64,
+            water_density: d.water_density,
+            gravity: g.gravity,
+            periods: None,
+            period_min: 2.0,
+            period_max: 20.0,
+            points: 50.0,
+        }
+    }
+}
+
+fn whole(parameter: &'static str, v: f64, lo: usize, hi: usize) -> Result<usize, ParamError> {
+    if v.is_finite() && v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64 {
+        Ok(v as usize)
+    } else {
+        Err(ParamError { parameter, message: format!("{v} is out of range; valid range is whole numbers {lo} to {hi}") })
+    }
+}
+
+impl Inputs {
+    /// Geometry only (validated).
+    pub fn geometry(&self) -> Result<Geometry, ParamError> {
+        let g = Geometry {
+            depth: self.depth,
+            draft: self.draft,
+            half_width: self.half_width,
+            gravity: self.gravity,
+            modes: whole("modes", self.modes, 1, crate::params::MAX_MODES)?,
+            method: crate::params::FluidMethod::Plain,
+        };
+        g.validate()?;
+        Ok(g)
+    }
+
+    /// Dynamics (validated against the geometry).
+    pub fn dynamics(&self, geometry: &Geometry) -> Result<Dynamics, ParamError> {
+        let mat = material(&self.material)?;
+        let d = Dynamics {
+            mass: self.mass,
+            amplitude: self.amplitude,
+            youngs: self.youngs.unwrap_or(mat.youngs),
+            tether_density: self.tether_density.unwrap_or(mat.density),
+            diameter: self.diameter,
+            cd: self.cd,
+            cm: self.cm,
+            damping: self.damping,
+            inset: self.inset,
+            water_density: self.water_density,
+        };
+        d.validate(geometry)?;
+        Ok(d)
+    }
+
+    /// The period list (validated).
+    pub fn period_list(&self) -> Result<Vec<f64>, ParamError> {
+        let p = match &self.periods {
+            Some(p) => p.clone(),
+            None => period_range(self.period_min, self.period_max, whole("points", self.points, 1, 100_000)?)?,
+        };
+        crate::params::validate_periods(&p)?;
+        Ok(p)
+    }
+
+    /// Everything, validated, in the order geometry, dynamics, periods.
+    pub fn resolve(&self) -> Result<(Geometry, Dynamics, Vec<f64>), ParamError> {
+        let g = self.geometry()?;
+        let d = self.dynamics(&g)?;
+        let p = self.period_list()?;
+        Ok((g, d, p))
+    }
+}
