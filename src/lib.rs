@@ -6,6 +6,7 @@
 //! kept as a reference path. Conventions are stated in each module; the
 //! model is `shared/MODEL.md`.
 
+pub mod bessel;
 pub mod fluid;
 pub mod inputs;
 pub mod monolithic;

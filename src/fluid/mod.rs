@@ -21,6 +21,7 @@
 //! inputs (K_n = λ_m is handled in closed form).
 
 pub mod full;
+pub mod galerkin;
 pub mod split;
 
 use crate::params::Geometry;

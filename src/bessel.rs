@@ -1,0 +1,1 @@
+//! Bessel functions for the Galerkin fluid solver (work in progress).

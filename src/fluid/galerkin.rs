@@ -1,0 +1,1 @@
+//! Singularity-aware Galerkin matching (GALERKIN.md) — work in progress.
