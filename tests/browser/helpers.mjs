@@ -1,0 +1,125 @@
+// Shared helpers of the browser tests: a static server for www/, headless
+// Debian Chromium through playwright-core, page loading with console and
+// request-failure capture, and the native CLI's numbers.
+import { createServer } from 'node:http';
+import { readFile, mkdir } from 'node:fs/promises';
+import { execFileSync } from 'node:child_process';
+import { extname, join, normalize, resolve, dirname } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+export const WWW = join(ROOT, 'www');
+export const DIST = join(ROOT, 'dist/tlp-surge.html');
+export const OUT = join(ROOT, 'test-output');
+export const TLP = process.env.TLP_BIN || join(ROOT, 'target/release/tlp');
+export const distUrl = () => pathToFileURL(DIST).href;
+
+const TYPES = {
+  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8', '.wasm': 'application/wasm', '.json': 'application/json', '.png': 'image/png',
+};
+
+/** Serves www/ on 127.0.0.1 at a free port; resolves {url, close}. */
+export async function serve(dir = WWW) {
+  const server = createServer(async (req, res) => {
+    try {
+      let p = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+      if (p.endsWith('/')) p += 'index.html';
+      const file = normalize(join(dir, p));
+      if (!file.startsWith(dir)) throw new Error('outside');
+      const body = await readFile(file);
+      res.writeHead(200, { 'content-type': TYPES[extname(file)] || 'application/octet-stream', 'cache-control': 'no-store' });
+      res.end(body);
+    } catch {
+      res.writeHead(404, { 'content-type': 'text/plain' });
+      res.end('not found');
+    }
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const { port } = server.address();
+  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.close(r)) };
+}
+
+export async function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--disable-sync', '--no-first-run', '--disable-quic'],
+  });
+}
+
+/**
+ * Opens `url` in a fresh context and waits until the page is idle.
+ * Returns {page, problems}: console errors/warnings, page errors and failed
+ * requests seen so far (and later: the array keeps filling).
+ */
+export async function open(browser, url, { viewport = { width: 1280, height: 720 } } = {}) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
+  const page = await context.newPage();
+  const problems = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error' || m.type() === 'warning') problems.push(`console ${m.type()}: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+  await page.goto(url);
+  await idle(page);
+  return { page, context, problems };
+}
+
+export async function idle(page) {
+  await page.waitForFunction(() => window.tlpDebug && window.tlpDebug.ready, null, { timeout: 60000 });
+  await page.evaluate(() => window.tlpDebug.idle());
+  // One more frame so uPlot has painted.
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+}
+
+/** Sets a slider like a user (keyboard/pointer input events) to `value`. */
+export async function setSlider(page, key, value) {
+  await page.evaluate(([k, v]) => {
+    const el = document.getElementById(`in-${k}`);
+    el.value = String(v);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+    el.dispatchEvent(new Event('change', { bubbles: true }));
+  }, [key, value]);
+  await idle(page);
+}
+
+/** Types an exact value into a parameter's number box. */
+export async function setNumber(page, key, value) {
+  const sel = key === 'youngs_gpa' || key === 'tether_density' ? `#in-${key}` : `#in-${key}-num`;
+  await page.fill(sel, String(value));
+  await idle(page);
+}
+
+export const FLAG = {
+  depth: 'depth', draft: 'draft', half_width: 'half-width', mass: 'mass', amplitude: 'amplitude',
+  material: 'material', youngs: 'youngs', tether_density: 'tether-density', diameter: 'diameter', cd: 'cd',
+  cm: 'cm', damping: 'damping', inset: 'inset', modes: 'modes', water_density: 'water-density',
+  gravity: 'gravity', period_min: 'period-min', period_max: 'period-max', points: 'points',
+};
+
+/** `tlp curve` for a solver `inputs` object; returns its points. */
+export function cli(inputs) {
+  const args = ['curve', '--format', 'json'];
+  for (const [k, v] of Object.entries(inputs)) {
+    if (k === 'method') continue;
+    if (!FLAG[k]) throw new Error(`no CLI flag for ${k}`);
+    args.push(`--${FLAG[k]}`, String(v));
+  }
+  const out = execFileSync(TLP, args, { encoding: 'utf8', maxBuffer: 64 << 20 });
+  return JSON.parse(out).points;
+}
+
+export function close(a, b, rel = 1e-9, abs = 1e-12) {
+  if (a === null || b === null) return a === b;
+  return Math.abs(a - b) <= abs + rel * Math.max(Math.abs(a), Math.abs(b));
+}
+
+export async function ensureOut() {
+  await mkdir(OUT, { recursive: true });
+  return OUT;
+}

@@ -1,0 +1,153 @@
+//! The taut-string tether (src/tether.rs): end conditions, ODE residual,
+//! load integral, Lorentz work balance, quadrature, resonance.
+mod common;
+use common::*;
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+use tlp_surge::params::Dynamics;
+use tlp_surge::tether::*;
+
+fn model(d: &Dynamics) -> TetherModel {
+    let g = geometry(20.0, 2.0, 4.0, 15);
+    TetherModel::new(&g, d, &d.mooring(&g))
+}
+
+/// A representative flow: the base case's gap flow at tether 1, T = 8 s.
+fn flow() -> (Vec<C64>, f64) {
+    let g = geometry(20.0, 2.0, 4.0, 15);
+    let f = tlp_surge::fluid::split::solve(&g, 8.0);
+    let (s, r) = f.gap_velocity(-4.0 + 0.1);
+    let surge = C64::new(0.3, -0.2);
+    (s.iter().zip(&r).map(|(a, b)| a * 0.1 + b * surge).collect(), f.omega)
+}
+
+fn u_at(u: &[C64], s: f64, l: f64) -> C64 {
+    u.iter().enumerate().map(|(m, um)| um * (m as f64 * PI * s / l).cos()).sum()
+}
+
+#[test]
+fn end_conditions_and_ode_residual() {
+    let d = Dynamics { damping: 40.0, ..nylon() };
+    let m = model(&d);
+    let (u, omega) = flow();
+    for &rd in &[0.0, 0.05, 0.7] {
+        let st = StringResponse::new(&m, omega, rd, u.len()).unwrap();
+        let top = C64::new(0.31, 0.12);
+        let defl = st.solve(&u, top);
+        let l = m.length;
+        assert!(st.deflection_at(&defl, 0.0).norm() < 1e-14, "Z(-h) = 0");
+        assert!((st.deflection_at(&defl, l) - top).norm() < 1e-14, "Z(-d) = S");
+        // T* Z'' + (σ² m_e + iσ c) Z = -f U, by central differences.
+        let c = m.damping + m.water_density * m.diameter * omega * rd;
+        let coef = C64::new(omega * omega * m.effective_mass, omega * c);
+        let hstep = 1e-3;
+        for i in 1..20 {
+            let s = l * i as f64 / 20.0;
+            let z0 = st.deflection_at(&defl, s);
+            let zpp = (st.deflection_at(&defl, s + hstep) - 2.0 * z0 + st.deflection_at(&defl, s - hstep)) / (hstep * hstep);
+            let lhs = zpp * m.pretension + coef * z0;
+            let rhs = -st.forcing * u_at(&u, s, l);
+            let scale = (zpp * m.pretension).norm() + rhs.norm();
+            assert!((lhs - rhs).norm() < 1e-5 * scale, "rd={rd} s={s}: {lhs} vs {rhs}");
+        }
+    }
+}
+
+#[test]
+fn load_equals_quadrature_of_the_distributed_load() {
+    let m = model(&nylon());
+    let (u, omega) = flow();
+    let st = StringResponse::new(&m, omega, 0.2, u.len()).unwrap();
+    let defl = st.solve(&u, C64::new(0.2, 0.05));
+    let l = m.length;
+    let (x, w) = gauss_legendre(40);
+    let mut q = C64::new(0.0, 0.0);
+    for p in 0..40 {
+        let (a, b) = (l * p as f64 / 40.0, l * (p + 1) as f64 / 40.0);
+        for (xi, wi) in x.iter().zip(&w) {
+            let s = 0.5 * (a + b) + 0.5 * (b - a) * xi;
+            q += (st.forcing * u_at(&u, s, l) + st.deflection_load * st.deflection_at(&defl, s)) * (0.5 * (b - a) * wi);
+        }
+    }
+    let closed = st.load(&u, &defl);
+    assert!((q - closed).norm() < 1e-11 * closed.norm(), "{q} vs {closed}");
+}
+
+#[test]
+fn lorentz_coefficient_balances_the_work_of_the_cubic_drag() {
+    // Time-domain check of eq 41: over one cycle, the linear drag
+    // ρw D σ Rd v does the same work as ½ ρw D Cd |v| v.
+    let d = nylon();
+    let m = model(&d);
+    let (u, omega) = flow();
+    let st = StringResponse::new(&m, omega, 0.2, u.len()).unwrap();
+    let defl = st.solve(&u, C64::new(0.2, 0.05));
+    let grid = TetherGrid::new(m.length, u.len());
+    let rd = st.lorentz_rd(d.cd, &grid, &u, &defl);
+    let (mut cubic, mut linear) = (0.0, 0.0);
+    let nt = 256;
+    for (q, (&s, &wq)) in grid.s.iter().zip(&grid.weights).enumerate() {
+        let _ = q;
+        let v = u_at(&u, s, m.length) + C64::new(0.0, omega) * st.deflection_at(&defl, s);
+        for it in 0..nt {
+            let t = 2.0 * PI * it as f64 / (omega * nt as f64);
+            let vt = (v * C64::from_polar(1.0, -omega * t)).re;
+            cubic += wq * 0.5 * m.water_density * m.diameter * d.cd * vt.abs() * vt * vt;
+            linear += wq * m.water_density * m.diameter * omega * rd * vt * vt;
+        }
+    }
+    assert!(rel(linear, cubic) < 1e-6, "work: linear {linear} vs cubic {cubic}");
+    // Uniform relative velocity: Rd = 4 Cd |V| / (3πσ) (REFERENCE.md's definition).
+    let st0 = StringResponse::new(&m, omega, 0.0, 1).unwrap();
+    let vel = 0.37;
+    // U uniform and Z chosen zero: top = 0 and no forcing (Rd=0 gives f ≠ 0 via Cm; build by hand).
+    let defl0 = Deflection { alpha: vec![C64::new(0.0, 0.0)], top: C64::new(0.0, 0.0), zp_bottom: C64::new(0.0, 0.0), zp_top: C64::new(0.0, 0.0) };
+    let grid1 = TetherGrid::new(m.length, 1);
+    let rd0 = st0.lorentz_rd(1.0, &grid1, &[C64::new(vel, 0.0)], &defl0);
+    assert!(rel(rd0, 4.0 * vel / (3.0 * PI * omega)) < 1e-14);
+}
+
+#[test]
+fn tether_quadrature_is_converged() {
+    let d = nylon();
+    let m = model(&d);
+    let (u, omega) = flow();
+    let st = StringResponse::new(&m, omega, 0.2, u.len()).unwrap();
+    let defl = st.solve(&u, C64::new(0.2, 0.05));
+    let a = st.lorentz_rd(d.cd, &TetherGrid::new(m.length, u.len()), &u, &defl);
+    let b = st.lorentz_rd(d.cd, &TetherGrid::with_panels(m.length, u.len(), 4 * u.len().max(8)), &u, &defl);
+    // The default grid (8 Gauss points per panel, panels = max(8, modes)) is
+    // converged to better than the 1e-8 the reference comparison needs.
+    assert!(rel(a, b) < 1e-9, "Rd {a} vs refined {b}");
+}
+
+#[test]
+fn string_resonance_is_reported_not_divided_by_zero() {
+    let m = model(&nylon());
+    // Undamped, Rd = 0: κ = σ √(m_e/T*), resonance at κℓ = π.
+    let omega = PI / m.length * (m.pretension / m.effective_mass).sqrt();
+    let e = StringResponse::new(&m, omega, 0.0, 15).unwrap_err();
+    assert!(matches!(e, TetherError::StringResonance { .. }));
+    assert!(e.to_string().contains("resonance"));
+    // Any damping removes it.
+    assert!(StringResponse::new(&m, omega, 1e-3, 15).is_ok());
+}
+
+#[test]
+fn complex_expm1_is_accurate_for_small_arguments() {
+    for &z in &[C64::new(1e-10, 2e-10), C64::new(-3e-9, 1e-12), C64::new(0.5, -2.0)] {
+        let series = z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0;
+        let reference = if z.norm() < 1e-3 { series } else { z.exp() - 1.0 };
+        assert!((expm1c(z) - reference).norm() < 1e-15 * reference.norm().max(1e-300) + 1e-30);
+    }
+}
+
+#[test]
+fn gauss_legendre_integrates_polynomials_exactly() {
+    let (x, w) = gauss_legendre(8);
+    for p in 0..16 {
+        let q: f64 = x.iter().zip(&w).map(|(xi, wi)| wi * xi.powi(p)).sum();
+        let exact = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
+        assert!((q - exact).abs() < 1e-14, "x^{p}: {q}");
+    }
+}
