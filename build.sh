@@ -1,0 +1,175 @@
+#!/usr/bin/env bash
+# The one build entry point of tlp-surge (page, dist, tests, bench).
+#
+#   ./build.sh          build the wasm, the JS glue and the vendored uPlot into www/
+#   ./build.sh serve    build, then serve www/ on http://127.0.0.1:8080
+#   ./build.sh dist     build, then write the self-contained dist/tlp-surge.html
+#   ./build.sh test     install what is missing, run the native, wasm and browser tests
+#   ./build.sh bench    build, run www/bench.html in headless Chromium, then cargo bench
+#
+# Idempotent; works as root on a fresh Debian machine with cargo, node and npm.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+cd "$ROOT"
+
+export PATH="$HOME/.cargo/bin:$PATH"
+PORT="${PORT:-8080}"
+WASM_TARGET=wasm32-unknown-unknown
+CRATE=tlp_surge
+CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+
+log() { printf '\033[1m[build.sh]\033[0m %s\n' "$*" >&2; }
+
+# ---------------------------------------------------------------- installs
+wasm_bindgen_version() {
+    # The exact version pinned in Cargo.lock.
+    awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3; exit }' Cargo.lock
+}
+
+ensure_wasm_target() {
+    if ! rustup target list --installed 2>/dev/null | grep -qx "$WASM_TARGET"; then
+        log "rustup target add $WASM_TARGET"
+        rustup target add "$WASM_TARGET"
+    fi
+}
+
+ensure_wasm_bindgen() {
+    local want have
+    want="$(wasm_bindgen_version)"
+    have="$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)"
+    if [ "$have" != "$want" ]; then
+        log "cargo install wasm-bindgen-cli --version $want (have: ${have:-none})"
+        cargo install wasm-bindgen-cli --version "$want" --force
+    fi
+}
+
+ensure_chromium() {
+    if [ ! -x "$CHROMIUM" ]; then
+        log "installing Debian chromium"
+        apt-get update
+        DEBIAN_FRONTEND=noninteractive apt-get install -y chromium
+    fi
+}
+
+ensure_node_modules() {
+    # npm ci when node_modules is missing or older than package-lock.json.
+    local stamp=node_modules/.package-lock.json
+    if [ ! -f "$stamp" ] || [ package-lock.json -nt "$stamp" ] \
+        || [ ! -x node_modules/.bin/wasm-opt ] || [ ! -f node_modules/uplot/dist/uPlot.esm.js ] \
+        || [ ! -d node_modules/playwright-core ]; then
+        log "npm ci"
+        npm ci --no-audit --no-fund
+    fi
+}
+
+ensure_build_tools() {
+    ensure_wasm_target
+    ensure_wasm_bindgen
+    ensure_node_modules
+}
+
+# ---------------------------------------------------------------- build
+build_page() {
+    ensure_build_tools
+    log "cargo build --lib --release --target $WASM_TARGET"
+    cargo build --lib --release --target "$WASM_TARGET"
+    local raw="target/$WASM_TARGET/release/$CRATE.wasm"
+    mkdir -p www/pkg www/vendor
+    log "wasm-bindgen --target web"
+    wasm-bindgen --target web --out-dir www/pkg "$raw"
+    local bg="www/pkg/${CRATE}_bg.wasm"
+    # wasm-opt from the npm package binaryen (Debian's binaryen 108 writes
+    # modules Chromium rejects). The features are the ones rustc's
+    # wasm32-unknown-unknown target enables by default.
+    log "wasm-opt -Oz ($(stat -c %s "$bg") bytes before)"
+    node_modules/.bin/wasm-opt -Oz \
+        --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+        --enable-mutable-globals --enable-reference-types --enable-multivalue \
+        "$bg" -o "$bg.opt"
+    mv "$bg.opt" "$bg"
+    log "wasm: $(stat -c %s "$bg") bytes"
+    cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
+}
+
+# Writes dist/tlp-surge.html: every module of the page wrapped in a function
+# scope and concatenated into one inline <script type="module">, the worker
+# as a Blob-URL module worker, the wasm base64-inlined, the CSS inlined.
+build_dist() {
+    mkdir -p dist
+    node www/tools/inline.mjs www dist/tlp-surge.html
+    log "dist/tlp-surge.html: $(stat -c %s dist/tlp-surge.html) bytes"
+}
+
+# ---------------------------------------------------------------- serve
+SERVER_PID=""
+start_server() {
+    log "serving www/ on http://127.0.0.1:$PORT/"
+    python3 -m http.server "$PORT" --bind 127.0.0.1 --directory www >/dev/null 2>&1 &
+    SERVER_PID=$!
+    for _ in $(seq 50); do
+        if python3 - "$PORT" <<'EOF' 2>/dev/null; then return 0; fi
+import socket, sys
+socket.create_connection(("127.0.0.1", int(sys.argv[1])), timeout=0.2).close()
+EOF
+        sleep 0.1
+    done
+    log "server did not start"; return 1
+}
+stop_server() {
+    if [ -n "$SERVER_PID" ]; then kill "$SERVER_PID" 2>/dev/null || true; wait "$SERVER_PID" 2>/dev/null || true; SERVER_PID=""; fi
+}
+
+# ---------------------------------------------------------------- commands
+cmd_build() { build_page; }
+
+cmd_serve() {
+    build_page
+    echo "Open http://127.0.0.1:$PORT/ (Ctrl-C to stop)"
+    exec python3 -m http.server "$PORT" --bind 127.0.0.1 --directory www
+}
+
+cmd_dist() { build_page; build_dist; }
+
+cmd_test() {
+    ensure_build_tools
+    ensure_chromium
+    log "native tests: cargo test --release -- --include-ignored"
+    cargo test --release -- --include-ignored
+    log "wasm tests: cargo test --target $WASM_TARGET --test wasm (node)"
+    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+        cargo test --release --target "$WASM_TARGET" --test wasm
+    build_page
+    build_dist
+    log "cargo build --release --bin tlp (reference numbers for the browser tests)"
+    cargo build --release --bin tlp
+    log "browser tests: node --test tests/browser/"
+    mkdir -p test-output
+    TLP_BIN="$ROOT/target/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+}
+
+cmd_bench() {
+    build_page
+    ensure_chromium
+    trap stop_server EXIT
+    start_server
+    log "browser bench: www/bench.html in headless Chromium"
+    local json
+    json="$(BENCH_URL="http://127.0.0.1:$PORT/bench.html" CHROMIUM="$CHROMIUM" node tests/browser/run-bench.mjs)"
+    stop_server
+    mkdir -p test-output
+    printf '%s\n' "$json" > test-output/bench-browser.json
+    log "cargo bench"
+    cargo bench 2>&1 | tee test-output/bench-native.txt
+    echo "browser bench (test-output/bench-browser.json):"
+    printf '%s\n' "$json"
+}
+
+case "${1:-build}" in
+    build|"") cmd_build ;;
+    serve) cmd_serve ;;
+    dist) cmd_dist ;;
+    test) cmd_test ;;
+    bench) cmd_bench ;;
+    *) echo "usage: $0 [build|serve|dist|test|bench]" >&2; exit 2 ;;
+esac

@@ -1,0 +1,44 @@
+// The solver side shared by the worker and the direct (main-thread) path:
+// one request in, one plain result out, errors turned into data.
+
+function errorOf(e) {
+  const message = (e && e.message) || String(e);
+  let parameter = (e && e.parameter) || null;
+  if (!parameter) {
+    const m = /^([a-z_-]+):/.exec(message);
+    if (m) parameter = m[1];
+  }
+  return { message, parameter: parameter ? parameter.replace(/-/g, '_') : null };
+}
+
+/**
+ * req: {id, kind: 'curve', inputs, profile?: {at, npoints}}
+ * -> {id, ok, points, profile, fluid_solves, ms} or {id, ok: false, error, fluid_solves}
+ */
+export function compute(solver, req) {
+  const t0 = performance.now();
+  try {
+    const curve = solver.curve(req.inputs);
+    let profile = null;
+    let profileError = null;
+    if (req.profile && curve.points.length) {
+      // The grid period nearest the requested one: no extra fluid solve.
+      let best = curve.points[0];
+      for (const p of curve.points) {
+        if (Math.abs(p.period - req.profile.at) < Math.abs(best.period - req.profile.at)) best = p;
+      }
+      try {
+        profile = solver.profile(req.inputs, best.period, req.profile.npoints || 101);
+      } catch (e) {
+        profileError = errorOf(e);
+        profileError.period = best.period;
+      }
+    }
+    return {
+      id: req.id, ok: true, points: curve.points, profile, profileError,
+      fluid_solves: solver.fluid_solves, ms: performance.now() - t0,
+    };
+  } catch (e) {
+    return { id: req.id, ok: false, error: errorOf(e), fluid_solves: solver.fluid_solves, ms: performance.now() - t0 };
+  }
+}

@@ -1,0 +1,146 @@
+// Page state: parameters with units and ranges, the paper's base case,
+// conversion to the solver's `inputs` object, URL-hash encoding, presets.
+
+export const MATERIALS = {
+  polyethylene: { label: 'Polyethylene', youngs: 0.7e9, density: 950 },
+  nylon: { label: 'Nylon', youngs: 2.0e9, density: 1140 },
+  gfrp: { label: 'GFRP', youngs: 7.0e9, density: 2000 },
+};
+
+// Numeric parameters. `main` ones get a slider in the first panel, the rest
+// sit under "more". min/max/step are the slider's; the number box takes any
+// value and the solver validates it.
+export const PARAMS = [
+  { key: 'draft', label: 'Draft d', unit: 'm', min: 0.1, max: 15, step: 0.01, main: true, geometry: true },
+  { key: 'half_width', label: 'Half-width b', unit: 'm', min: 0.5, max: 20, step: 0.05, main: true, geometry: true },
+  { key: 'mass', label: 'Mass M', unit: 'kg/m', min: 10, max: 20000, step: 10, main: true },
+  { key: 'depth', label: 'Water depth h', unit: 'm', min: 3, max: 60, step: 0.1, main: true, geometry: true },
+  { key: 'amplitude', label: 'Wave amplitude A', unit: 'm', min: 0.01, max: 2, step: 0.01, main: true },
+  { key: 'diameter', label: 'Tether diameter D', unit: 'm', min: 0.005, max: 0.3, step: 0.0001 },
+  { key: 'cd', label: 'Drag coefficient Cd', unit: '', min: 0, max: 3, step: 0.05 },
+  { key: 'cm', label: 'Inertia coefficient Cm', unit: '', min: 0, max: 3, step: 0.05 },
+  { key: 'damping', label: 'Tether damping C', unit: 'N s/m²', min: 0, max: 5000, step: 10 },
+  { key: 'inset', label: 'Tether inset ε', unit: 'm', min: 0.01, max: 5, step: 0.01 },
+  { key: 'modes', label: 'Modes N', unit: '', min: 1, max: 60, step: 1, geometry: true },
+  { key: 'period_min', label: 'Period from', unit: 's', min: 0.5, max: 30, step: 0.1, geometry: true },
+  { key: 'period_max', label: 'Period to', unit: 's', min: 1, max: 60, step: 0.1, geometry: true },
+  { key: 'points', label: 'Points', unit: '', min: 2, max: 1000, step: 1, geometry: true },
+];
+
+export const XAXES = {
+  T: { label: 'Period T (s)', of: (p) => p.period },
+  omega: { label: 'ω (rad/s)', of: (p) => p.omega },
+  kh: { label: 'kh', of: (p, s) => p.k * s.depth },
+  nondim: { label: 'ω²h/g', of: (p, s) => (p.omega * p.omega * s.depth) / s.gravity },
+};
+
+// The paper's base case (the page's default sweep has 200 points).
+export const DEFAULTS = Object.freeze({
+  depth: 20, draft: 2, half_width: 4, mass: 1000, amplitude: 0.1,
+  material: 'nylon', youngs_gpa: 2.0, tether_density: 1140,
+  diameter: 0.0508, cd: 1, cm: 2, damping: 0, inset: 0.1, modes: 15,
+  period_min: 2, period_max: 20, points: 200,
+  water_density: 1025, gravity: 9.81,
+});
+
+// View settings kept in the hash beside the parameters.
+export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8 });
+
+export const STATE_KEYS = Object.keys(DEFAULTS);
+
+/** The solver's `inputs` object for a page state. */
+export function toInputs(s) {
+  const inp = {
+    depth: s.depth, draft: s.draft, half_width: s.half_width, mass: s.mass,
+    amplitude: s.amplitude, diameter: s.diameter, cd: s.cd, cm: s.cm,
+    damping: s.damping, inset: s.inset, modes: s.modes,
+    water_density: s.water_density, gravity: s.gravity,
+    period_min: s.period_min, period_max: s.period_max, points: s.points,
+  };
+  if (s.material === 'custom') {
+    inp.material = 'nylon';
+    inp.youngs = s.youngs_gpa * 1e9;
+    inp.tether_density = s.tether_density;
+  } else {
+    inp.material = s.material;
+  }
+  if (s.method) inp.method = s.method;
+  return inp;
+}
+
+/** The periods the solver uses for `points` evenly spaced values (both ends). */
+export function periodGrid(s) {
+  const n = s.points;
+  if (n === 1) return [s.period_min];
+  return Array.from({ length: n }, (_, i) => s.period_min + (s.period_max - s.period_min) * i / (n - 1));
+}
+
+/** State differences from the defaults, as [key, value] pairs. */
+export function diff(s) {
+  const out = {};
+  for (const k of STATE_KEYS) {
+    if (s[k] !== DEFAULTS[k]) out[k] = s[k];
+  }
+  if (s.method) out.method = s.method;
+  return out;
+}
+
+function parseValue(k, v) {
+  if (k === 'material' || k === 'method') return v;
+  const n = Number(v);
+  return Number.isFinite(n) ? n : DEFAULTS[k];
+}
+
+/** `#draft=3&x=kh&pin=...` */
+export function encodeHash(state, view, pins) {
+  const q = new URLSearchParams();
+  for (const [k, v] of Object.entries(diff(state))) q.set(k, String(v));
+  if (view.x !== VIEW_DEFAULTS.x) q.set('x', view.x);
+  if (view.at !== VIEW_DEFAULTS.at) q.set('at', String(view.at));
+  for (const p of pins) q.append('pin', JSON.stringify({ label: p.label, ...diff(p.state) }));
+  const str = q.toString();
+  return str ? '#' + str : '';
+}
+
+export function decodeHash(hash) {
+  const q = new URLSearchParams(hash.replace(/^#/, ''));
+  const state = { ...DEFAULTS };
+  const view = { ...VIEW_DEFAULTS };
+  const pins = [];
+  for (const [k, v] of q) {
+    if (k === 'x' && XAXES[v]) view.x = v;
+    else if (k === 'at' && Number.isFinite(Number(v))) view.at = Number(v);
+    else if (k === 'pin') {
+      try {
+        const o = JSON.parse(v);
+        const ps = { ...DEFAULTS };
+        for (const [pk, pv] of Object.entries(o)) if (pk in DEFAULTS || pk === 'method') ps[pk] = pv;
+        pins.push({ label: String(o.label ?? 'pin'), state: ps });
+      } catch { /* ignore a broken pin */ }
+    } else if (k in DEFAULTS || k === 'method') state[k] = parseValue(k, v);
+  }
+  return { state, view, pins };
+}
+
+const fmt = (v) => String(+v.toPrecision(6));
+
+// The paper's figure studies: every value of `vary` becomes one pinned curve.
+export const PRESETS = [
+  { id: 'fig3', title: 'Fig 3: R against N', extra: { mass: 100 }, vary: 'modes', values: [5, 10, 15, 20, 30, 40], label: (v) => `N = ${v}` },
+  { id: 'fig4', title: 'Figs 4-5: half-width b', extra: {}, vary: 'half_width', values: [2, 4, 6, 8], label: (v) => `b = ${fmt(v)} m` },
+  { id: 'fig6', title: 'Figs 6-7: draft d', extra: {}, vary: 'draft', values: [1, 2, 4, 6], label: (v) => `d = ${fmt(v)} m` },
+  { id: 'fig8', title: 'Figs 8-9: mass M', extra: {}, vary: 'mass', values: [500, 1000, 3000, 5000], label: (v) => `M = ${fmt(v)} kg/m` },
+  { id: 'fig10', title: 'Fig 10: depth h', extra: {}, vary: 'depth', values: [10, 15, 20, 25, 30], label: (v) => `h = ${fmt(v)} m` },
+  { id: 'fig11', title: 'Figs 11-12: amplitude A', extra: {}, vary: 'amplitude', values: [0.1, 0.25, 0.5], label: (v) => `A = ${fmt(v)} m` },
+  { id: 'fig13', title: 'Figs 13-14: material (h = 30 m)', extra: { depth: 30 }, vary: 'material', values: ['polyethylene', 'nylon', 'gfrp'], label: (v) => MATERIALS[v].label },
+  { id: 'fig15', title: 'Fig 15: diameter (h = 30 m)', extra: { depth: 30 }, vary: 'diameter', values: [0.0254, 0.0508, 0.0762, 0.1016], label: (v) => `D = ${fmt(v * 100)} cm` },
+];
+
+/** The states of a preset's curves, and the state the page shows after it. */
+export function presetStates(preset) {
+  const base = { ...DEFAULTS, ...preset.extra };
+  return {
+    current: base,
+    curves: preset.values.map((v) => ({ label: preset.label(v), state: { ...base, [preset.vary]: v } })),
+  };
+}
