@@ -345,9 +345,25 @@ const fmtLegend = (u, v) => (v == null ? '—' : (+v.toPrecision(6)).toString())
 // The plot boxes have fixed sizes from the CSS grid: the canvas gets what
 // the title and the (scrolling, fixed-height) legend leave, so nothing moves
 // while a slider is dragged or pins are added.
+const legendWidth = (plotEl) => Number(plotEl.dataset.legend || 0);
 function size(box) {
   const r = box.getBoundingClientRect();
-  return { width: Math.max(200, Math.floor(r.width)), height: Math.max(100, Math.floor(r.height) - 24 - 48) };
+  const lw = legendWidth(box.parentElement);
+  const side = lw > 0;
+  return {
+    width: Math.max(160, Math.floor(r.width) - lw),
+    height: Math.max(100, Math.floor(r.height) - 26 - (side ? 0 : 40)),
+  };
+}
+
+function fitLegend(u) {
+  const lg = u.root.querySelector('.u-legend');
+  const lw = legendWidth(u.root.parentElement.parentElement);
+  if (lg && lw) {
+    lg.style.maxHeight = `${u.height}px`;
+    lg.style.width = `${lw}px`;
+    u.root.style.gridTemplateColumns = `auto ${lw}px`;
+  }
 }
 
 function makeSeries(cur, pins, kind) {
@@ -403,7 +419,9 @@ function makePlot(kind, el, data) {
   };
   const box = el.querySelector('.canvas-box');
   box.innerHTML = '';
-  return new uPlot(opts, data, box);
+  const u = new uPlot(opts, data, box);
+  fitLegend(u);
+  return u;
 }
 
 function makeProfilePlot(el, data) {
@@ -421,7 +439,9 @@ function makeProfilePlot(el, data) {
   };
   const box = el.querySelector('.canvas-box');
   box.innerHTML = '';
-  return new uPlot(opts, data, box);
+  const u = new uPlot(opts, data, box);
+  fitLegend(u);
+  return u;
 }
 
 function profileData() {
@@ -496,7 +516,10 @@ function updatePinList() {
 function resizePlots() {
   for (const kind of ['response', 'rt', 'profile']) {
     const u = app.plots[kind];
-    if (u) u.setSize(size(document.getElementById(`plot-${kind}`).querySelector('.canvas-box')));
+    if (u) {
+      u.setSize(size(document.getElementById(`plot-${kind}`).querySelector('.canvas-box')));
+      fitLegend(u);
+    }
   }
 }
 
