@@ -260,7 +260,7 @@ impl Dynamics {
 /// Validates a list of wave periods (s): non-empty, each finite and positive.
 pub fn validate_periods(periods: &[f64]) -> Result<(), ParamError> {
     if periods.is_empty() {
-        return Err(err("periods", "the list is empty; give at least one period in (0, 1e4] s".into()));
+        return Err(err("periods", "the list is empty; give at least one period, valid range (0, 1e4] s each".into()));
     }
     for &t in periods {
         check_range("periods", t, 0.0, 1.0e4, false, "s")?;

@@ -1,0 +1,71 @@
+//! Input validation (src/params.rs, src/inputs.rs): every invalid input is
+//! refused with an error naming the parameter and its valid range.
+use tlp_surge::inputs::Inputs;
+use tlp_surge::params::*;
+
+fn refused(inp: Inputs, parameter: &str) {
+    let e = inp.resolve().expect_err(&format!("{parameter} should be refused"));
+    assert_eq!(e.parameter, parameter, "{e}");
+    let msg = e.to_string();
+    assert!(msg.starts_with(parameter) && msg.contains("valid"), "message should name the valid range: {msg}");
+}
+
+#[test]
+fn base_case_is_valid() {
+    let (g, d, p) = Inputs::default().resolve().unwrap();
+    assert_eq!(g, Geometry::default());
+    assert_eq!(d, Dynamics::default());
+    assert_eq!(p.len(), 50);
+    assert_eq!((p[0], p[49]), (2.0, 20.0));
+}
+
+#[test]
+fn every_invalid_input_names_its_parameter() {
+    let base = Inputs::default;
+    refused(Inputs { mass: 20000.0, ..base() }, "mass"); // d ≤ d0: slack tethers
+    refused(Inputs { draft: 20.0, ..base() }, "draft"); // d ≥ h
+    refused(Inputs { draft: 25.0, ..base() }, "draft");
+    refused(Inputs { draft: 0.0, ..base() }, "draft");
+    refused(Inputs { half_width: 0.0, ..base() }, "half-width");
+    refused(Inputs { half_width: -1.0, ..base() }, "half-width");
+    refused(Inputs { depth: f64::NAN, ..base() }, "depth");
+    refused(Inputs { depth: f64::INFINITY, ..base() }, "depth");
+    refused(Inputs { diameter: 0.0, ..base() }, "diameter");
+    refused(Inputs { modes: 0.0, ..base() }, "modes");
+    refused(Inputs { modes: 2.5, ..base() }, "modes");
+    refused(Inputs { modes: 1e6, ..base() }, "modes");
+    refused(Inputs { amplitude: 0.0, ..base() }, "amplitude");
+    refused(Inputs { mass: -5.0, ..base() }, "mass");
+    refused(Inputs { inset: 0.0, ..base() }, "inset");
+    refused(Inputs { inset: 4.0, ..base() }, "inset");
+    refused(Inputs { cd: -1.0, ..base() }, "cd");
+    refused(Inputs { cm: f64::NAN, ..base() }, "cm");
+    refused(Inputs { damping: -1.0, ..base() }, "damping");
+    refused(Inputs { youngs: Some(0.0), ..base() }, "youngs");
+    refused(Inputs { tether_density: Some(-1.0), ..base() }, "tether-density");
+    refused(Inputs { water_density: 0.0, ..base() }, "water-density");
+    refused(Inputs { gravity: 0.0, ..base() }, "gravity");
+    refused(Inputs { material: "steel".into(), ..base() }, "material");
+    refused(Inputs { periods: Some(vec![]), ..base() }, "periods");
+    refused(Inputs { periods: Some(vec![2.0, -1.0]), ..base() }, "periods");
+    refused(Inputs { periods: Some(vec![0.0]), ..base() }, "periods");
+    refused(Inputs { periods: Some(vec![f64::NAN]), ..base() }, "periods");
+    refused(Inputs { period_min: 0.0, ..base() }, "period-min");
+    refused(Inputs { period_min: 10.0, period_max: 5.0, ..base() }, "period-max");
+    refused(Inputs { points: 0.0, ..base() }, "points");
+}
+
+#[test]
+fn slack_message_says_why_and_what_is_valid() {
+    let e = Inputs { mass: 20000.0, ..Inputs::default() }.resolve().unwrap_err();
+    let m = e.to_string();
+    assert!(m.contains("slack") && m.contains("16400"), "{m}");
+}
+
+#[test]
+fn presets_and_overrides() {
+    assert_eq!(material("GFRP").unwrap().youngs, 7.0e9);
+    let (_, d, _) = Inputs { material: "polyethylene".into(), youngs: Some(1.5e9), ..Inputs::default() }.resolve().unwrap();
+    assert_eq!((d.youngs, d.tether_density), (1.5e9, 950.0));
+    assert_eq!(period_range(2.0, 20.0, 3).unwrap(), vec![2.0, 11.0, 20.0]);
+}

@@ -1,0 +1,137 @@
+//! wasm-bindgen-test tests of the JS bindings (`TlpSolver`), run under node by
+//! `./build.sh test`:
+//! `CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner cargo test --target wasm32-unknown-unknown --test wasm`.
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Array, Reflect, JSON};
+use tlp_surge::bindings::TlpSolver;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen_test::*;
+
+fn obj(json: &str) -> JsValue {
+    JSON::parse(json).expect("test JSON")
+}
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).expect("property")
+}
+
+fn num(v: &JsValue, key: &str) -> f64 {
+    get(v, key).as_f64().unwrap_or_else(|| panic!("{key} is not a number"))
+}
+
+fn points(v: &JsValue) -> Array {
+    get(v, "points").dyn_into::<Array>().expect("points array")
+}
+
+#[wasm_bindgen_test]
+fn curve_has_the_documented_fields_and_sane_values() {
+    let mut s = TlpSolver::new();
+    let r = s.curve(obj(r#"{"periods":[4,8,12]}"#)).expect("base case solves");
+    let pts = points(&r);
+    assert_eq!(pts.length(), 3);
+    for p in pts.iter() {
+        for key in ["period", "omega", "k", "reflection", "transmission", "response", "phase", "reflection_no_drag",
+            "transmission_no_drag", "response_no_drag", "rd1", "rd2", "iterations"] {
+            let v = num(&p, key);
+            assert!(v.is_finite(), "{key} = {v}");
+        }
+        assert_eq!(get(&p, "status").as_string().as_deref(), Some("converged"));
+        assert_eq!(get(&p, "converged").as_bool(), Some(true));
+        let (r, t) = (num(&p, "reflection_no_drag"), num(&p, "transmission_no_drag"));
+        assert!((r * r + t * t - 1.0).abs() < 1e-8, "energy without drag: R²+T² = {}", r * r + t * t);
+        let (r, t) = (num(&p, "reflection"), num(&p, "transmission"));
+        assert!(r * r + t * t <= 1.0 + 1e-9, "drag absorbs energy");
+    }
+    assert_eq!(num(&r, "fluid_solves"), 3.0);
+    assert_eq!(s.fluid_solves(), 3.0);
+}
+
+#[wasm_bindgen_test]
+fn period_range_defaults_to_50_points_from_2_to_20_s() {
+    let mut s = TlpSolver::new();
+    let pts = points(&s.curve(obj("{}")).expect("defaults solve"));
+    assert_eq!(pts.length(), 50);
+    assert_eq!(num(&pts.get(0), "period"), 2.0);
+    assert_eq!(num(&pts.get(49), "period"), 20.0);
+}
+
+#[wasm_bindgen_test]
+fn dynamics_changes_reuse_the_fluid_cache_geometry_changes_do_not() {
+    let mut s = TlpSolver::new();
+    s.curve(obj(r#"{"periods":[5,9]}"#)).unwrap();
+    assert_eq!(s.fluid_solves(), 2.0);
+    for extra in [r#""mass":2000"#, r#""amplitude":0.5"#, r#""material":"gfrp""#, r#""youngs":3e9"#, r#""tether_density":1500"#,
+        r#""diameter":0.08"#, r#""cd":0.5"#, r#""cm":1.5"#, r#""damping":100"#, r#""inset":0.3"#] {
+        s.curve(obj(&format!(r#"{{"periods":[5,9],{extra}}}"#))).unwrap();
+        assert_eq!(s.fluid_solves(), 2.0, "{extra} re-solved the fluid problem");
+    }
+    let mut n = 2.0;
+    for extra in [r#""depth":25"#, r#""draft":3"#, r#""half_width":5"#, r#""modes":10"#, r#""gravity":9.8"#] {
+        s.curve(obj(&format!(r#"{{"periods":[5,9],{extra}}}"#))).unwrap();
+        n += 2.0;
+        assert_eq!(s.fluid_solves(), n, "{extra} must re-solve");
+    }
+    s.curve(obj(r#"{"periods":[5,9,11]}"#)).unwrap();
+    assert_eq!(s.fluid_solves(), n + 3.0, "a new period list re-solves");
+}
+
+#[wasm_bindgen_test]
+fn slack_tethers_throw_an_error_naming_mass() {
+    let mut s = TlpSolver::new();
+    let e = s.curve(obj(r#"{"mass":20000,"draft":2,"half_width":4,"periods":[8]}"#)).expect_err("slack tethers");
+    assert!(e.is_instance_of::<js_sys::Error>());
+    assert_eq!(get(&e, "parameter").as_string().as_deref(), Some("mass"));
+    let msg = get(&e, "message").as_string().unwrap();
+    assert!(msg.starts_with("mass:"), "{msg}");
+    assert!(msg.contains("valid range"), "{msg}");
+}
+
+#[wasm_bindgen_test]
+fn bad_inputs_are_errors_with_their_parameter() {
+    let mut s = TlpSolver::new();
+    for (json, param) in [
+        (r#"{"draft":25,"periods":[8]}"#, "draft"),
+        (r#"{"half_width":-1,"periods":[8]}"#, "half-width"),
+        (r#"{"diameter":0,"periods":[8]}"#, "diameter"),
+        (r#"{"modes":0,"periods":[8]}"#, "modes"),
+        (r#"{"inset":5,"periods":[8]}"#, "inset"),
+        (r#"{"material":"steel","periods":[8]}"#, "material"),
+        (r#"{"periods":[]}"#, "periods"),
+        (r#"{"period_min":10,"period_max":5}"#, "period-max"),
+    ] {
+        let e = s.curve(obj(json)).expect_err(json);
+        assert_eq!(get(&e, "parameter").as_string().as_deref(), Some(param), "{json}");
+    }
+    let e = s.curve(obj(r#"{"colour":"red"}"#)).expect_err("unknown field");
+    assert_eq!(get(&e, "parameter").as_string().as_deref(), Some("inputs"));
+    assert_eq!(s.fluid_solves(), 0.0, "no invalid input reached the fluid solver");
+}
+
+#[wasm_bindgen_test]
+fn hydro_and_profile() {
+    let mut s = TlpSolver::new();
+    let h = s.hydro(obj(r#"{"periods":[6,10]}"#)).unwrap();
+    let hp = points(&h);
+    assert_eq!(hp.length(), 2);
+    for p in hp.iter() {
+        assert!(num(&p, "added_mass") > 0.0);
+        assert!(num(&p, "radiation_damping") >= 0.0);
+        let (r, t) = (num(&p, "fixed_reflection"), num(&p, "fixed_transmission"));
+        assert!((r * r + t * t - 1.0).abs() < 1e-8);
+    }
+    let inputs = r#"{"periods":[6,10]}"#;
+    s.curve(obj(inputs)).unwrap();
+    let before = s.fluid_solves();
+    let pr = s.profile(obj(inputs), 10.0, 21).unwrap();
+    assert_eq!(s.fluid_solves(), before, "a grid period reuses the cache");
+    let z = get(&pr, "z").dyn_into::<Array>().unwrap();
+    let t1 = get(&pr, "tether1").dyn_into::<Array>().unwrap();
+    assert_eq!(z.length(), 21);
+    assert_eq!(t1.length(), 21);
+    assert_eq!(z.get(0).as_f64(), Some(-20.0));
+    assert!((z.get(20).as_f64().unwrap() + 2.0).abs() < 1e-12);
+    assert!(t1.get(0).as_f64().unwrap().abs() < 1e-12, "tether fixed at the seabed");
+    let surge = num(&pr, "surge");
+    assert!((t1.get(20).as_f64().unwrap() - surge).abs() < 1e-9 * surge.max(1.0), "tether top moves with the platform");
+}
