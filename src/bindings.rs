@@ -26,6 +26,16 @@ fn param_error(e: ParamError) -> JsValue {
 }
 
 fn inputs(v: JsValue) -> Result<Inputs, JsValue> {
+    // serde-wasm-bindgen looks up only the known fields of a struct, so a
+    // misspelt field would be silently ignored: `deny_unknown_fields` is
+    // enforced through the JSON text (values still come from serde-wasm-bindgen).
+    if let Some(text) = js_sys::JSON::stringify(&v).ok().and_then(|s| s.as_string()) {
+        if let Err(e) = serde_json::from_str::<Inputs>(&text) {
+            if e.to_string().starts_with("unknown field") {
+                return Err(js_error("inputs", &format!("inputs: {e}")));
+            }
+        }
+    }
     serde_wasm_bindgen::from_value(v).map_err(|e| js_error("inputs", &format!("inputs: {e}")))
 }
 
