@@ -1,1 +1,913 @@
-//! Singularity-aware Galerkin matching (GALERKIN.md) — work in progress.
+//! Singularity-aware Galerkin matching (shared/GALERKIN.md): the second fluid
+//! solver behind [`FluidSolution`], converging spectrally in the basis size M
+//! where plain matching converges like N^(-4/3).
+//!
+//! Conventions (as in [`super::split`] and MODEL.md): time factor `e^{-iσt}`,
+//! `u = -∇φ`, `φ = (g/σ) ψ`, `ν = σ²/g` (1/m), ℓ = h - d (m), t = (z+h)/ℓ.
+//! SI units; forces per unit water density (multiply by ρw). Scattering per
+//! unit incident amplitude A (`φ_inc = (g/σ) A Z_1 e^{ikx}`), radiation per
+//! unit surge S.
+//!
+//! Method. The unknown of each half problem (even / odd in x, solved on
+//! x ≥ 0) is the horizontal velocity `u(z) = ψ_x(b, z)` over the gap,
+//! expanded in Gegenbauer functions `w(t) = (1-t²)^{ν-1/2} C_{2j}^ν(t)` of
+//! three families carrying the corner behaviour r^{-1/3}, r^{1/3}, r^0:
+//! A (ν = 1/6), B (ν = 5/6), C (ν = 1/2, Legendre), taken round-robin
+//! A0 C0 B0 A1 C1 B1 … ([`acb_basis`]). The even part has one extra A
+//! function and the zero-flux constraint `∫u dz = 0` (null space, QR by a
+//! Householder reflection). All projections are closed-form Bessel values
+//! (scaled I for the propagating mode, so deep water cannot overflow); there
+//! is no gap/outer inner product, so K_n = λ_m is not special.
+//!
+//! Mode sums (§1.7). Terms decay like n^{-7/3}, so:
+//! * n ≤ N2 (per period, outer modes) and m ≤ N2g (gap modes, period
+//!   independent, cached per geometry): summed term by term with the exact
+//!   K_n, N_n, W_n and J_μ. This covers GALERKIN.md's "exact" and
+//!   "asymptotic" bands at once: above x = 25 [`crate::bessel`] evaluates
+//!   J_μ by the full Hankel expansion (to round-off, not 4 terms) plus a
+//!   recurrence, which in compiled code costs about what the scalar tail
+//!   sums cost in numpy, and is more accurate. N2 = max(16 Nsum, 40/θ_min)
+//!   with Nsum raised to 2μ_max² h/(πℓ)+1 and 2μ_max²/π+1, exactly as §1.7.
+//! * beyond: closed form. J_μ by its Hankel expansion (β_k, k ≤ 5), K_n and
+//!   D_n K_n^{-q} by their large-n expansions with the c_K/m² terms, the
+//!   phases `e^{iK y} = z^m e^{-iνy/(mπ)}` expanded to (1/m)^4;
+//!   non-oscillating sums by the Hurwitz ζ (Euler–Maclaurin), oscillating ones
+//!   by 8-fold summation by parts (differences of m^{-s} from their exact
+//!   Stirling/derivative series, so no cancellation). The W_self term
+//!   cos 2K_n h → 1 - 2ε² (the 2(νh/π)² ζ(5) term) falls out of the same
+//!   phase expansion at y = 2h.
+//!
+//! Linear algebra (§1.8): K^R (real symmetric) is Jacobi-scaled, eigen-
+//! decomposed, eigenvalues below 1e-15 λ_max dropped, and the rank-one
+//! propagating term i c_1 F_1 F_1ᵀ added by Sherman–Morrison.
+//!
+//! Outputs: far-field amplitudes, wall forces (variational, errors quadratic
+//! in the basis error), and the gap flow as exact projections of the solved u
+//! on any number of gap modes ([`GalerkinGapFlow`], a [`GapSource`]).
+//!
+//! Known failure modes and limits:
+//! * thin bodies (b ≪ d) and short waves in deep water over a shallow draft
+//!   converge slowly in M (GALERKIN.md §3, §7): the polynomial basis is
+//!   global;
+//! * M above ~15–20 reaches the precision floor (cond(K^R) ~ 1e17–1e19);
+//!   results stay finite but stop improving;
+//! * d ≪ h or ℓ ≪ h makes N2 grow like h/d or h/ℓ (capped at
+//!   [`MAX_EXACT_MODES`]: beyond the cap the summation-by-parts tail loses
+//!   accuracy); b → 0 makes the cached gap sum grow like ℓ/b (same cap);
+//! * the gap flow is a projection, not variational: 1–3 orders less accurate
+//!   than μ_a at equal M.
+//!
+//! Not done: the basis is ACB only (no "A alone" option in the public API).
+
+use super::{FluidSolution, GapFlow, GapSource};
+use crate::bessel;
+use crate::params::Geometry;
+use crate::waves;
+use nalgebra::{DMatrix, SymmetricEigen};
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Default number of basis functions per half problem (GALERKIN.md §6).
+pub const DEFAULT_BASIS: usize = 9;
+/// Default Nsum of GALERKIN.md §1.7 (sets N2 = 16 Nsum).
+pub const DEFAULT_NSUM: usize = 100;
+/// Cap on the outer modes summed term by term per period and on the gap
+/// modes summed per geometry.
+pub const MAX_EXACT_MODES: usize = 200_000;
+/// Range of [`GapSource::wanted_modes`]: ceil(4ℓ/(πε)) clamped to this.
+pub const GAP_MODES_RANGE: (usize, usize) = (16, 1200);
+/// Hankel terms β_0..β_{HANKEL_TERMS-1} used in the closed-form tails.
+const HANKEL_TERMS: usize = 6;
+/// Relative eigenvalue cut of the truncated solve.
+const EIGEN_CUT: f64 = 1e-15;
+
+/// A Gegenbauer family of the interface basis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// ν = 1/6, weight (1-t²)^{-1/3}: the r^{-1/3} corner velocity.
+    A,
+    /// ν = 5/6, weight (1-t²)^{1/3}: the r^{1/3} terms.
+    B,
+    /// ν = 1/2, Legendre: the regular part.
+    C,
+}
+
+impl Family {
+    /// Gegenbauer index ν.
+    pub fn nu(self) -> f64 {
+        match self {
+            Family::A => 1.0 / 6.0,
+            Family::B => 5.0 / 6.0,
+            Family::C => 0.5,
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            Family::A => 0,
+            Family::B => 1,
+            Family::C => 2,
+        }
+    }
+}
+
+/// One interface function `w(t) = (1-t²)^{ν-1/2} C_{2j}^ν(t)`, t = (z+h)/ℓ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BasisFunction {
+    /// Family (sets ν).
+    pub family: Family,
+    /// j: the Gegenbauer degree is 2j (w is even in t).
+    pub degree: usize,
+    /// ν of the family.
+    pub nu: f64,
+    /// Bessel order μ = 2j + ν of its cosine transform.
+    pub order: f64,
+    /// a = (-1)^j π Γ(2j+2ν) / ((2j)! Γ(ν)).
+    pub scale: f64,
+}
+
+impl BasisFunction {
+    /// The function of `family` with Gegenbauer degree 2j.
+    pub fn new(family: Family, j: usize) -> Self {
+        let nu = family.nu();
+        // Γ(2j+2ν)/(2j)! = Γ(2ν) Π_{l=0}^{2j-1} (2ν+l)/(l+1).
+        let mut r = bessel::gamma(2.0 * nu);
+        for l in 0..2 * j {
+            r *= (2.0 * nu + l as f64) / (l + 1) as f64;
+        }
+        let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+        BasisFunction { family, degree: j, nu, order: 2.0 * j as f64 + nu, scale: sign * PI * r / bessel::gamma(nu) }
+    }
+
+    /// w(t) for 0 ≤ t < 1 (dimensionless; singular at t = 1 for family A).
+    pub fn value(&self, t: f64) -> f64 {
+        let one_minus = (1.0 - t) * (1.0 + t);
+        one_minus.powf(self.nu - 0.5) * gegenbauer(2 * self.degree, self.nu, t)
+    }
+
+    /// `∫_0^1 w(t) cos κt dt = a (2κ)^{-ν} J_μ(κ)` given J_μ(κ).
+    fn cos_transform_with(&self, kappa: f64, j_mu: f64) -> f64 {
+        if kappa == 0.0 {
+            return self.cos_transform_at_zero();
+        }
+        self.scale * (2.0 * kappa).powf(-self.nu) * j_mu
+    }
+
+    /// κ = 0 limit: δ_{j0} a 2^{-2ν}/Γ(ν+1) (= ∫_0^1 w dt).
+    fn cos_transform_at_zero(&self) -> f64 {
+        if self.degree == 0 {
+            self.scale * 2f64.powf(-2.0 * self.nu) / bessel::gamma(self.nu + 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// `∫_0^1 w(t) cos κt dt` (dimensionless), closed form.
+    pub fn cos_transform(&self, kappa: f64) -> f64 {
+        self.cos_transform_with(kappa, bessel::bessel_j(self.order, kappa))
+    }
+
+    /// `e^{-y} ∫_0^1 w(t) cosh yt dt = (-1)^j a (2y)^{-ν} e^{-y} I_μ(y)`.
+    pub fn cosh_transform_scaled(&self, y: f64) -> f64 {
+        if y == 0.0 {
+            return self.cos_transform_at_zero();
+        }
+        let sign = if self.degree % 2 == 0 { 1.0 } else { -1.0 };
+        sign * self.scale * (2.0 * y).powf(-self.nu) * bessel::bessel_i_scaled(self.order, y)
+    }
+
+    /// Hankel coefficients β_k = e^{-i(μπ/2+π/4)} i^k a_k(μ) of
+    /// `J_μ(x) = √(2/(πx)) Re[e^{ix} Σ β_k x^{-k}]`.
+    fn hankel_betas(&self) -> [C64; HANKEL_TERMS] {
+        let base = C64::from_polar(1.0, -(0.5 * self.order + 0.25) * PI);
+        let mut out = [C64::new(0.0, 0.0); HANKEL_TERMS];
+        let mut ik = C64::new(1.0, 0.0);
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = base * ik * bessel::hankel_coefficient(self.order, k);
+            ik *= C64::new(0.0, 1.0);
+        }
+        out
+    }
+}
+
+/// Gegenbauer polynomial C_n^ν(t) by its three-term recurrence.
+pub fn gegenbauer(n: usize, nu: f64, t: f64) -> f64 {
+    let mut c0 = 1.0;
+    if n == 0 {
+        return c0;
+    }
+    let mut c1 = 2.0 * nu * t;
+    for k in 2..=n {
+        let kf = k as f64;
+        let c2 = (2.0 * t * (kf + nu - 1.0) * c1 - (kf + 2.0 * nu - 2.0) * c0) / kf;
+        c0 = c1;
+        c1 = c2;
+    }
+    c1
+}
+
+/// The first M functions of the round-robin A0 C0 B0 A1 C1 B1 … basis.
+pub fn acb_basis(m: usize) -> Vec<BasisFunction> {
+    let order = [Family::A, Family::C, Family::B];
+    (0..m).map(|i| BasisFunction::new(order[i % 3], i / 3)).collect()
+}
+
+/// The even-part basis: [`acb_basis`]`(m)` plus the next A function.
+pub fn even_basis(m: usize) -> Vec<BasisFunction> {
+    let mut v = acb_basis(m);
+    let next_a = v.iter().filter(|f| f.family == Family::A).count();
+    v.push(BasisFunction::new(Family::A, next_a));
+    v
+}
+
+/// Evaluates the cosine transforms of a basis at many κ, computing each
+/// family's Bessel orders ν, ν+1, …, ν+2j_max once per κ.
+#[derive(Clone, Debug)]
+struct Projector {
+    funcs: Vec<BasisFunction>,
+    /// Orders needed per family (0: family unused).
+    orders: [usize; 3],
+}
+
+impl Projector {
+    fn new(funcs: &[BasisFunction]) -> Self {
+        let mut orders = [0usize; 3];
+        for f in funcs {
+            let i = f.family.index();
+            orders[i] = orders[i].max(2 * f.degree + 1);
+        }
+        Projector { funcs: funcs.to_vec(), orders }
+    }
+
+    fn max_order(&self) -> f64 {
+        self.funcs.iter().map(|f| f.order).fold(0.0, f64::max)
+    }
+
+    /// out[i] = ∫_0^1 w_i cos κt dt; `buf` is scratch.
+    fn cos_transforms(&self, kappa: f64, buf: &mut [Vec<f64>; 3], out: &mut [f64]) {
+        if kappa == 0.0 {
+            for (o, f) in out.iter_mut().zip(&self.funcs) {
+                *o = f.cos_transform_at_zero();
+            }
+            return;
+        }
+        let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
+        for fam in 0..3 {
+            if self.orders[fam] > 0 {
+                buf[fam].resize(self.orders[fam], 0.0);
+                bessel::bessel_j_orders(nus[fam], kappa, &mut buf[fam]);
+            }
+        }
+        self.from_bessel(kappa, buf, out);
+    }
+
+    fn from_bessel(&self, kappa: f64, buf: &[Vec<f64>; 3], out: &mut [f64]) {
+        for (o, f) in out.iter_mut().zip(&self.funcs) {
+            *o = f.cos_transform_with(kappa, buf[f.family.index()][2 * f.degree]);
+        }
+    }
+}
+
+/// Process-wide table of `J_{ν+k}(mπ)` (k < orders) per family, grown on
+/// demand: the gap projections depend only on m and the basis function,
+/// not on the geometry or the period. A `Mutex` works on single-threaded
+/// wasm32 too.
+struct GapBesselTable {
+    orders: [usize; 3],
+    rows: [usize; 3],
+    values: [Vec<f64>; 3],
+}
+
+fn gap_bessel_table() -> &'static Mutex<GapBesselTable> {
+    static TABLE: OnceLock<Mutex<GapBesselTable>> = OnceLock::new();
+    TABLE.get_or_init(|| Mutex::new(GapBesselTable { orders: [0; 3], rows: [0; 3], values: [Vec::new(), Vec::new(), Vec::new()] }))
+}
+
+/// Gap projections `P_{i m} = ℓ ∫_0^1 w_i cos(mπ t) dt` for 0-based gap
+/// mode m, rows 0..rows, row-major m * nfuncs + i.
+fn gap_projection_table(proj: &Projector, gap_length: f64, rows: usize) -> Vec<f64> {
+    let nf = proj.funcs.len();
+    let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
+    let mut guard = gap_bessel_table().lock().unwrap_or_else(|e| e.into_inner());
+    let t = &mut *guard;
+    for fam in 0..3 {
+        let need = proj.orders[fam];
+        if need == 0 {
+            continue;
+        }
+        if need > t.orders[fam] {
+            t.orders[fam] = need.max(t.orders[fam]);
+            t.rows[fam] = 0;
+            t.values[fam].clear();
+        }
+        let ord = t.orders[fam];
+        if rows > t.rows[fam] {
+            let mut buf = vec![0.0; ord];
+            for m in t.rows[fam]..rows {
+                bessel::bessel_j_orders(nus[fam], m as f64 * PI, &mut buf);
+                t.values[fam].extend_from_slice(&buf);
+            }
+            t.rows[fam] = rows;
+        }
+    }
+    let mut out = vec![0.0; rows * nf];
+    for m in 0..rows {
+        let kappa = m as f64 * PI;
+        for (i, f) in proj.funcs.iter().enumerate() {
+            let fam = f.family.index();
+            let j = t.values[fam][m * t.orders[fam] + 2 * f.degree];
+            out[m * nf + i] = gap_length * f.cos_transform_with(kappa, j);
+        }
+    }
+    out
+}
+
+/// Gap projections of one geometry's basis, extendable past the table.
+#[derive(Debug)]
+struct GapProjections {
+    projector: Projector,
+    gap_length: f64,
+    rows: usize,
+    table: Vec<f64>,
+}
+
+impl GapProjections {
+    fn nfuncs(&self) -> usize {
+        self.projector.funcs.len()
+    }
+
+    /// P_{i m} for i < out.len() (m 0-based).
+    fn row(&self, m: usize, buf: &mut [Vec<f64>; 3], out: &mut [f64]) {
+        let nf = self.nfuncs();
+        if m < self.rows {
+            out.copy_from_slice(&self.table[m * nf..m * nf + out.len()]);
+        } else {
+            let mut full = vec![0.0; nf];
+            self.projector.cos_transforms(m as f64 * PI, buf, &mut full);
+            for (o, v) in out.iter_mut().zip(&full) {
+                *o = self.gap_length * v;
+            }
+        }
+    }
+}
+
+/// Hurwitz ζ(s, a) = Σ_{m≥0} (m+a)^{-s}, s > 1, a ≥ 1 (Euler–Maclaurin
+/// after ten explicit terms).
+pub fn hurwitz_zeta(s: f64, a: f64) -> f64 {
+    let mut sum = 0.0;
+    let mut x = a;
+    for _ in 0..10 {
+        sum += x.powf(-s);
+        x += 1.0;
+    }
+    // Bernoulli B_{2j}/(2j)!
+    const B: [f64; 7] = [
+        1.0 / 12.0,
+        -1.0 / 720.0,
+        1.0 / 30240.0,
+        -1.0 / 1209600.0,
+        1.0 / 47900160.0,
+        -691.0 / 1307674368000.0,
+        1.0 / 74724249600.0,
+    ];
+    sum += x.powf(1.0 - s) / (s - 1.0) + 0.5 * x.powf(-s);
+    // (s)_{2j-1} x^{-s-2j+1}
+    let mut poch = s; // (s)_1
+    let mut xp = x.powf(-s - 1.0);
+    for (j, b) in B.iter().enumerate() {
+        let term = b * poch * xp;
+        sum += term;
+        if term.abs() < 1e-18 * sum.abs() {
+            break;
+        }
+        let k = 2.0 * (j + 1) as f64; // next (s)_{2j+1} = (s)_{2j-1} (s+2j-1)(s+2j)
+        poch *= (s + k - 1.0) * (s + k);
+        xp /= x * x;
+    }
+    sum
+}
+
+/// Stirling-derivative coefficients `k! S(r,k) / r!` for r, k ≤ 24.
+fn stirling_table() -> &'static Vec<Vec<f64>> {
+    static T: OnceLock<Vec<Vec<f64>>> = OnceLock::new();
+    T.get_or_init(|| {
+        let n = 25;
+        // S(r,k) as f64 (exact up to 2^53, more than enough here).
+        let mut s = vec![vec![0.0f64; n]; n];
+        s[0][0] = 1.0;
+        for r in 1..n {
+            for k in 1..=r {
+                s[r][k] = k as f64 * s[r - 1][k] + s[r - 1][k - 1];
+            }
+        }
+        let mut fact = vec![1.0f64; n];
+        for i in 1..n {
+            fact[i] = fact[i - 1] * i as f64;
+        }
+        (0..n).map(|r| (0..n).map(|k| fact[k] * s[r][k] / fact[r]).collect()).collect()
+    })
+}
+
+/// `E(s, θ) = Σ_{m≥n0} m^{-s} e^{iθm}` (θ not a multiple of 2π: summation by
+/// parts of order 8; θ ≡ 0: Hurwitz ζ).
+fn oscillating_sum(s: f64, theta: f64, n0: usize) -> C64 {
+    let th = theta.rem_euclid(2.0 * PI);
+    let n = n0 as f64;
+    if th.min(2.0 * PI - th) < 1e-12 {
+        return C64::new(hurwitz_zeta(s, n), 0.0);
+    }
+    let z = C64::from_polar(1.0, th);
+    let one_minus = C64::new(1.0, 0.0) - z;
+    let w = z / one_minus;
+    let zn = C64::from_polar(1.0, (n * th).rem_euclid(2.0 * PI));
+    let st = stirling_table();
+    // f^{(r)}(n) = (-1)^r (s)_r n^{-s-r}
+    let nr = 20;
+    let mut deriv = vec![0.0; nr + 1];
+    let mut d = n.powf(-s);
+    for (r, dv) in deriv.iter_mut().enumerate() {
+        *dv = d;
+        d *= -(s + r as f64) / n;
+    }
+    let mut total = C64::new(0.0, 0.0);
+    let mut wk = C64::new(1.0, 0.0);
+    for k in 0..=8usize {
+        // Δ^k f(n) = Σ_{r≥k} k! S(r,k)/r! f^{(r)}(n)
+        let mut delta = 0.0;
+        for r in k..=(k + 12).min(nr) {
+            delta += st[r][k] * deriv[r];
+        }
+        total += wk * delta;
+        wk *= w;
+    }
+    zn / one_minus * total
+}
+
+/// Closed-form tails of the outer-mode sums for one period:
+/// `T(q, y) = Σ_{m ≥ n0} D_n K_n^{-q} e^{i K_n y}` (n = m + 1 the mode,
+/// K_n h ≈ mπ - νh/(mπ)), from the large-m expansion
+/// `D_n K_n^{-q} ≈ (2/h)(mπ/h)^{-1-q}(1 + (2+q) c_K/m²)`, c_K = νh/π², and
+/// `e^{iK y} ≈ e^{imπy/h} e^{-iνy/(mπ)}` expanded to (1/m)^4.
+struct OuterTail {
+    depth: f64,
+    nu: f64,
+    n0: usize,
+}
+
+impl OuterTail {
+    fn t(&self, q: f64, y: f64) -> C64 {
+        let h = self.depth;
+        let pref = (2.0 / h) * (PI / h).powf(-1.0 - q);
+        let theta = PI * y / h;
+        let delta = self.nu * y / PI;
+        let ck = self.nu * h / (PI * PI);
+        // Coefficients of u^t, u = 1/m: (1 + (2+q) c_K u²) Σ_r (-iδu)^r / r!
+        let mut ph = [C64::new(0.0, 0.0); 5];
+        let mut term = C64::new(1.0, 0.0);
+        for (r, p) in ph.iter_mut().enumerate() {
+            *p = term;
+            term *= C64::new(0.0, -delta) / (r + 1) as f64;
+        }
+        let c2 = (2.0 + q) * ck;
+        let mut coef = ph;
+        for t in 2..5 {
+            coef[t] += c2 * ph[t - 2];
+        }
+        let mut sum = C64::new(0.0, 0.0);
+        for (t, c) in coef.iter().enumerate() {
+            if c.norm() == 0.0 {
+                continue;
+            }
+            sum += c * oscillating_sum(1.0 + q + t as f64, theta, self.n0);
+        }
+        pref * sum
+    }
+}
+
+/// Products of Hankel coefficient series: CO_p = Σ_{k+l=p} β_ik β_jl and
+/// CS_p = Σ_{k+l=p} β_ik conj(β_jl).
+fn hankel_products(bi: &[C64; HANKEL_TERMS], bj: &[C64; HANKEL_TERMS]) -> (Vec<C64>, Vec<C64>) {
+    let np = 2 * HANKEL_TERMS - 1;
+    let mut co = vec![C64::new(0.0, 0.0); np];
+    let mut cs = vec![C64::new(0.0, 0.0); np];
+    for k in 0..HANKEL_TERMS {
+        for l in 0..HANKEL_TERMS {
+            co[k + l] += bi[k] * bj[l];
+            cs[k + l] += bi[k] * bj[l].conj();
+        }
+    }
+    (co, cs)
+}
+
+/// The period-independent part of the Galerkin problem of one geometry and
+/// basis size: the gap-region Gram matrices (exact sums plus ζ tail), the
+/// gap projections, the truncation parameters. [`GalerkinProblem::solve`]
+/// then costs one outer-mode sum per period.
+#[derive(Debug)]
+pub struct GalerkinProblem {
+    geometry: Geometry,
+    basis: usize,
+    /// Even basis (M+1 functions); the odd basis is its first M.
+    funcs: Vec<BasisFunction>,
+    projector: Projector,
+    hankel: Vec<[C64; HANKEL_TERMS]>,
+    /// Outer evanescent modes m = 1..outer_exact summed term by term.
+    outer_exact: usize,
+    /// Gap modes m = 0..gap_exact-1 summed term by term.
+    gap_exact: usize,
+    /// Σ_m (g_m/L_m) P_im P_jm, odd (g_1 = b, g_m = tanh λb/λ), (M+1)².
+    gap_gram_odd: DMatrix<f64>,
+    /// Σ_{m≥2} (g_m/L_m) P_im P_jm, even (g_m = coth λb/λ), (M+1)².
+    gap_gram_even: DMatrix<f64>,
+    /// m_i = ∫_gap w_i dz (m): the zero-flux constraint of the even part.
+    flux: Vec<f64>,
+    projections: Arc<GapProjections>,
+}
+
+/// Distance of θ from the nearest multiple of 2π.
+fn phase_distance(theta: f64) -> f64 {
+    let t = theta.rem_euclid(2.0 * PI);
+    t.min(2.0 * PI - t)
+}
+
+impl GalerkinProblem {
+    /// Problem with M = `basis` functions per half problem, Nsum = 100.
+    pub fn new(geometry: &Geometry, basis: usize) -> Self {
+        Self::with_nsum(geometry, basis, DEFAULT_NSUM)
+    }
+
+    /// Problem with an explicit Nsum (GALERKIN.md §1.7; N2 = 16 Nsum or more).
+    pub fn with_nsum(geometry: &Geometry, basis: usize, nsum: usize) -> Self {
+        assert!(basis >= 1, "galerkin: basis size must be at least 1");
+        let h = geometry.depth;
+        let d = geometry.draft;
+        let b = geometry.half_width;
+        let l = geometry.gap();
+        let funcs = even_basis(basis);
+        let projector = Projector::new(&funcs);
+        let mu = projector.max_order();
+        let hankel: Vec<_> = funcs.iter().map(|f| f.hankel_betas()).collect();
+        let nsum_outer = nsum.max((2.0 * mu * mu * h / (PI * l)).ceil() as usize + 1).max((2.0 * mu * mu / PI).ceil() as usize + 1);
+        let theta_min = phase_distance(PI * d / h).min(phase_distance(2.0 * PI * l / h)).min(phase_distance(PI * (h + l) / h));
+        let outer_exact = (16 * nsum_outer).max((40.0 / theta_min).ceil() as usize).min(MAX_EXACT_MODES);
+        let nsum_gap = nsum.max((2.0 * mu * mu / PI).ceil() as usize + 1);
+        let gap_exact = (16 * nsum_gap).max((20.0 * l / (PI * b)).ceil() as usize + 1).max(GAP_MODES_RANGE.1 + 1).min(MAX_EXACT_MODES);
+        let nf = funcs.len();
+        let table = gap_projection_table(&projector, l, gap_exact);
+        let mut odd = DMatrix::<f64>::zeros(nf, nf);
+        let mut even = DMatrix::<f64>::zeros(nf, nf);
+        // m = 0: odd only, g_1/L_1 = b/ℓ.
+        let p0 = &table[0..nf];
+        for i in 0..nf {
+            for j in 0..nf {
+                odd[(i, j)] += b / l * p0[i] * p0[j];
+            }
+        }
+        for m in 1..gap_exact {
+            let lam = waves::gap_wavenumber(m, l);
+            let e = (-2.0 * lam * b).exp();
+            let om = -(-2.0 * lam * b).exp_m1();
+            let wo = 2.0 / l * (om / (1.0 + e)) / lam; // (g/L) odd
+            let we = 2.0 / l * ((1.0 + e) / om) / lam; // (g/L) even
+            let p = &table[m * nf..(m + 1) * nf];
+            for j in 0..nf {
+                for i in j..nf {
+                    let pp = p[i] * p[j];
+                    odd[(i, j)] += wo * pp;
+                    even[(i, j)] += we * pp;
+                }
+            }
+        }
+        // ζ tail, tanh = coth = 1: (g/L) P_i P_j = ℓ² a_i a_j 2^{-σ}/π Re Σ_p (CO_p + CS_p) 2 x^{-σ-2-p}, x = mπ.
+        for j in 0..nf {
+            for i in j..nf {
+                let (fi, fj) = (&funcs[i], &funcs[j]);
+                let sig = fi.nu + fj.nu;
+                let (co, cs) = hankel_products(&hankel[i], &hankel[j]);
+                let mut s = 0.0;
+                for p in 0..co.len() {
+                    let q = sig + 2.0 + p as f64;
+                    s += (co[p] + cs[p]).re * 2.0 * PI.powf(-q) * hurwitz_zeta(q, gap_exact as f64);
+                }
+                let tail = l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI * s;
+                odd[(i, j)] += tail;
+                even[(i, j)] += tail;
+            }
+        }
+        for j in 0..nf {
+            for i in j..nf {
+                odd[(j, i)] = odd[(i, j)];
+                even[(j, i)] = even[(i, j)];
+            }
+        }
+        let flux = p0.to_vec();
+        let projections = Arc::new(GapProjections { projector: projector.clone(), gap_length: l, rows: gap_exact, table });
+        GalerkinProblem { geometry: *geometry, basis, funcs, projector, hankel, outer_exact, gap_exact, gap_gram_odd: odd, gap_gram_even: even, flux, projections }
+    }
+
+    /// The geometry solved.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// M, the functions per half problem.
+    pub fn basis(&self) -> usize {
+        self.basis
+    }
+
+    /// (outer modes summed per period, gap modes summed once) term by term.
+    pub fn exact_modes(&self) -> (usize, usize) {
+        (self.outer_exact, self.gap_exact)
+    }
+
+    /// Solves the fluid problem at `period` (s).
+    pub fn solve(&self, period: f64) -> FluidSolution {
+        let geo = &self.geometry;
+        let (h, d, b, l, g) = (geo.depth, geo.draft, geo.half_width, geo.gap(), geo.gravity);
+        let nf = self.funcs.len();
+        let m_odd = self.basis;
+        let omega = 2.0 * PI / period;
+        let nu = omega * omega / g;
+        let k = waves::propagating_wavenumber(omega, h, g);
+        // Propagating mode: N_1, W_1, F_i1 (scaled I: no overflow).
+        let e2 = (-2.0 * k * h).exp();
+        let sech2 = 4.0 * e2 / ((1.0 + e2) * (1.0 + e2));
+        let tanh = (-(-2.0 * k * h).exp_m1()) / (1.0 + e2);
+        let norm1 = 0.5 * h * sech2 + tanh / (2.0 * k);
+        let wall1 = (tanh - waves::sinh_over_cosh(k, l, h)) / k;
+        let c1 = 1.0 / (k * norm1);
+        let shift = 2.0 * (-k * d).exp() / (1.0 + e2);
+        let f1: Vec<f64> = self.funcs.iter().map(|f| l * f.cosh_transform_scaled(k * l) * shift).collect();
+        // Evanescent modes m = 1..outer_exact, term by term.
+        let kn = waves::evanescent_wavenumbers(omega, h, g, self.outer_exact);
+        let mut outer = DMatrix::<f64>::zeros(nf, nf);
+        let mut vsum = vec![0.0; nf];
+        let mut wself = 0.0;
+        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut fin = vec![0.0; nf];
+        for &kk in &kn {
+            let x = kk * l;
+            self.projector.cos_transforms(x, &mut buf, &mut fin);
+            let nn = 0.5 * h + (2.0 * kk * h).sin() / (4.0 * kk);
+            let dn = 1.0 / (kk * nn);
+            let wn = ((kk * h).sin() - (kk * l).sin()) / kk;
+            for (i, fv) in fin.iter_mut().enumerate() {
+                *fv *= l;
+                vsum[i] += dn * *fv * wn;
+            }
+            for j in 0..nf {
+                let dfj = dn * fin[j];
+                for i in j..nf {
+                    outer[(i, j)] += dfj * fin[i];
+                }
+            }
+            wself += dn * wn * wn;
+        }
+        // Closed-form tails from m = outer_exact + 1.
+        let tail = OuterTail { depth: h, nu, n0: self.outer_exact + 1 };
+        let mut tcache: Vec<((i64, usize, i64), C64)> = Vec::new();
+        let mut tq = |q: f64, y: f64| -> C64 {
+            let key = ((q * 6.0).round() as i64, 0usize, (y * 1e6).round() as i64);
+            if let Some((_, v)) = tcache.iter().find(|(kk, _)| *kk == key) {
+                return *v;
+            }
+            let v = tail.t(q, y);
+            tcache.push((key, v));
+            v
+        };
+        for j in 0..nf {
+            for i in j..nf {
+                let (fi, fj) = (&self.funcs[i], &self.funcs[j]);
+                let sig = fi.nu + fj.nu;
+                let (co, cs) = hankel_products(&self.hankel[i], &self.hankel[j]);
+                let mut s = 0.0;
+                for p in 0..co.len() {
+                    let q = sig + 1.0 + p as f64;
+                    let lq = l.powf(-q);
+                    s += (co[p] * tq(q, 2.0 * l) * lq + cs[p] * tq(q, 0.0) * lq).re;
+                }
+                outer[(i, j)] += l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI * s;
+            }
+        }
+        for (i, f) in self.funcs.iter().enumerate() {
+            let mut s = 0.0;
+            for (kk, beta) in self.hankel[i].iter().enumerate() {
+                let q = f.nu + 0.5 + kk as f64;
+                let lq = l.powf(-q);
+                let u1 = (tq(q + 1.0, h + l) - tq(q + 1.0, 2.0 * l)) * lq;
+                let u2 = (tq(q + 1.0, d) - tq(q + 1.0, 0.0)) * lq;
+                s += (beta * u1 + beta.conj() * u2).im;
+            }
+            vsum[i] += l * f.scale * 2f64.powf(-f.nu) * (2.0 / PI).sqrt() * 0.5 * s;
+        }
+        wself += (tq(2.0, 0.0) - 0.5 * tq(2.0, 2.0 * h) - tq(2.0, d) + tq(2.0, h + l) - 0.5 * tq(2.0, 2.0 * l)).re;
+        for j in 0..nf {
+            for i in j..nf {
+                outer[(j, i)] = outer[(i, j)];
+            }
+        }
+        let i1 = C64::new(0.0, 1.0);
+        let v: Vec<C64> = (0..nf).map(|i| C64::new(vsum[i], 0.0) + i1 * c1 * f1[i] * wall1).collect();
+        let w_self = C64::new(wself, 0.0) + i1 * c1 * wall1 * wall1;
+        let phase = C64::from_polar(1.0, -k * b); // e^{-ikb}
+        // Odd part: M functions, scattering and radiation.
+        let kr_odd = (&outer + &self.gap_gram_odd).view((0, 0), (m_odd, m_odd)).into_owned();
+        let f1o = &f1[..m_odd];
+        let rhs_s: Vec<C64> = f1o.iter().map(|&f| -phase * f).collect();
+        let rhs_r: Vec<C64> = v[..m_odd].iter().map(|&vi| -i1 * nu * vi).collect();
+        let sol = solve_rank_one(&kr_odd, f1o, c1, &[rhs_s, rhs_r]);
+        let (alpha_o, alpha_r) = (sol[0].clone(), sol[1].clone());
+        // Even part: M+1 functions restricted to flux·α = 0.
+        let kr_even = &outer + &self.gap_gram_even;
+        let q = null_space(&self.flux);
+        let kr_e = q.transpose() * &kr_even * &q;
+        let f1v = DMatrix::from_column_slice(nf, 1, &f1);
+        let f1e_m = q.transpose() * f1v;
+        let f1e: Vec<f64> = f1e_m.iter().copied().collect();
+        let rhs_e: Vec<C64> = f1e.iter().map(|&f| phase * f).collect();
+        let z = &solve_rank_one(&kr_e, &f1e, c1, &[rhs_e])[0];
+        let alpha_e: Vec<C64> = (0..nf).map(|i| (0..nf - 1).map(|c| z[c] * q[(i, c)]).sum()).collect();
+        // Far field (§1.5).
+        let ikn1 = C64::new(0.0, k * norm1);
+        let dot = |a: &[f64], x: &[C64]| -> C64 { a.iter().zip(x).map(|(p, q)| q * p).sum() };
+        let e1 = dot(&f1, &alpha_e) / ikn1 + 0.5 * phase;
+        let o1 = dot(f1o, &alpha_o) / ikn1 - 0.5 * phase;
+        let o1r = (dot(f1o, &alpha_r) + i1 * nu * wall1) / ikn1;
+        // Wall force /ρw = 2ig[-A e^{-ikb} W_1 - V·α^o - iνS W_self].
+        let i2g = C64::new(0.0, 2.0 * g);
+        let v_dot = |x: &[C64]| -> C64 { v[..m_odd].iter().zip(x).map(|(a, b)| a * b).sum() };
+        let excitation = i2g * (-phase * wall1 - v_dot(&alpha_o));
+        let radiation = i2g * (-v_dot(&alpha_r) - i1 * nu * w_self);
+        let source = GalerkinGapFlow { projections: self.projections.clone(), half_width: b, gap_length: l, even_scatter: alpha_e, odd_scatter: alpha_o, odd_radiation: alpha_r };
+        let count = source.wanted_modes(0.1);
+        let (gs, gr) = source.flows(count);
+        FluidSolution {
+            period,
+            omega,
+            k,
+            group_velocity: waves::group_velocity(omega, k, h),
+            scatter_reflected: e1 - o1,
+            scatter_transmitted: e1 + o1,
+            radiation_reflected: -o1r,
+            radiation_transmitted: o1r,
+            excitation,
+            radiation,
+            gap_scatter: gs,
+            gap_radiation: gr,
+            geometry: *geo,
+            gap_source: Some(Arc::new(source)),
+        }
+    }
+}
+
+/// Orthonormal basis (n × (n-1)) of the null space of cᵀ, from the
+/// Householder reflection that maps c to a multiple of e_0.
+fn null_space(c: &[f64]) -> DMatrix<f64> {
+    let n = c.len();
+    let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut v = c.to_vec();
+    v[0] += if c[0] >= 0.0 { norm } else { -norm };
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let mut q = DMatrix::<f64>::zeros(n, n - 1);
+    for col in 1..n {
+        for row in 0..n {
+            let id = if row == col { 1.0 } else { 0.0 };
+            q[(row, col - 1)] = id - 2.0 * v[row] * v[col] / vv;
+        }
+    }
+    q
+}
+
+/// Solves `(K^R + i c_1 f fᵀ) α = r` for several right-hand sides:
+/// Jacobi scaling, truncated eigen-decomposition of K^R (eigenvalues below
+/// 1e-15 λ_max dropped), Sherman–Morrison for the rank-one term.
+fn solve_rank_one(kr: &DMatrix<f64>, f: &[f64], c1: f64, rhs: &[Vec<C64>]) -> Vec<Vec<C64>> {
+    let n = kr.nrows();
+    let scale: Vec<f64> = (0..n).map(|i| if kr[(i, i)] > 0.0 { 1.0 / kr[(i, i)].sqrt() } else { 1.0 }).collect();
+    let a = DMatrix::from_fn(n, n, |i, j| scale[i] * kr[(i, j)] * scale[j]);
+    let eig = SymmetricEigen::new(a);
+    let lam_max = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
+    let keep: Vec<usize> = (0..n).filter(|&c| eig.eigenvalues[c] > EIGEN_CUT * lam_max).collect();
+    // x = D V Λ⁺ Vᵀ D r
+    let pinv = |r: &[C64]| -> Vec<C64> {
+        let rs: Vec<C64> = r.iter().zip(&scale).map(|(v, s)| v * s).collect();
+        let mut out = vec![C64::new(0.0, 0.0); n];
+        for &c in &keep {
+            let mut p = C64::new(0.0, 0.0);
+            for i in 0..n {
+                p += rs[i] * eig.eigenvectors[(i, c)];
+            }
+            p /= eig.eigenvalues[c];
+            for i in 0..n {
+                out[i] += p * eig.eigenvectors[(i, c)];
+            }
+        }
+        out.iter_mut().zip(&scale).for_each(|(v, s)| *v *= s);
+        out
+    };
+    let fc: Vec<C64> = f.iter().map(|&x| C64::new(x, 0.0)).collect();
+    let pf = pinv(&fc);
+    let fpf: C64 = f.iter().zip(&pf).map(|(a, b)| b * a).sum();
+    let ic1 = C64::new(0.0, c1);
+    rhs.iter()
+        .map(|r| {
+            let pr = pinv(r);
+            let fpr: C64 = f.iter().zip(&pr).map(|(a, b)| b * a).sum();
+            let coef = ic1 * fpr / (C64::new(1.0, 0.0) + ic1 * fpf);
+            pr.iter().zip(&pf).map(|(x, y)| x - y * coef).collect()
+        })
+        .collect()
+}
+
+/// The solved interface velocities of one period, as a [`GapSource`]:
+/// gap amplitudes for any number of modes are projections `P_m·α`.
+#[derive(Debug)]
+pub struct GalerkinGapFlow {
+    projections: Arc<GapProjections>,
+    half_width: f64,
+    gap_length: f64,
+    /// α^e (M+1), scattering per unit A.
+    even_scatter: Vec<C64>,
+    /// α^o (M), scattering per unit A.
+    odd_scatter: Vec<C64>,
+    /// α^r (M), radiation per unit S.
+    odd_radiation: Vec<C64>,
+}
+
+impl GapSource for GalerkinGapFlow {
+    fn flows(&self, modes: usize) -> (GapFlow, GapFlow) {
+        let modes = modes.max(1);
+        let b = self.half_width;
+        let l = self.gap_length;
+        let nf = self.projections.nfuncs();
+        let mo = self.odd_scatter.len();
+        let zero = C64::new(0.0, 0.0);
+        let mut sc = GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] };
+        let mut ra = GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] };
+        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut p = vec![0.0; nf];
+        let dot = |p: &[f64], a: &[C64]| -> C64 { a.iter().zip(p).map(|(x, y)| x * y).sum() };
+        for m in 0..modes {
+            self.projections.row(m, &mut buf, &mut p);
+            let lm = waves::gap_norm(m, l);
+            let o = dot(&p[..mo], &self.odd_scatter) / lm;
+            let r = dot(&p[..mo], &self.odd_radiation) / lm;
+            if m == 0 {
+                sc.uniform = o;
+                ra.uniform = r;
+                continue;
+            }
+            let ev = dot(&p, &self.even_scatter) / lm;
+            let lam = waves::gap_wavenumber(m, l);
+            let e = (-2.0 * lam * b).exp();
+            let om = -(-2.0 * lam * b).exp_m1();
+            // cosh λx/cosh λb and sinh λx/sinh λb in e^{-λ(x+b)}, e^{λ(x-b)}.
+            let co = 1.0 / (1.0 + e);
+            let si = 1.0 / om;
+            sc.left[m] = o * co - ev * si;
+            sc.right[m] = o * co + ev * si;
+            ra.left[m] = r * co;
+            ra.right[m] = r * co;
+        }
+        (sc, ra)
+    }
+
+    fn wanted_modes(&self, inset: f64) -> usize {
+        wanted_gap_modes(self.gap_length, inset)
+    }
+}
+
+/// Gap modes for a tether at inset ε: ceil(4ℓ/(πε)) in [16, 1200].
+pub fn wanted_gap_modes(gap_length: f64, inset: f64) -> usize {
+    let n = if inset > 0.0 && inset.is_finite() { (4.0 * gap_length / (PI * inset)).ceil() } else { GAP_MODES_RANGE.1 as f64 };
+    (n as usize).clamp(GAP_MODES_RANGE.0, GAP_MODES_RANGE.1)
+}
+
+/// Solves one period with M = `basis` functions per half problem. The
+/// period-independent part of the last geometry is cached, so a curve over
+/// many periods pays for the gap sums once.
+pub fn solve(geometry: &Geometry, basis: usize, period: f64) -> FluidSolution {
+    let mut sol = problem(geometry, basis).solve(period);
+    sol.geometry = *geometry;
+    sol
+}
+
+/// The cached [`GalerkinProblem`] of (geometry, basis), built if needed.
+pub fn problem(geometry: &Geometry, basis: usize) -> Arc<GalerkinProblem> {
+    static LAST: OnceLock<Mutex<Option<Arc<GalerkinProblem>>>> = OnceLock::new();
+    let cell = LAST.get_or_init(|| Mutex::new(None));
+    let mut guard = cell.lock().unwrap_or_else(|e| e.into_inner());
+    let same = |p: &GalerkinProblem| {
+        let a = &p.geometry;
+        a.depth == geometry.depth && a.draft == geometry.draft && a.half_width == geometry.half_width && a.gravity == geometry.gravity && p.basis == basis
+    };
+    if let Some(p) = guard.as_ref() {
+        if same(p) {
+            return p.clone();
+        }
+    }
+    let p = Arc::new(GalerkinProblem::new(geometry, basis));
+    *guard = Some(p.clone());
+    p
+}
