@@ -59,6 +59,8 @@ export async function open(browser, url, { viewport = { width: 1280, height: 720
   const context = await browser.newContext({ viewport, acceptDownloads: true });
   const page = await context.newPage();
   const problems = [];
+  const requests = [];
+  page.on('request', (r) => requests.push(r.url()));
   page.on('console', (m) => {
     if (m.type() === 'error' || m.type() === 'warning') problems.push(`console ${m.type()}: ${m.text()}`);
   });
@@ -67,7 +69,7 @@ export async function open(browser, url, { viewport = { width: 1280, height: 720
   page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
   await page.goto(url);
   await idle(page);
-  return { page, context, problems };
+  return { page, context, problems, requests };
 }
 
 export async function idle(page) {

@@ -1,0 +1,141 @@
+// Every slider changes the numbers behind the plots, and those numbers equal
+// what the native CLI (`target/release/tlp curve`) prints for the same
+// parameters. A non-geometry slider reuses the fluid solution; a geometry
+// one re-solves it.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serve, launch, open, idle, setSlider, cli, close } from './helpers.mjs';
+
+let server, browser, page, context;
+before(async () => {
+  server = await serve();
+  browser = await launch();
+  // Fewer periods keep the CLI comparisons quick; the page's default is 200.
+  ({ page, context } = await open(browser, `${server.url}#points=40`));
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const FIELDS = ['period', 'omega', 'k', 'response', 'response_no_drag', 'reflection', 'transmission',
+  'reflection_no_drag', 'transmission_no_drag', 'phase', 'rd1', 'rd2'];
+
+const plotted = () => page.evaluate(() => ({
+  inputs: tlpDebug.lastInputs,
+  points: tlpDebug.lastPoints,
+  fluid: tlpDebug.fluid_solves,
+  error: tlpDebug.error,
+  response: tlpDebug.plots.response.data.map((a) => Array.from(a)),
+  rt: tlpDebug.plots.rt.data.map((a) => Array.from(a)),
+  x: tlpDebug.view().x,
+}));
+
+function assertMatchesCli(p) {
+  const ref = cli(p.inputs);
+  assert.equal(p.points.length, ref.length);
+  for (let i = 0; i < ref.length; i++) {
+    for (const f of FIELDS) {
+      assert.ok(close(p.points[i][f], ref[i][f]), `point ${i} ${f}: page ${p.points[i][f]} CLI ${ref[i][f]}`);
+    }
+    assert.equal(p.points[i].status, ref[i].status);
+  }
+  // The arrays the plots draw (x axis = period, ascending) are those numbers.
+  assert.equal(p.x, 'T');
+  for (let i = 0; i < ref.length; i++) {
+    assert.ok(close(p.response[0][i], ref[i].period));
+    assert.ok(close(p.response[1][i], ref[i].response), `plotted |S|/A ${i}`);
+    assert.ok(close(p.response[2][i], ref[i].response_no_drag), `plotted no-drag ${i}`);
+    assert.ok(close(p.rt[1][i], ref[i].reflection), `plotted R ${i}`);
+    assert.ok(close(p.rt[2][i], ref[i].transmission), `plotted T ${i}`);
+    assert.ok(close(p.rt[3][i], ref[i].reflection ** 2 + ref[i].transmission ** 2), `plotted R²+T² ${i}`);
+  }
+}
+
+const changed = (a, b) => a.response[1].some((v, i) => v !== b.response[1][i]) || a.rt[1].some((v, i) => v !== b.rt[1][i]);
+
+test('the starting curve equals the CLI', async () => {
+  const p = await plotted();
+  assert.equal(p.error, null);
+  assertMatchesCli(p);
+});
+
+// [key, new value, geometry?] — every slider of the page.
+const MOVES = [
+  ['mass', 2500, false], ['amplitude', 0.4, false], ['draft', 3, true], ['half_width', 5, true],
+  ['depth', 25, true], ['diameter', 0.08, false], ['cd', 0.6, false], ['cm', 1.6, false],
+  ['damping', 200, false], ['inset', 0.3, false], ['modes', 12, true],
+  ['period_min', 3, true], ['period_max', 18, true], ['points', 30, true],
+];
+
+for (const [key, value, geometry] of MOVES) {
+  test(`slider ${key} changes the plot to the CLI's numbers (${geometry ? 'fluid re-solved' : 'fluid cache reused'})`, async () => {
+    const before = await plotted();
+    await setSlider(page, key, value);
+    const after = await plotted();
+    assert.equal(after.error, null, JSON.stringify(after.error));
+    assert.equal(after.inputs[key], value);
+    assert.equal(await page.inputValue(`#in-${key}-num`), String(value), 'number box follows the slider');
+    assert.ok(changed(after, before) || key === 'points' || key.startsWith('period'), 'plotted data changed');
+    if (geometry) {
+      assert.equal(after.fluid - before.fluid, after.points.length, 'geometry change: one fluid solve per period');
+    } else {
+      assert.equal(after.fluid, before.fluid, 'non-geometry change: no fluid solve');
+    }
+    assertMatchesCli(after);
+  });
+}
+
+test('material selector and custom E/density: no fluid solve, CLI numbers', async () => {
+  for (const m of ['polyethylene', 'gfrp', 'custom']) {
+    const before = await plotted();
+    await page.selectOption('#in-material', m);
+    await idle(page);
+    if (m === 'custom') {
+      await page.fill('#in-youngs_gpa', '4.5');
+      await page.fill('#in-tether_density', '1300');
+      await idle(page);
+    }
+    const after = await plotted();
+    assert.equal(after.error, null);
+    assert.equal(after.fluid, before.fluid);
+    assert.ok(changed(after, before), `${m} changed the curve`);
+    if (m === 'custom') {
+      assert.equal(after.inputs.youngs, 4.5e9);
+      assert.equal(after.inputs.tether_density, 1300);
+    } else {
+      assert.equal(after.inputs.material, m);
+    }
+    assertMatchesCli(after);
+  }
+});
+
+test('keyboard: arrow keys move a focused slider and redraw', async () => {
+  const before = await plotted();
+  await page.focus('#in-mass');
+  for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+  await idle(page);
+  const after = await plotted();
+  assert.equal(after.inputs.mass, before.inputs.mass + 5 * 10);
+  assert.equal(after.fluid, before.fluid);
+  assertMatchesCli(after);
+});
+
+test('a rapid drag is coalesced and ends on the final position', async () => {
+  const before = await plotted();
+  await page.evaluate(() => {
+    const el = document.getElementById('in-draft');
+    for (let i = 0; i <= 40; i++) {
+      el.value = String(2 + i * 0.05);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }
+  });
+  await idle(page);
+  const after = await plotted();
+  assert.equal(after.inputs.draft, 4);
+  const skipped = await page.evaluate(() => tlpDebug.skipped);
+  assert.ok(skipped > 0, 'intermediate positions were skipped');
+  assert.ok(after.fluid - before.fluid < 41 * after.points.length, 'not every position was solved');
+  assertMatchesCli(after);
+  await context.close();
+});
