@@ -1,1 +1,62 @@
-fn main(){}
+//! Native benchmarks (criterion). Ratios, not absolute times, go in the
+//! README: every group measures its alternatives side by side in one run.
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use tlp_surge::fluid::{full, split};
+use tlp_surge::monolithic;
+use tlp_surge::params::{period_range, Dynamics, Geometry};
+use tlp_surge::platform::{respond, DynamicSetup};
+use tlp_surge::sweep::Solver;
+use tlp_surge::tether::TetherGrid;
+
+fn curves(c: &mut Criterion) {
+    let periods = period_range(2.0, 20.0, 200).unwrap();
+    let d = Dynamics::default();
+    let mut group = c.benchmark_group("curve_200_periods");
+    group.sample_size(20);
+    for n in [15usize, 40] {
+        let g = Geometry { modes: n, ..Geometry::default() };
+        group.bench_function(format!("full_recompute_N{n}"), |b| {
+            b.iter(|| Solver::new().curve(black_box(&g), &d, &periods).unwrap())
+        });
+        // Dynamics only: the fluid solutions are cached, mass changes.
+        let mut s = Solver::new();
+        s.curve(&g, &d, &periods).unwrap();
+        let mut i = 0u32;
+        group.bench_function(format!("dynamics_only_N{n}"), |b| {
+            b.iter(|| {
+                i += 1;
+                let dd = Dynamics { mass: 900.0 + (i % 50) as f64, ..d };
+                s.curve(&g, &dd, &periods).unwrap()
+            })
+        });
+        group.bench_function(format!("hydro_only_N{n}"), |b| {
+            b.iter(|| periods.iter().map(|&t| split::solve(&g, t)).collect::<Vec<_>>())
+        });
+    }
+    group.finish();
+}
+
+fn fluid_paths(c: &mut Criterion) {
+    let mut group = c.benchmark_group("one_period_paths");
+    let d = Dynamics::default();
+    for n in [15usize, 40] {
+        let g = Geometry { modes: n, ..Geometry::default() };
+        let setup = DynamicSetup::new(&g, &d);
+        let grid = TetherGrid::new(g.gap(), n);
+        group.bench_function(format!("split_N{n}"), |b| b.iter(|| split::solve(black_box(&g), 8.0)));
+        group.bench_function(format!("full4N_N{n}"), |b| b.iter(|| full::solve(black_box(&g), 8.0)));
+        // Whole response at one period: split + superposition vs the paper's
+        // (4N+1) system re-solved at every drag iteration.
+        group.bench_function(format!("response_split_N{n}"), |b| {
+            b.iter(|| {
+                let f = split::solve(&g, 8.0);
+                respond(&f, &setup, &grid, None)
+            })
+        });
+        group.bench_function(format!("response_monolithic_N{n}"), |b| b.iter(|| monolithic::respond(&setup, &grid, 8.0)));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, curves, fluid_paths);
+criterion_main!(benches);
