@@ -171,7 +171,9 @@ function showError(err) {
     if (row.closest('details')) row.closest('details').open = true;
   }
   banner.hidden = false;
-  banner.textContent = `Not solved: ${err.message}. Showing the last valid curves (greyed).`;
+  const where = row ? ` (see ${row.querySelector('label')?.textContent.replace(/\s*\(.*\)$/, '') || key})` : '';
+  banner.textContent = `Not solved${where}: showing the last valid curves, greyed. ${err.message}`;
+  banner.title = err.message;
   $('#plots').classList.add('stale');
 }
 
