@@ -714,26 +714,27 @@ impl GalerkinProblem {
         // Odd part: M functions, scattering and radiation.
         let kr_odd = (&outer + &self.gap_gram_odd).view((0, 0), (m_odd, m_odd)).into_owned();
         let f1o = &f1[..m_odd];
-        let rhs_s: Vec<C64> = f1o.iter().map(|&f| -phase * f).collect();
         let rhs_r: Vec<C64> = v[..m_odd].iter().map(|&vi| -i1 * nu * vi).collect();
-        let sol = solve_rank_one(&kr_odd, f1o, c1, &[rhs_s, rhs_r]);
-        let (alpha_o, alpha_r) = (sol[0].clone(), sol[1].clone());
-        // Even part: M+1 functions restricted to flux·α = 0.
+        let mut odd = solve_rank_one(&kr_odd, f1o, c1, &[rhs_r]);
+        let (alpha_r, f_alpha_r) = odd.extras.pop().expect("one extra right-hand side");
+        // Scattering, odd: r = -e^{-ikb} F_1, so α^o = -e^{-ikb} × (solution for F_1).
+        let alpha_o: Vec<C64> = odd.unit.iter().map(|a| -phase * a).collect();
+        let f_alpha_o = -phase * odd.g / (C64::new(1.0, 0.0) + i1 * c1 * odd.g);
+        // Even part: M+1 functions restricted to flux·α = 0; r = +e^{-ikb} F_1.
         let kr_even = &outer + &self.gap_gram_even;
         let q = null_space(&self.flux);
         let kr_e = q.transpose() * &kr_even * &q;
         let f1v = DMatrix::from_column_slice(nf, 1, &f1);
         let f1e_m = q.transpose() * f1v;
         let f1e: Vec<f64> = f1e_m.iter().copied().collect();
-        let rhs_e: Vec<C64> = f1e.iter().map(|&f| phase * f).collect();
-        let z = &solve_rank_one(&kr_e, &f1e, c1, &[rhs_e])[0];
-        let alpha_e: Vec<C64> = (0..nf).map(|i| (0..nf - 1).map(|c| z[c] * q[(i, c)]).sum()).collect();
+        let even = solve_rank_one(&kr_e, &f1e, c1, &[]);
+        let f_alpha_e = phase * even.g / (C64::new(1.0, 0.0) + i1 * c1 * even.g);
+        let alpha_e: Vec<C64> = (0..nf).map(|i| (0..nf - 1).map(|c| phase * even.unit[c] * q[(i, c)]).sum()).collect();
         // Far field (§1.5).
         let ikn1 = C64::new(0.0, k * norm1);
-        let dot = |a: &[f64], x: &[C64]| -> C64 { a.iter().zip(x).map(|(p, q)| q * p).sum() };
-        let e1 = dot(&f1, &alpha_e) / ikn1 + 0.5 * phase;
-        let o1 = dot(f1o, &alpha_o) / ikn1 - 0.5 * phase;
-        let o1r = (dot(f1o, &alpha_r) + i1 * nu * wall1) / ikn1;
+        let e1 = f_alpha_e / ikn1 + 0.5 * phase;
+        let o1 = f_alpha_o / ikn1 - 0.5 * phase;
+        let o1r = (f_alpha_r + i1 * nu * wall1) / ikn1;
         // Wall force /ρw = 2ig[-A e^{-ikb} W_1 - V·α^o - iνS W_self].
         let i2g = C64::new(0.0, 2.0 * g);
         let v_dot = |x: &[C64]| -> C64 { v[..m_odd].iter().zip(x).map(|(a, b)| a * b).sum() };
@@ -779,45 +780,64 @@ fn null_space(c: &[f64]) -> DMatrix<f64> {
     q
 }
 
-/// Solves `(K^R + i c_1 f fᵀ) α = r` for several right-hand sides:
-/// Jacobi scaling, truncated eigen-decomposition of K^R (eigenvalues below
-/// 1e-15 λ_max dropped), Sherman–Morrison for the rank-one term.
-fn solve_rank_one(kr: &DMatrix<f64>, f: &[f64], c1: f64, rhs: &[Vec<C64>]) -> Vec<Vec<C64>> {
+/// Solution of `(K^R + i c_1 f fᵀ) α = r` for r = f and for extra
+/// right-hand sides (see [`solve_rank_one`]).
+struct RankOneSolution {
+    /// g = fᵀ K⁺ f (real, ≥ 0).
+    g: f64,
+    /// α for r = f: K⁺f / (1 + i c_1 g); then fᵀα = g / (1 + i c_1 g).
+    unit: Vec<C64>,
+    /// (α, fᵀα) for each extra right-hand side.
+    extras: Vec<(Vec<C64>, C64)>,
+}
+
+/// Solves `(K^R + i c_1 f fᵀ) α = r`: Jacobi scaling, truncated eigen-
+/// decomposition of K^R (eigenvalues below 1e-15 λ_max dropped),
+/// Sherman–Morrison for the rank-one term. The scalars fᵀK⁺f and fᵀK⁺r are
+/// formed in eigen-coordinates (g as a sum of positive terms), and r = f is
+/// solved as such, so that for scattering |e_1| = |o_1| = 1/2 — i.e.
+/// R² + T² = 1 — holds to round-off however ill-conditioned K^R is.
+fn solve_rank_one(kr: &DMatrix<f64>, f: &[f64], c1: f64, extra: &[Vec<C64>]) -> RankOneSolution {
     let n = kr.nrows();
     let scale: Vec<f64> = (0..n).map(|i| if kr[(i, i)] > 0.0 { 1.0 / kr[(i, i)].sqrt() } else { 1.0 }).collect();
     let a = DMatrix::from_fn(n, n, |i, j| scale[i] * kr[(i, j)] * scale[j]);
     let eig = SymmetricEigen::new(a);
     let lam_max = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
-    let keep: Vec<usize> = (0..n).filter(|&c| eig.eigenvalues[c] > EIGEN_CUT * lam_max).collect();
-    // x = D V Λ⁺ Vᵀ D r
-    let pinv = |r: &[C64]| -> Vec<C64> {
-        let rs: Vec<C64> = r.iter().zip(&scale).map(|(v, s)| v * s).collect();
+    let cut = EIGEN_CUT;
+    let keep: Vec<usize> = (0..n).filter(|&c| eig.eigenvalues[c] > cut * lam_max).collect();
+    let vec_of = |c: usize| eig.eigenvectors.column(c);
+    // Eigen-coordinates ŝ_c(v) = Σ_i V_ic D_i v_i.
+    let coords_real = |v: &[f64]| -> Vec<f64> { keep.iter().map(|&c| (0..n).map(|i| vec_of(c)[i] * scale[i] * v[i]).sum()).collect() };
+    let coords = |v: &[C64]| -> Vec<C64> { keep.iter().map(|&c| (0..n).map(|i| v[i] * (vec_of(c)[i] * scale[i])).sum()).collect() };
+    // K⁺ v = D V (ŝ/λ)
+    let back = |s: &[C64]| -> Vec<C64> {
         let mut out = vec![C64::new(0.0, 0.0); n];
-        for &c in &keep {
-            let mut p = C64::new(0.0, 0.0);
+        for (k, &c) in keep.iter().enumerate() {
+            let p = s[k] / eig.eigenvalues[c];
             for i in 0..n {
-                p += rs[i] * eig.eigenvectors[(i, c)];
-            }
-            p /= eig.eigenvalues[c];
-            for i in 0..n {
-                out[i] += p * eig.eigenvectors[(i, c)];
+                out[i] += p * (vec_of(c)[i] * scale[i]);
             }
         }
-        out.iter_mut().zip(&scale).for_each(|(v, s)| *v *= s);
         out
     };
-    let fc: Vec<C64> = f.iter().map(|&x| C64::new(x, 0.0)).collect();
-    let pf = pinv(&fc);
-    let fpf: C64 = f.iter().zip(&pf).map(|(a, b)| b * a).sum();
+    let sf = coords_real(f);
+    let g: f64 = keep.iter().zip(&sf).map(|(&c, s)| s * s / eig.eigenvalues[c]).sum();
     let ic1 = C64::new(0.0, c1);
-    rhs.iter()
+    let denom = C64::new(1.0, 0.0) + ic1 * g;
+    let sfc: Vec<C64> = sf.iter().map(|&x| C64::new(x, 0.0)).collect();
+    let pf = back(&sfc);
+    let unit: Vec<C64> = pf.iter().map(|v| v / denom).collect();
+    let extras = extra
+        .iter()
         .map(|r| {
-            let pr = pinv(r);
-            let fpr: C64 = f.iter().zip(&pr).map(|(a, b)| b * a).sum();
-            let coef = ic1 * fpr / (C64::new(1.0, 0.0) + ic1 * fpf);
-            pr.iter().zip(&pf).map(|(x, y)| x - y * coef).collect()
+            let sr = coords(r);
+            let fpr: C64 = keep.iter().enumerate().map(|(k, &c)| sr[k] * sf[k] / eig.eigenvalues[c]).sum();
+            let coef = ic1 * fpr / denom;
+            let pr = back(&sr);
+            (pr.iter().zip(&pf).map(|(x, y)| x - y * coef).collect(), fpr / denom)
         })
-        .collect()
+        .collect();
+    RankOneSolution { g, unit, extras }
 }
 
 /// The solved interface velocities of one period, as a [`GapSource`]:

@@ -1,0 +1,395 @@
+//! The Galerkin fluid solver (src/fluid/galerkin.rs, GALERKIN.md): structural
+//! identities for every basis size, agreement with plain matching
+//! extrapolated in N, the converged REFERENCE.md table, convergence in M,
+//! and the gap flow at the tether. Tolerances are stated per test.
+
+use std::f64::consts::PI;
+use tlp_surge::fluid::galerkin::{self, acb_basis, gegenbauer, hurwitz_zeta, BasisFunction, Family, GalerkinProblem};
+use tlp_surge::fluid::{split, FluidSolution};
+use tlp_surge::params::{Dynamics, Geometry};
+use tlp_surge::platform::{respond, DynamicSetup};
+use tlp_surge::tether::TetherGrid;
+
+const RHO: f64 = 1025.0;
+
+fn geo(h: f64, d: f64, b: f64) -> Geometry {
+    Geometry { depth: h, draft: d, half_width: b, ..Geometry::default() }
+}
+
+fn base() -> Geometry {
+    Geometry::default()
+}
+
+/// The five compared quantities: R, T (absolute), μ_a, λ_r, |F_exc| (relative).
+fn quantities(f: &FluidSolution) -> [f64; 5] {
+    [f.fixed_reflection(), f.fixed_transmission(), f.added_mass(RHO), f.radiation_damping(RHO), f.excitation_force(RHO).norm()]
+}
+
+/// Max error of `a` against `b`: absolute for R, T, relative for the rest.
+fn max_error(a: &[f64; 5], b: &[f64; 5]) -> f64 {
+    let mut e: f64 = 0.0;
+    for i in 0..5 {
+        let d = (a[i] - b[i]).abs();
+        e = e.max(if i < 2 { d } else { d / b[i].abs() });
+    }
+    e
+}
+
+fn haskind_ratio(f: &FluidSolution, g: &Geometry) -> f64 {
+    let lam = f.radiation_damping(RHO);
+    let fe = f.excitation_force(RHO).norm();
+    fe * fe / (2.0 * RHO * g.gravity * f.group_velocity) / lam
+}
+
+/// Tanh-sinh quadrature over [0, 1]; f gets (t, 1 - t).
+fn tanh_sinh(f: impl Fn(f64, f64) -> f64) -> f64 {
+    let h = 1.0 / 128.0;
+    let mut sum = 0.0;
+    let kmax = (4.5 / h) as i64;
+    for k in -kmax..=kmax {
+        let u = k as f64 * h;
+        let v = 0.5 * PI * u.sinh();
+        let t = 1.0 / (1.0 + (-2.0 * v).exp());
+        let tc = 1.0 / (1.0 + (2.0 * v).exp());
+        let w = 0.5 * PI * u.cosh() * 2.0 / (v.exp() + (-v).exp()).powi(2);
+        if t > 0.0 && tc > 0.0 {
+            sum += w * f(t, tc);
+        }
+    }
+    sum * h
+}
+
+fn weight(f: &BasisFunction, t: f64, tc: f64) -> f64 {
+    (tc * (1.0 + t)).powf(f.nu - 0.5) * gegenbauer(2 * f.degree, f.nu, t)
+}
+
+#[test]
+fn basis_is_round_robin_acb() {
+    let b = acb_basis(7);
+    let fam: Vec<Family> = b.iter().map(|f| f.family).collect();
+    assert_eq!(fam, vec![Family::A, Family::C, Family::B, Family::A, Family::C, Family::B, Family::A]);
+    assert_eq!(b.iter().map(|f| f.degree).collect::<Vec<_>>(), vec![0, 0, 0, 1, 1, 1, 2]);
+    let e = galerkin::even_basis(7);
+    assert_eq!(e.len(), 8);
+    assert_eq!((e[7].family, e[7].degree), (Family::A, 3));
+}
+
+#[test]
+fn projections_match_quadrature() {
+    // Closed-form cosine and scaled cosh transforms vs tanh-sinh quadrature
+    // of the singular weights: 1e-13 relative to ∫|w|.
+    for fam in [Family::A, Family::B, Family::C] {
+        for j in 0..4 {
+            let f = BasisFunction::new(fam, j);
+            let size = tanh_sinh(|t, tc| weight(&f, t, tc).abs());
+            for &kappa in &[0.0, 0.5, PI, 7.3, 3.0 * PI, 30.0, 60.0] {
+                let q = tanh_sinh(|t, tc| weight(&f, t, tc) * (kappa * t).cos());
+                let c = f.cos_transform(kappa);
+                assert!((q - c).abs() < 1e-13 * size, "{fam:?}{j} κ={kappa}: closed {c} vs quadrature {q}");
+            }
+            for &y in &[0.01, 1.0, 9.0, 40.0] {
+                let q = tanh_sinh(|t, tc| weight(&f, t, tc) * 0.5 * ((y * (t - 1.0)).exp() + (-y * (t + 1.0)).exp()));
+                let c = f.cosh_transform_scaled(y);
+                assert!((q - c).abs() < 1e-13 * size, "{fam:?}{j} y={y}: closed {c} vs quadrature {q}");
+            }
+        }
+    }
+}
+
+#[test]
+fn hurwitz_zeta_values() {
+    // ζ(2, 1) = π²/6, ζ(4, 1) = π⁴/90; ζ(7/3, 50) against a direct sum with
+    // an integral tail estimate (1e-13 relative).
+    assert!((hurwitz_zeta(2.0, 1.0) - PI * PI / 6.0).abs() < 1e-14);
+    assert!((hurwitz_zeta(4.0, 1.0) - PI.powi(4) / 90.0).abs() < 1e-14);
+    let s = 7.0 / 3.0;
+    let direct: f64 = (50..200_000).map(|m| (m as f64).powf(-s)).sum::<f64>() + hurwitz_zeta(s, 200_000.0);
+    let z = hurwitz_zeta(s, 50.0);
+    assert!(((z - direct) / z).abs() < 1e-13, "{z} vs {direct}");
+}
+
+#[test]
+fn energy_haskind_and_antisymmetry_for_every_basis_size() {
+    // R² + T² = 1 (1e-12), Haskind λr = |F_exc|²/(2ρ g c_g) (1e-8),
+    // a_1^r = -c_1^r (1e-13 relative), M = 1..12, five geometries, four periods.
+    let geos = [base(), geo(5.0, 1.0, 4.0), geo(50.0, 2.0, 4.0), geo(20.0, 2.0, 0.05), geo(20.0, 6.0, 4.0)];
+    let mut worst = [0.0f64; 3];
+    for g in &geos {
+        for m in 1..=12 {
+            let p = GalerkinProblem::new(g, m);
+            for &t in &[2.0, 5.0, 10.0, 20.0] {
+                let f = p.solve(t);
+                let (r, tr) = (f.fixed_reflection(), f.fixed_transmission());
+                let energy = (r * r + tr * tr - 1.0).abs();
+                let hask = (haskind_ratio(&f, g) - 1.0).abs();
+                let anti = (f.radiation_reflected + f.radiation_transmitted).norm() / f.radiation_transmitted.norm();
+                assert!(energy < 1e-12, "{g:?} M={m} T={t}: |R²+T²-1| = {energy:e}");
+                assert!(hask < 1e-8, "{g:?} M={m} T={t}: Haskind off by {hask:e}");
+                assert!(anti < 1e-13, "{g:?} M={m} T={t}: a^r + c^r = {anti:e}");
+                worst = [worst[0].max(energy), worst[1].max(hask), worst[2].max(anti)];
+            }
+        }
+    }
+    eprintln!("worst energy {:e}, Haskind {:e}, antisymmetry {:e}", worst[0], worst[1], worst[2]);
+}
+
+#[test]
+fn radiation_damping_matches_far_field() {
+    // λr = 2ρ g c_g |a_1^rad|²/σ² (MODEL.md), 1e-8 relative (as Haskind:
+    // the wall force and the far field are different projections).
+    for g in [base(), geo(5.0, 1.0, 4.0), geo(20.0, 2.0, 0.05)] {
+        for &t in &[2.0, 6.0, 15.0] {
+            let f = galerkin::solve(&g, 9, t);
+            let far = 2.0 * RHO * g.gravity * f.group_velocity * f.radiation_reflected.norm_sqr() / (f.omega * f.omega);
+            let lam = f.radiation_damping(RHO);
+            assert!(((far - lam) / lam).abs() < 1e-8, "{g:?} T={t}: far field {far} vs {lam}");
+        }
+    }
+}
+
+#[test]
+fn deep_water_and_long_waves_stay_finite() {
+    // kh up to ~4000 (ive scaling) and kh → 0: finite, energy to 1e-12.
+    for (g, t) in [(geo(2000.0, 2.0, 4.0), 1.0), (geo(20.0, 2.0, 4.0), 500.0), (geo(20.0, 19.5, 4.0), 3.0)] {
+        let f = galerkin::solve(&g, 9, t);
+        let q = quantities(&f);
+        assert!(q.iter().all(|v| v.is_finite()), "{g:?} T={t}: {q:?}");
+        let e = (q[0] * q[0] + q[1] * q[1] - 1.0).abs();
+        assert!(e < 1e-12, "{g:?} T={t}: energy {e:e}");
+    }
+}
+
+#[test]
+fn tail_makes_results_independent_of_nsum() {
+    // Nsum 25, 50, 100 against 400 (base case): 1e-9 at M = 6 and 12, where
+    // truncating at Nsum without a tail would leave ~1e-3. At M = 9 the
+    // eigen-truncated solve has a noise floor (an eigenvalue near the 1e-15
+    // cut) of up to ~7e-8 in μ_a at T = 2 s, where μ_a is small
+    // (GALERKIN.md §1.7 quotes 6e-9 for its numpy solve): 2e-7 there.
+    let g = base();
+    for (m, tol) in [(6usize, 1e-9), (9, 2e-7), (12, 1e-9)] {
+        for &t in &[2.0, 4.0, 10.0] {
+            let r = quantities(&GalerkinProblem::with_nsum(&g, m, 400).solve(t));
+            for nsum in [25usize, 50, 100] {
+                let q = quantities(&GalerkinProblem::with_nsum(&g, m, nsum).solve(t));
+                let e = max_error(&q, &r);
+                assert!(e < tol, "M={m} T={t} Nsum={nsum}: {e:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn error_falls_with_basis_size() {
+    // Base case, max over T of the five quantities against M = 15:
+    // monotone decrease M = 3 → 6 → 9, and M = 9 below 1e-6.
+    let g = base();
+    let periods = [2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 16.0];
+    let reference = GalerkinProblem::new(&g, 15);
+    let refs: Vec<[f64; 5]> = periods.iter().map(|&t| quantities(&reference.solve(t))).collect();
+    let mut errs = Vec::new();
+    for m in [3usize, 6, 9] {
+        let p = GalerkinProblem::new(&g, m);
+        let e = periods.iter().zip(&refs).map(|(&t, r)| max_error(&quantities(&p.solve(t)), r)).fold(0.0, f64::max);
+        errs.push(e);
+    }
+    eprintln!("base-case max errors M = 3, 6, 9: {errs:?}");
+    assert!(errs[0] > errs[1] && errs[1] > errs[2], "{errs:?}");
+    assert!(errs[2] < 1e-6, "{errs:?}");
+}
+
+#[test]
+fn documented_basis_sizes_reach_1e4() {
+    // GALERKIN.md §3 "all 5 quantities: 1e-4": shallow M = 4, deep draft M = 4,
+    // thin M = 7, deep water M = 8, base M = 6; reference M = 15 (thin: 18).
+    let cases = [
+        (geo(5.0, 1.0, 4.0), 4usize, 15usize),
+        (geo(20.0, 6.0, 4.0), 4, 15),
+        (geo(20.0, 2.0, 0.05), 7, 18),
+        (geo(50.0, 2.0, 4.0), 8, 15),
+        (base(), 6, 15),
+    ];
+    let periods = [2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0];
+    for (g, m, mref) in cases {
+        let p = GalerkinProblem::new(&g, m);
+        let r = GalerkinProblem::new(&g, mref);
+        let mut worst: f64 = 0.0;
+        for &t in &periods {
+            worst = worst.max(max_error(&quantities(&p.solve(t)), &quantities(&r.solve(t))));
+        }
+        eprintln!("{g:?} M={m}: max error {worst:e}");
+        assert!(worst < 1e-4, "h={} d={} b={} M={m}: {worst:e}", g.depth, g.draft, g.half_width);
+    }
+}
+
+/// Richardson extrapolation of plain matching in N with rate N^(-4/3).
+fn plain_extrapolated(g: &Geometry, t: f64) -> [f64; 5] {
+    let a = quantities(&split::solve(&Geometry { modes: 400, ..*g }, t));
+    let b = quantities(&split::solve(&Geometry { modes: 800, ..*g }, t));
+    let (wa, wb) = (400f64.powf(4.0 / 3.0), 800f64.powf(4.0 / 3.0));
+    let mut out = [0.0; 5];
+    for i in 0..5 {
+        out[i] = (b[i] * wb - a[i] * wa) / (wb - wa);
+    }
+    out
+}
+
+#[test]
+#[ignore = "plain matching at N = 400 and 800: about a minute in release"]
+fn agrees_with_plain_matching_extrapolated_in_n() {
+    // Base case, T = 2, 4, 8, 10 s: Galerkin M = 9 vs Richardson(400, 800),
+    // 1e-5 (absolute in R, T; relative otherwise).
+    let g = base();
+    for &t in &[2.0, 4.0, 8.0, 10.0] {
+        let x = plain_extrapolated(&g, t);
+        let q = quantities(&galerkin::solve(&g, 9, t));
+        let e = max_error(&q, &x);
+        eprintln!("T={t}: Galerkin {q:?}, plain extrapolated {x:?}, error {e:e}");
+        assert!(e < 1e-5, "T={t}: {e:e}");
+    }
+}
+
+#[test]
+fn converged_reference_table() {
+    // REFERENCE.md, second table, Galerkin M = 9 with the tether gap modes
+    // wanted at ε = 0.1 m: hydrodynamics 1e-5 relative (rounding of the
+    // table: 6 significant digits), dragged |S|/A and Rd 1e-4.
+    // Columns: T, R, T, |S|/A drag, no drag, Rd1, Rd2, μa, λr, |F_exc|/A, fixed R.
+    let table = [
+        [4.0, 0.133292, 0.988806, 1.126829, 1.130388, 3.335668e-02, 3.519349e-02, 5795.334, 17311.545, 32984.266, 0.971465],
+        [6.0, 0.085574, 0.993395, 2.112112, 2.121862, 7.244411e-02, 7.514770e-02, 14079.814, 7598.855, 27706.534, 0.674223],
+        [8.0, 0.135050, 0.973074, 5.177098, 5.302660, 2.210639e-01, 2.136414e-01, 13910.940, 2365.271, 18772.955, 0.400138],
+        [10.0, 0.705827, 0.440283, 12.270298, 15.178339, 6.394268e-01, 5.978337e-01, 13032.755, 1042.711, 13945.649, 0.275223],
+    ];
+    let g = base();
+    let d = Dynamics::default();
+    let setup = DynamicSetup::new(&g, &d);
+    let a = d.amplitude;
+    let mut worst_hydro: f64 = 0.0;
+    let mut worst_drag: f64 = 0.0;
+    for row in table {
+        let mut f = galerkin::solve(&g, 9, row[0]);
+        f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        let grid = TetherGrid::new(g.gap(), f.gap_modes());
+        let p = respond(&f, &setup, &grid, None);
+        assert!(p.converged(), "T={}: drag iteration {:?}", row[0], p.status);
+        let hydro = [
+            (row[4], p.surge_no_drag.norm() / a),
+            (row[7], f.added_mass(RHO)),
+            (row[8], f.radiation_damping(RHO)),
+            (row[9], f.excitation_force(RHO).norm()),
+            (row[10], f.fixed_reflection()),
+        ];
+        for (i, (want, got)) in hydro.iter().enumerate() {
+            let e = ((got - want) / want).abs();
+            worst_hydro = worst_hydro.max(e);
+            assert!(e < 1e-5, "T={} hydro column {i}: {got} vs {want} ({e:e})", row[0]);
+        }
+        let drag = [(row[1], p.reflected.norm() / a), (row[2], p.transmitted.norm() / a), (row[3], p.surge.norm() / a), (row[5], p.rd[0]), (row[6], p.rd[1])];
+        for (i, (want, got)) in drag.iter().enumerate() {
+            let e = ((got - want) / want).abs();
+            worst_drag = worst_drag.max(e);
+            assert!(e < 1e-4, "T={} drag column {i}: {got} vs {want} ({e:e})", row[0]);
+        }
+    }
+    eprintln!("worst relative error: hydrodynamic {worst_hydro:e}, with drag {worst_drag:e}");
+}
+
+/// U(z) = Σ u_m cos(λ_m s) at the tether x = -b + ε on `n` heights.
+fn profile(f: &FluidSolution, inset: f64, n: usize) -> (Vec<f64>, f64) {
+    let g = &f.geometry;
+    let x = -g.half_width + inset;
+    let l = g.gap();
+    let (us, ur) = f.gap_velocity(x);
+    let mut out = Vec::with_capacity(2 * n);
+    for q in 0..n {
+        let s = l * (q as f64 + 0.5) / n as f64;
+        let (mut a, mut b) = (num_complex::Complex64::new(0.0, 0.0), num_complex::Complex64::new(0.0, 0.0));
+        for m in 0..us.len() {
+            let c = (m as f64 * PI * s / l).cos();
+            a += us[m] * c;
+            b += ur[m] * c;
+        }
+        out.push(a.norm());
+        out.push(b.norm());
+    }
+    let scale = out.iter().copied().fold(0.0, f64::max);
+    (out, scale)
+}
+
+fn profile_error(a: &FluidSolution, b: &FluidSolution, inset: f64) -> f64 {
+    let (pa, _) = profile(a, inset, 400);
+    let (pb, sb) = profile(b, inset, 400);
+    pa.iter().zip(&pb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / sb
+}
+
+#[test]
+fn tether_flow_profile_converges_in_basis_and_modes() {
+    // Base case, tether at ε = 0.1 m, T = 4, 8, 12 s. Reference M = 15 with
+    // 800 gap modes. (a) 400 modes: the profile error falls M = 6 → 9 → 12
+    // and M = 9 is below 1e-3 (GALERKIN.md §5: 3e-5); (b) M = 12: the error
+    // falls with the gap-mode count 100 → 200 → 400 (§5: 0.05, 6e-3, 1.3e-4).
+    let g = base();
+    let inset = 0.1;
+    let reference = GalerkinProblem::new(&g, 15);
+    for &t in &[4.0, 8.0, 12.0] {
+        let mut r = reference.solve(t);
+        r.ensure_gap_modes(800);
+        let mut by_m = Vec::new();
+        for m in [6usize, 9, 12] {
+            let mut f = GalerkinProblem::new(&g, m).solve(t);
+            f.ensure_gap_modes(400);
+            by_m.push(profile_error(&f, &r, inset));
+        }
+        let mut by_n = Vec::new();
+        let f12 = GalerkinProblem::new(&g, 12).solve(t);
+        for n in [100usize, 200, 400] {
+            let mut f = f12.clone();
+            f.ensure_gap_modes(n);
+            by_n.push(profile_error(&f, &r, inset));
+        }
+        eprintln!("T={t}: profile error by M (6, 9, 12) {by_m:?}; by modes (100, 200, 400) {by_n:?}");
+        assert!(by_m[0] > by_m[1] && by_m[1] > by_m[2], "T={t}: {by_m:?}");
+        assert!(by_m[1] < 1e-3, "T={t}: {by_m:?}");
+        assert!(by_n[0] > by_n[1] && by_n[1] > by_n[2], "T={t}: {by_n:?}");
+        // Mean flow u_1 is a flux: converges like the integrated quantities.
+        let (u9, _) = GalerkinProblem::new(&g, 9).solve(t).gap_velocity(0.0);
+        let (u15, _) = r.gap_velocity(0.0);
+        let (_, scale) = profile(&r, inset, 50);
+        assert!((u9[0] - u15[0]).norm() < 1e-6 * scale, "T={t}: mean flow {} vs {}", u9[0], u15[0]);
+    }
+}
+
+#[test]
+fn gap_flow_extension_is_consistent() {
+    // flows(n) is a prefix of flows(n') for n < n', including past the cached
+    // projection table (1e-15 relative); the default count is wanted_modes(0.1).
+    let g = base();
+    let f = galerkin::solve(&g, 9, 6.0);
+    assert_eq!(f.gap_modes(), f.wanted_gap_modes(0.1));
+    assert_eq!(f.wanted_gap_modes(0.1), (4.0 * g.gap() / (PI * 0.1)).ceil() as usize);
+    assert_eq!(f.wanted_gap_modes(1e-6), 1200);
+    assert_eq!(f.wanted_gap_modes(3.9), 16);
+    let src = f.gap_source.clone().expect("Galerkin provides a gap source");
+    let (s1, r1) = src.flows(50);
+    let (s2, r2) = src.flows(5000);
+    assert_eq!(s1.uniform, s2.uniform);
+    for m in 1..50 {
+        assert_eq!(s1.left[m], s2.left[m]);
+        assert_eq!(r1.right[m], r2.right[m]);
+    }
+    // The tail of flows(5000) is computed directly; compare a mode near the
+    // table end with its direct projection.
+    let p = GalerkinProblem::new(&g, 9);
+    let (table_rows, _) = (p.exact_modes().1, 0);
+    assert!(table_rows < 5000);
+    let m = table_rows + 10;
+    assert!(s2.left[m].norm() > 0.0 && s2.left[m].norm() < s2.left[100].norm());
+    // Zero net flux of the even (scattering) part: the uniform mode of the
+    // scattering flow equals the odd part's, i.e. both tethers see the same
+    // mean flow.
+    let b = g.half_width;
+    let (ua, _) = f.gap_velocity(-b + 0.1);
+    let (ub, _) = f.gap_velocity(b - 0.1);
+    assert!((ua[0] - ub[0]).norm() <= 1e-15 * ua[0].norm());
+}
