@@ -131,21 +131,47 @@ cmd_serve() {
 
 cmd_dist() { build_page; build_dist; }
 
+FAILED_STAGES=()
+# Runs one test stage; a failure is recorded and the next stages still run,
+# so one run reports every failing suite. cmd_test exits non-zero at the end.
+stage() {
+    local name="$1"; shift
+    log "stage: $name"
+    if "$@"; then
+        log "stage passed: $name"
+    else
+        log "STAGE FAILED: $name"
+        FAILED_STAGES+=("$name")
+    fi
+}
+
+wasm_tests() {
+    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+        cargo test --release --target "$WASM_TARGET" --test wasm
+}
+
+browser_tests() {
+    # The build runs as its own process: `set -e` is off inside a stage
+    # (an `if` condition), and a failed build must not test stale output.
+    "$ROOT/build.sh" dist || return 1
+    log "cargo build --release --bin tlp (reference numbers for the browser tests)"
+    cargo build --release --bin tlp || return 1
+    mkdir -p test-output
+    TLP_BIN="$ROOT/target/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+}
+
 cmd_test() {
     ensure_build_tools
     ensure_chromium
-    log "native tests: cargo test --release -- --include-ignored"
-    cargo test --release -- --include-ignored
-    log "wasm tests: cargo test --target $WASM_TARGET --test wasm (node)"
-    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-        cargo test --release --target "$WASM_TARGET" --test wasm
-    build_page
-    build_dist
-    log "cargo build --release --bin tlp (reference numbers for the browser tests)"
-    cargo build --release --bin tlp
-    log "browser tests: node --test tests/browser/"
-    mkdir -p test-output
-    TLP_BIN="$ROOT/target/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+    stage "native tests (cargo test --release -- --include-ignored)" \
+        cargo test --release --no-fail-fast -- --include-ignored
+    stage "wasm tests (wasm-bindgen-test-runner, node)" wasm_tests
+    stage "browser tests (node --test tests/browser/)" browser_tests
+    if [ "${#FAILED_STAGES[@]}" -ne 0 ]; then
+        log "FAILED: ${FAILED_STAGES[*]}"
+        exit 1
+    fi
+    log "all test stages passed"
 }
 
 cmd_bench() {
