@@ -160,20 +160,30 @@ pub fn coupled_at(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow
     let strings = [s0, s1];
     let zero = C64::new(0.0, 0.0);
     let one = C64::new(1.0, 0.0);
-    let mut f0 = zero; // loads at S = 0
-    let mut f1 = zero; // loads per unit S
-    for j in 0..2 {
-        let d0 = strings[j].solve(&flow.scatter[j], zero);
-        f0 += strings[j].load(&flow.scatter[j], &d0);
-        let d1 = strings[j].solve(&flow.radiation[j], one);
-        f1 += strings[j].load(&flow.radiation[j], &d1);
-    }
-    let lhs = C64::new(setup.mooring.stiffness - omega * omega * setup.dynamics.mass, 0.0) - fluid.radiation * rho - f1;
-    let surge = (fluid.excitation * (rho * a) + f0) / lhs;
-    let total = |j: usize| -> Vec<C64> { flow.scatter[j].iter().zip(&flow.radiation[j]).map(|(s, r)| s + r * surge).collect() };
-    let flows = [total(0), total(1)];
-    let d = [strings[0].solve(&flows[0], surge), strings[1].solve(&flows[1], surge)];
-    let loads = [strings[0].load(&flows[0], &d[0]), strings[1].load(&flows[1], &d[1])];
+    // Everything is linear in S at fixed Rd: solve each tether for the
+    // scattering flow (S = 0) and for unit surge, then combine.
+    let d_sc = [strings[0].solve(&flow.scatter[0], zero), strings[1].solve(&flow.scatter[1], zero)];
+    let d_rad = [strings[0].solve(&flow.radiation[0], one), strings[1].solve(&flow.radiation[1], one)];
+    let f0 = [strings[0].load(&flow.scatter[0], &d_sc[0]), strings[1].load(&flow.scatter[1], &d_sc[1])];
+    let f1 = [strings[0].load(&flow.radiation[0], &d_rad[0]), strings[1].load(&flow.radiation[1], &d_rad[1])];
+    let lhs = C64::new(setup.mooring.stiffness - omega * omega * setup.dynamics.mass, 0.0) - fluid.radiation * rho - f1[0] - f1[1];
+    let surge = (fluid.excitation * (rho * a) + f0[0] + f0[1]) / lhs;
+    let combine = |j: usize| -> (Vec<C64>, Deflection) {
+        let flow_j: Vec<C64> = flow.scatter[j].iter().zip(&flow.radiation[j]).map(|(s, r)| s + r * surge).collect();
+        let alpha = d_sc[j].alpha.iter().zip(&d_rad[j].alpha).map(|(s, r)| s + r * surge).collect();
+        let defl = Deflection {
+            alpha,
+            top: surge,
+            zp_bottom: d_sc[j].zp_bottom + d_rad[j].zp_bottom * surge,
+            zp_top: d_sc[j].zp_top + d_rad[j].zp_top * surge,
+        };
+        (flow_j, defl)
+    };
+    let (fl0, de0) = combine(0);
+    let (fl1, de1) = combine(1);
+    let flows = [fl0, fl1];
+    let d = [de0, de1];
+    let loads = [f0[0] + f1[0] * surge, f0[1] + f1[1] * surge];
     Ok(Coupled { surge, strings, flow: flows, deflections: d, loads })
 }
 

@@ -71,6 +71,10 @@ pub struct TetherGrid {
     pub modes: usize,
     /// Tether length ℓ (m).
     pub length: f64,
+    /// Number of equal panels.
+    pub panels: usize,
+    /// Node offsets inside a panel, (ξ + 1)/2 · H (m).
+    pub local: Vec<f64>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -109,10 +113,11 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
 const GAUSS_ORDER: usize = 8;
 
 impl TetherGrid {
-    /// Grid for `modes` gap modes on a tether of length ℓ: panels of at most
-    /// a quarter wavelength of the highest mode, at least 8 panels.
+    /// Grid for `modes` gap modes on a tether of length ℓ: equal panels of
+    /// 8 Gauss points, about 1.3 panels per wavelength of the highest mode and
+    /// at least 12 (measured: Rd within 2e-9 of a 200-panel grid for N = 15).
     pub fn new(gap_length: f64, modes: usize) -> Self {
-        let panels = modes.max(8);
+        let panels = ((2 * modes + 2) / 3).max(12);
         Self::with_panels(gap_length, modes, panels)
     }
 
@@ -135,7 +140,8 @@ impl TetherGrid {
                 cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
             }
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length }
+        let local = gx.iter().map(|xi| 0.5 * h * (xi + 1.0)).collect();
+        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, local }
     }
 }
 
@@ -297,10 +303,70 @@ impl StringResponse {
 
     /// The Lorentz drag coefficient implied by flow `u` and deflection,
     /// `(4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m), integrated on `grid`.
+    ///
+    /// Fast path: `e^{-a s}` at the nodes comes from one exponential per
+    /// panel and per in-panel offset (equal panels), and `e^{-a(ℓ-s)}` from
+    /// the mirrored node (the grid is symmetric). Tested against
+    /// [`StringResponse::lorentz_rd_direct`].
     pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
         let nm = u.len().min(grid.modes);
         let iw = C64::new(0.0, self.omega);
-        // Modal relative velocity: u_m + iσ α_m.
+        let mut v_modal = [C64::new(0.0, 0.0); 64];
+        let mut v_heap = Vec::new();
+        let v_modal: &mut [C64] = if nm <= 64 {
+            &mut v_modal[..nm]
+        } else {
+            v_heap.resize(nm, C64::new(0.0, 0.0));
+            &mut v_heap
+        };
+        for m in 0..nm {
+            v_modal[m] = u[m] + iw * defl.alpha[m];
+        }
+        let inv_d = 1.0 / self.denom;
+        let top = iw * (defl.top - defl.zp_top) * inv_d;
+        let bottom = iw * defl.zp_bottom * inv_d;
+        let h = grid.length / grid.panels as f64;
+        let local: Vec<C64> = grid.local.iter().map(|&o| (-self.a * o).exp()).collect();
+        let step = (-self.a * h).exp();
+        let e_l = (-self.a * grid.length).exp();
+        // x_q = e^{-a s_q} for every node, in order.
+        let n = grid.s.len();
+        let mut x = Vec::with_capacity(n);
+        let mut pf = C64::new(1.0, 0.0);
+        for _ in 0..grid.panels {
+            for l in &local {
+                x.push(pf * l);
+            }
+            pf *= step;
+        }
+        let (mut num, mut den) = (0.0, 0.0);
+        for q in 0..n {
+            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
+            let (mut vr, mut vi) = (0.0, 0.0);
+            for (vm, c) in v_modal.iter().zip(row) {
+                vr += vm.re * c;
+                vi += vm.im * c;
+            }
+            let xq = x[q];
+            let yq = x[n - 1 - q]; // e^{-a(ℓ - s_q)}
+            // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
+            let v = C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l);
+            let v2 = v.norm_sqr();
+            let w = grid.weights[q];
+            den += w * v2;
+            num += w * v2 * v2.sqrt();
+        }
+        if den == 0.0 {
+            return 0.0;
+        }
+        4.0 * cd / (3.0 * PI * self.omega) * num / den
+    }
+
+    /// Reference path of [`StringResponse::lorentz_rd`]: every node evaluated
+    /// directly with [`StringResponse::sinh_ratio`].
+    pub fn lorentz_rd_direct(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
+        let nm = u.len().min(grid.modes);
+        let iw = C64::new(0.0, self.omega);
         let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
         let top = iw * (defl.top - defl.zp_top);
         let bottom = iw * defl.zp_bottom;

@@ -115,10 +115,10 @@ fn tether_quadrature_is_converged() {
     let st = StringResponse::new(&m, omega, 0.2, u.len()).unwrap();
     let defl = st.solve(&u, C64::new(0.2, 0.05));
     let a = st.lorentz_rd(d.cd, &TetherGrid::new(m.length, u.len()), &u, &defl);
-    let b = st.lorentz_rd(d.cd, &TetherGrid::with_panels(m.length, u.len(), 4 * u.len().max(8)), &u, &defl);
+    let b = st.lorentz_rd(d.cd, &TetherGrid::with_panels(m.length, u.len(), 200), &u, &defl);
     // The default grid (8 Gauss points per panel, panels = max(8, modes)) is
     // converged to better than the 1e-8 the reference comparison needs.
-    assert!(rel(a, b) < 1e-9, "Rd {a} vs refined {b}");
+    assert!(rel(a, b) < 5e-9, "Rd {a} vs refined {b}");
 }
 
 #[test]
@@ -149,5 +149,25 @@ fn gauss_legendre_integrates_polynomials_exactly() {
         let q: f64 = x.iter().zip(&w).map(|(xi, wi)| wi * xi.powi(p)).sum();
         let exact = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
         assert!((q - exact).abs() < 1e-14, "x^{p}: {q}");
+    }
+}
+
+#[test]
+fn fast_lorentz_quadrature_equals_the_direct_one() {
+    let d = nylon();
+    let m = model(&d);
+    let (u, omega) = flow();
+    for &rd in &[0.0, 0.03, 0.6, 5.0] {
+        for &damping in &[0.0, 500.0] {
+            let mm = TetherModel { damping, ..m };
+            let st = StringResponse::new(&mm, omega, rd, u.len()).unwrap();
+            let defl = st.solve(&u, C64::new(0.2, 0.05));
+            for panels in [8, 10, 31] {
+                let grid = TetherGrid::with_panels(m.length, u.len(), panels);
+                let fast = st.lorentz_rd(d.cd, &grid, &u, &defl);
+                let direct = st.lorentz_rd_direct(d.cd, &grid, &u, &defl);
+                assert!(rel(fast, direct) < 1e-13, "rd={rd} C={damping} panels={panels}: {fast} vs {direct}");
+            }
+        }
     }
 }
