@@ -22,6 +22,14 @@ fn main() {
         for &t in &periods { std::hint::black_box(p.solve(t)); }
         println!("galerkin M={m}: setup {setup:.2} ms, {:.3} ms/period (exact modes {:?})", t0.elapsed().as_secs_f64() * 1e3 / periods.len() as f64, p.exact_modes());
     }
+    // Cost components of one period (1600 outer modes).
+    let t0 = Instant::now();
+    for &t in &periods { std::hint::black_box(tlp_surge::waves::evanescent_wavenumbers(2.0 * std::f64::consts::PI / t, 20.0, 9.81, 1600)); }
+    println!("  of which 1600 evanescent roots: {:.3} ms/period", t0.elapsed().as_secs_f64() * 1e3 / periods.len() as f64);
+    let t0 = Instant::now();
+    let mut buf = vec![0.0; 7];
+    for &t in &periods { for n in 1..1600 { let x = n as f64 * 2.83 + t; for nu in [1.0/6.0, 0.5, 5.0/6.0] { tlp_surge::bessel::bessel_j_orders(nu, x, &mut buf); std::hint::black_box(&buf); } } }
+    println!("  of which 3 x 1600 Bessel runs (7 orders): {:.3} ms/period", t0.elapsed().as_secs_f64() * 1e3 / periods.len() as f64);
     // Reference table (converged).
     let setup = DynamicSetup::new(&g, &d);
     for t in [4.0, 6.0, 8.0, 10.0] {
@@ -42,3 +50,6 @@ fn main() {
         println!("nsum={nsum} ma={:.10} lam={:.10} R={:.12}", f.added_mass(1025.0), f.radiation_damping(1025.0), f.fixed_reflection());
     }
 }
+
+#[allow(dead_code)]
+fn components() {}

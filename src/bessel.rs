@@ -112,11 +112,11 @@ fn hankel_pq(mu: f64, x: f64) -> (f64, f64) {
     (p, q)
 }
 
-/// J_μ(x) from the Hankel expansion alone (x large compared with μ²).
-fn bessel_j_hankel(mu: f64, x: f64) -> f64 {
+/// J_μ(x) from the Hankel expansion alone (x large compared with μ²),
+/// given (sin x, cos x).
+fn bessel_j_hankel(mu: f64, x: f64, (sx, cx): (f64, f64)) -> f64 {
     let (p, q) = hankel_pq(mu, x);
     let phase = (0.5 * mu + 0.25) * PI;
-    let (sx, cx) = x.sin_cos();
     let (sp, cp) = phase.sin_cos();
     let cos_chi = cx * cp + sx * sp;
     let sin_chi = sx * cp - cx * sp;
@@ -130,6 +130,12 @@ fn check_order(nu: f64, x: f64) {
 
 /// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
+    bessel_j_orders_with(nu, x, x.sin_cos(), out)
+}
+
+/// As [`bessel_j_orders`], with `sin_cos = (sin x, cos x)` supplied by a
+/// caller that evaluates several families at the same x.
+pub fn bessel_j_orders_with(nu: f64, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
     check_order(nu, x);
     let count = out.len();
     if count == 0 {
@@ -144,9 +150,9 @@ pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
     }
     let top = nu + (count - 1) as f64;
     if x >= HANKEL_MIN_X && top + 1.0 < x {
-        out[0] = bessel_j_hankel(nu, x);
+        out[0] = bessel_j_hankel(nu, x, sin_cos);
         if count > 1 {
-            out[1] = bessel_j_hankel(nu + 1.0, x);
+            out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos);
         }
         for k in 2..count {
             let mu = nu + (k - 1) as f64;

@@ -222,30 +222,68 @@ fn documented_basis_sizes_reach_1e4() {
     }
 }
 
-/// Richardson extrapolation of plain matching in N with rate N^(-4/3).
-fn plain_extrapolated(g: &Geometry, t: f64) -> [f64; 5] {
-    let a = quantities(&split::solve(&Geometry { modes: 400, ..*g }, t));
-    let b = quantities(&split::solve(&Geometry { modes: 800, ..*g }, t));
+/// Plain matching (split) at N = 400, 800, 1600.
+fn plain_sequence(g: &Geometry, t: f64) -> [[f64; 5]; 3] {
+    [400usize, 800, 1600].map(|n| quantities(&split::solve(&Geometry { modes: n, ..*g }, t)))
+}
+
+/// Richardson extrapolation with rate N^(-4/3) from N = 400 and 800:
+/// X∞ = (X800·800^{4/3} - X400·400^{4/3})/(800^{4/3} - 400^{4/3}).
+fn richardson(x: &[[f64; 5]; 3]) -> [f64; 5] {
     let (wa, wb) = (400f64.powf(4.0 / 3.0), 800f64.powf(4.0 / 3.0));
     let mut out = [0.0; 5];
     for i in 0..5 {
-        out[i] = (b[i] * wb - a[i] * wa) / (wb - wa);
+        out[i] = (x[1][i] * wb - x[0][i] * wa) / (wb - wa);
+    }
+    out
+}
+
+/// Three-point extrapolation X = X∞ + a N^(-4/3) + c N^(-2) from N = 400, 800, 1600.
+fn richardson2(x: &[[f64; 5]; 3]) -> [f64; 5] {
+    let n = [400f64, 800.0, 1600.0];
+    let mut out = [0.0; 5];
+    for i in 0..5 {
+        // Solve the 3×3 system by Cramer's rule.
+        let row = |k: usize| [1.0, n[k].powf(-4.0 / 3.0), n[k].powf(-2.0)];
+        let m = [row(0), row(1), row(2)];
+        let det3 = |m: [[f64; 3]; 3]| {
+            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+        };
+        let mut m0 = m;
+        for k in 0..3 {
+            m0[k][0] = x[k][i];
+        }
+        out[i] = det3(m0) / det3(m);
     }
     out
 }
 
 #[test]
-#[ignore = "plain matching at N = 400 and 800: about a minute in release"]
+#[ignore = "plain matching at N = 400, 800, 1600: about 45 s in release on a shared 2-core machine"]
 fn agrees_with_plain_matching_extrapolated_in_n() {
-    // Base case, T = 2, 4, 8, 10 s: Galerkin M = 9 vs Richardson(400, 800),
-    // 1e-5 (absolute in R, T; relative otherwise).
+    // Base case, T = 2, 4, 8, 10 s, Galerkin M = 9; errors absolute in R, T,
+    // relative in μ_a, λ_r, |F_exc|.
+    // (a) Richardson(400, 800) with the rate N^(-4/3): 1e-5, except μ_a at
+    //     T = 2 s (small, 534 kg/m): there plain matching is still
+    //     pre-asymptotic at N = 400-800 (successive-difference ratios 2.9,
+    //     2.8 instead of 2^{4/3} = 2.52) and the two-point rule is 3.4e-5 off:
+    //     5e-5 for that entry.
+    // (b) Three points (400, 800, 1600) with N^(-4/3) and N^(-2): 1e-5 for
+    //     everything (measured ≤ 4e-7).
     let g = base();
     for &t in &[2.0, 4.0, 8.0, 10.0] {
-        let x = plain_extrapolated(&g, t);
+        let seq = plain_sequence(&g, t);
         let q = quantities(&galerkin::solve(&g, 9, t));
-        let e = max_error(&q, &x);
-        eprintln!("T={t}: Galerkin {q:?}, plain extrapolated {x:?}, error {e:e}");
-        assert!(e < 1e-5, "T={t}: {e:e}");
+        let x1 = richardson(&seq);
+        let x2 = richardson2(&seq);
+        let e2 = max_error(&q, &x2);
+        eprintln!("T={t}: Galerkin {q:?}\n  Richardson(400,800) {x1:?} error {:e}\n  three-point {x2:?} error {e2:e}", max_error(&q, &x1));
+        for i in 0..5 {
+            let e = if i < 2 { (q[i] - x1[i]).abs() } else { ((q[i] - x1[i]) / x1[i]).abs() };
+            let tol = if t == 2.0 && i == 2 { 5e-5 } else { 1e-5 };
+            assert!(e < tol, "T={t} quantity {i}: Galerkin {} vs Richardson {} ({e:e})", q[i], x1[i]);
+        }
+        assert!(e2 < 1e-5, "T={t}: three-point extrapolation off by {e2:e}");
     }
 }
 

@@ -253,18 +253,19 @@ impl Projector {
             return;
         }
         let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
+        let sc = kappa.sin_cos();
+        let ln2k = (2.0 * kappa).ln();
+        let mut pow = [0.0; 3]; // (2κ)^{-ν} per family
         for fam in 0..3 {
             if self.orders[fam] > 0 {
                 buf[fam].resize(self.orders[fam], 0.0);
-                bessel::bessel_j_orders(nus[fam], kappa, &mut buf[fam]);
+                bessel::bessel_j_orders_with(nus[fam], kappa, sc, &mut buf[fam]);
+                pow[fam] = (-nus[fam] * ln2k).exp();
             }
         }
-        self.from_bessel(kappa, buf, out);
-    }
-
-    fn from_bessel(&self, kappa: f64, buf: &[Vec<f64>; 3], out: &mut [f64]) {
         for (o, f) in out.iter_mut().zip(&self.funcs) {
-            *o = f.cos_transform_with(kappa, buf[f.family.index()][2 * f.degree]);
+            let fam = f.family.index();
+            *o = f.scale * pow[fam] * buf[fam][2 * f.degree];
         }
     }
 }
