@@ -50,6 +50,3 @@ fn main() {
         println!("nsum={nsum} ma={:.10} lam={:.10} R={:.12}", f.added_mass(1025.0), f.radiation_damping(1025.0), f.fixed_reflection());
     }
 }
-
-#[allow(dead_code)]
-fn components() {}

@@ -57,7 +57,19 @@
 //! * the gap flow is a projection, not variational: 1–3 orders less accurate
 //!   than μ_a at equal M.
 //!
-//! Not done: the basis is ACB only (no "A alone" option in the public API).
+//! * at M = 9 the eigen-truncated solve has a noise floor of up to ~7e-8 in
+//!   μ_a at T = 2 s in the base case (an eigenvalue sits near the 1e-15 cut;
+//!   GALERKIN.md quotes 6e-9 for numpy), ~1e-6 for the thin body; M = 6 and
+//!   12 are quieter (≤ 1e-10 base).
+//!
+//! Cost (release, shared 2-core machine): ≈ 1 ms per geometry for the
+//! cached gap sums, ≈ 0.5–1 ms per period at M = 9 (1600 outer modes, most
+//! of it Bessel evaluations), against 0.014 ms (N = 15) and ≈ 0.1 ms
+//! (N = 30) for plain split matching.
+//!
+//! Not done: the basis is ACB only (no "A alone" option in the public API);
+//! [`crate::params::FluidMethod`] has no Galerkin variant yet, so
+//! [`super::solve`] does not dispatch here (callers use [`solve`] directly).
 
 use super::{FluidSolution, GapFlow, GapSource};
 use crate::bessel;
