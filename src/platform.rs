@@ -207,6 +207,51 @@ fn lorentz_map(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, g
     Ok((next, c))
 }
 
+/// Anderson step from the last iterates `x` and their images `g` (depth
+/// ≤ 2): minimises |Σ θ_i f_i| with Σ θ_i = 1, f = g - x, and returns
+/// Σ θ_i g_i, or None when fewer than two iterates or the step is unusable.
+fn anderson(x: &[[f64; 2]], g: &[[f64; 2]]) -> Option<[f64; 2]> {
+    let k = x.len();
+    if k < 2 {
+        return None;
+    }
+    let f: Vec<[f64; 2]> = (0..k).map(|i| [g[i][0] - x[i][0], g[i][1] - x[i][1]]).collect();
+    let last = k - 1;
+    // Differences Δf_i = f_last - f_i, i < last; solve min |f_last - Σ γ_i Δf_i|.
+    let d: Vec<[f64; 2]> = (0..last).map(|i| [f[last][0] - f[i][0], f[last][1] - f[i][1]]).collect();
+    let dot = |a: &[f64; 2], b: &[f64; 2]| a[0] * b[0] + a[1] * b[1];
+    let gamma: Vec<f64> = if d.len() == 1 {
+        let den = dot(&d[0], &d[0]);
+        if den <= 0.0 {
+            return None;
+        }
+        vec![dot(&d[0], &f[last]) / den]
+    } else {
+        let (a11, a12, a22) = (dot(&d[0], &d[0]), dot(&d[0], &d[1]), dot(&d[1], &d[1]));
+        let (b1, b2) = (dot(&d[0], &f[last]), dot(&d[1], &f[last]));
+        let det = a11 * a22 - a12 * a12;
+        if det.abs() <= 1e-14 * a11 * a22 {
+            let den = a22;
+            if den <= 0.0 {
+                return None;
+            }
+            vec![0.0, b2 / den]
+        } else {
+            vec![(b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det]
+        }
+    };
+    let mut out = g[last];
+    for (i, gi) in gamma.iter().enumerate() {
+        out[0] -= gi * (g[last][0] - g[i][0]);
+        out[1] -= gi * (g[last][1] - g[i][1]);
+    }
+    if out.iter().all(|v| v.is_finite() && *v >= 0.0) {
+        Some(out)
+    } else {
+        None
+    }
+}
+
 /// Solves the response at one period. `start` warm-starts the Rd iteration
 /// (e.g. from the previous slider position); `None` starts from Rd = 0.
 pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
@@ -233,14 +278,17 @@ pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, s
         wave_force: C64::new(f64::NAN, f64::NAN),
     };
     let mut rd = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
-    let mut relax: f64 = 1.0;
-    let mut prev_change = f64::INFINITY;
-    let mut result: Option<Coupled> = None;
     let mut status = PointStatus::NotConverged;
     let mut iterations = 0;
-    // Two-point secant (Aitken-like) acceleration per component, applied
-    // when successive steps shrink geometrically.
-    let mut hist: Vec<[f64; 2]> = Vec::new();
+    let mut accepted: Option<Coupled> = None;
+    // Anderson acceleration of depth 2 on the 2-vector Rd: x_{k+1} is the
+    // combination of the last images g that minimises the combined residual
+    // f = g - x; for a linear map in 2D it is exact after three steps, so
+    // near the fixed point it converges superlinearly. Falls back to the
+    // plain step when the combination leaves Rd ≥ 0.
+    let mut hist_x: Vec<[f64; 2]> = Vec::with_capacity(3);
+    let mut hist_g: Vec<[f64; 2]> = Vec::with_capacity(3);
+    let mut nudged = false;
     while iterations < MAX_ITERATIONS {
         iterations += 1;
         let (next, c) = match lorentz_map(fluid, setup, &flow, grid, rd) {
@@ -248,7 +296,8 @@ pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, s
             Err(_) => {
                 // Undamped resonance exactly at the current Rd (only possible at
                 // Rd = 0 with no structural damping): nudge Rd once.
-                if rd == [0.0, 0.0] && iterations == 1 && setup.dynamics.cd > 0.0 {
+                if !nudged && rd == [0.0, 0.0] && setup.dynamics.cd > 0.0 {
+                    nudged = true;
                     rd = [1e-9 * setup.dynamics.diameter; 2];
                     continue;
                 }
@@ -258,49 +307,29 @@ pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, s
         };
         let scale = next[0].abs().max(next[1].abs()).max(1e-300);
         let change = (next[0] - rd[0]).abs().max((next[1] - rd[1]).abs()) / scale;
-        result = Some(c);
         if change <= RD_TOLERANCE || setup.dynamics.cd == 0.0 {
-            rd = next;
+            // Report the state evaluated at rd; its image differs by ≤ tolerance.
+            if setup.dynamics.cd == 0.0 {
+                rd = next;
+            }
+            accepted = Some(c);
             status = PointStatus::Converged;
             break;
         }
-        if change > prev_change {
-            relax = (relax * 0.5).max(0.05);
+        accepted = Some(c);
+        hist_x.push(rd);
+        hist_g.push(next);
+        if hist_x.len() > 3 {
+            hist_x.remove(0);
+            hist_g.remove(0);
         }
-        prev_change = change;
-        let mut new_rd = [rd[0] + relax * (next[0] - rd[0]), rd[1] + relax * (next[1] - rd[1])];
-        hist.push(new_rd);
-        if hist.len() == 3 {
-            // Aitken Δ² on each component.
-            let mut acc = new_rd;
-            let mut ok = true;
-            for j in 0..2 {
-                let (x0, x1, x2) = (hist[0][j], hist[1][j], hist[2][j]);
-                let d2 = x2 - 2.0 * x1 + x0;
-                if d2.abs() > 1e-300 {
-                    let v = x2 - (x2 - x1) * (x2 - x1) / d2;
-                    if v.is_finite() && v > 0.0 {
-                        acc[j] = v;
-                    } else {
-                        ok = false;
-                    }
-                } else {
-                    ok = false;
-                }
-            }
-            if ok {
-                new_rd = acc;
-            }
-            hist.clear();
-        }
-        rd = new_rd;
+        rd = anderson(&hist_x, &hist_g).unwrap_or(next);
     }
-    // Re-evaluate at the accepted Rd so every reported quantity belongs to it.
-    let c = match coupled_at(fluid, setup, &flow, rd) {
-        Ok(c) => c,
-        Err(_) => match result {
-            Some(c) => c,
-            None => {
+    let c = match accepted {
+        Some(c) if status == PointStatus::Converged => c,
+        _ => match coupled_at(fluid, setup, &flow, rd) {
+            Ok(c) => c,
+            Err(_) => {
                 out.iterations = iterations;
                 return out;
             }
