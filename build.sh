@@ -187,7 +187,21 @@ cmd_bench() {
     printf '%s\n' "$json" > test-output/bench-browser.json
     log "cargo bench"
     cargo bench 2>&1 | tee test-output/bench-native.txt
-    echo "browser bench (test-output/bench-browser.json):"
+    # native_ratio = browser geometry_ms_median / native median of the same
+    # work (criterion's curve_200_periods/full_recompute_N15), null without it.
+    local est=target/criterion/curve_200_periods/full_recompute_N15/new/estimates.json
+    json="$(EST="$est" node -e '
+        const fs = require("fs");
+        const j = JSON.parse(fs.readFileSync(0, "utf8"));
+        try {
+          const ns = JSON.parse(fs.readFileSync(process.env.EST, "utf8")).median.point_estimate;
+          j.native_ms_median = Math.round(ns / 1e3) / 1e3;
+          j.native_ratio = Math.round(j.geometry_ms_median / (ns / 1e6) * 100) / 100;
+        } catch { j.native_ratio = null; }
+        console.log(JSON.stringify(j, null, 2));
+    ' <<<"$json")"
+    printf '%s\n' "$json" > test-output/bench.json
+    echo "browser bench (test-output/bench.json; native_ratio from cargo bench full_recompute_N15):"
     printf '%s\n' "$json"
 }
 

@@ -41,6 +41,8 @@ const debug = {
   solves: 0,
   skipped: 0,
   redraws: 0,
+  maxRedrawMs: 0,
+  lastRedrawMs: 0,
   ready: false,
   pins: () => app.pins.map((p) => ({ label: p.label, state: { ...p.state }, points: p.points })),
   plots: app.plots,
@@ -454,6 +456,17 @@ function profileData() {
 
 function redraw(rebuild) {
   if (!app.current) return;
+  const t0 = performance.now();
+  try {
+    redrawPlots(rebuild);
+  } finally {
+    const ms = performance.now() - t0;
+    debug.maxRedrawMs = Math.max(debug.maxRedrawMs, ms);
+    debug.lastRedrawMs = ms;
+  }
+}
+
+function redrawPlots(rebuild) {
   const shape = `${app.view.x}|${app.pins.map((p) => p.label).join('\u0001')}`;
   if (shape !== app.plotShape) rebuild = true;
   for (const kind of ['response', 'rt']) {
@@ -487,7 +500,7 @@ function updateNotes() {
   const pr = cur.profile;
   const prof = $('#profile-caption');
   if (pr) {
-    prof.textContent = `at T = ${(+pr.period.toPrecision(6))} s (click a curve to pick another), |S| = ${(+pr.surge.toPrecision(4))} m`;
+    prof.textContent = `T = ${(+pr.period.toPrecision(5))} s, |S| = ${(+pr.surge.toPrecision(4))} m (click a curve for another T)`;
   } else if (cur.profileError) {
     prof.textContent = `at T = ${+cur.profileError.period.toPrecision(6)} s: ${cur.profileError.message}`;
   }
