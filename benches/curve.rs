@@ -3,7 +3,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use tlp_surge::fluid::{full, split};
 use tlp_surge::monolithic;
-use tlp_surge::params::{period_range, Dynamics, Geometry};
+use tlp_surge::params::{period_range, Dynamics, FluidMethod, Geometry};
 use tlp_surge::platform::{respond, DynamicSetup};
 use tlp_surge::sweep::Solver;
 use tlp_surge::tether::TetherGrid;
@@ -14,7 +14,7 @@ fn curves(c: &mut Criterion) {
     let mut group = c.benchmark_group("curve_200_periods");
     group.sample_size(20);
     for n in [15usize, 40] {
-        let g = Geometry { modes: n, ..Geometry::default() };
+        let g = Geometry { modes: n, method: FluidMethod::Plain, ..Geometry::default() };
         group.bench_function(format!("full_recompute_N{n}"), |b| {
             b.iter(|| Solver::new().curve(black_box(&g), &d, &periods).unwrap())
         });
@@ -33,6 +33,22 @@ fn curves(c: &mut Criterion) {
             b.iter(|| periods.iter().map(|&t| split::solve(&g, t)).collect::<Vec<_>>())
         });
     }
+    // The converged default: Galerkin M = 9 (gap modes sized by the inset).
+    let g = Geometry::default();
+    group.bench_function("galerkin_full_recompute_M9", |b| b.iter(|| Solver::new().curve(black_box(&g), &d, &periods).unwrap()));
+    let mut s = Solver::new();
+    s.curve(&g, &d, &periods).unwrap();
+    let mut i = 0u32;
+    group.bench_function("galerkin_dynamics_only_M9", |b| {
+        b.iter(|| {
+            i += 1;
+            let dd = Dynamics { mass: 900.0 + (i % 50) as f64, ..d };
+            s.curve(&g, &dd, &periods).unwrap()
+        })
+    });
+    group.bench_function("galerkin_hydro_only_M9", |b| {
+        b.iter(|| periods.iter().map(|&t| tlp_surge::fluid::solve(&g, t)).collect::<Vec<_>>())
+    });
     group.finish();
 }
 
@@ -40,7 +56,7 @@ fn fluid_paths(c: &mut Criterion) {
     let mut group = c.benchmark_group("one_period_paths");
     let d = Dynamics::default();
     for n in [15usize, 40] {
-        let g = Geometry { modes: n, ..Geometry::default() };
+        let g = Geometry { modes: n, method: FluidMethod::Plain, ..Geometry::default() };
         let setup = DynamicSetup::new(&g, &d);
         let grid = TetherGrid::new(g.gap(), n);
         group.bench_function(format!("split_N{n}"), |b| b.iter(|| split::solve(black_box(&g), 8.0)));

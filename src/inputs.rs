@@ -40,8 +40,12 @@ pub struct Inputs {
     pub damping: f64,
     /// ε (m).
     pub inset: f64,
-    /// N.
+    /// N (plain matching).
     pub modes: f64,
+    /// "galerkin" (default) or "plain".
+    pub method: String,
+    /// Galerkin basis size M.
+    pub basis: f64,
     /// ρw (kg/m³).
     pub water_density: f64,
     /// g (m/s²).
@@ -75,6 +79,8 @@ impl Default for Inputs {
             damping: d.damping,
             inset: d.inset,
             modes: g.modes as f64,
+            method: "galerkin".into(),
+            basis: crate::params::DEFAULT_BASIS as f64,
             water_density: d.water_density,
             gravity: g.gravity,
             periods: None,
@@ -102,7 +108,11 @@ impl Inputs {
             half_width: self.half_width,
             gravity: self.gravity,
             modes: whole("modes", self.modes, 1, crate::params::MAX_MODES)?,
-            method: crate::params::FluidMethod::Plain,
+            method: match self.method.to_ascii_lowercase().as_str() {
+                "plain" => crate::params::FluidMethod::Plain,
+                "galerkin" => crate::params::FluidMethod::Galerkin { basis: whole("basis", self.basis, 1, crate::params::MAX_BASIS)? },
+                other => return Err(ParamError { parameter: "method", message: format!("'{other}' is unknown; valid values are galerkin, plain") }),
+            },
         };
         g.validate()?;
         Ok(g)

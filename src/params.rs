@@ -59,11 +59,38 @@ fn check_range(
 pub const MAX_MODES: usize = 2000;
 
 /// Which fluid solver computes the per-period [`crate::fluid::FluidSolution`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FluidMethod {
-    /// The paper's plain eigenfunction matching with N modes per series.
-    #[default]
+    /// The paper's plain eigenfunction matching with N modes per series
+    /// (`Geometry::modes`); converges like N^(-4/3).
     Plain,
+    /// Singularity-aware Galerkin matching (GALERKIN.md) with `basis`
+    /// functions per half problem; converged answers (the default).
+    Galerkin {
+        /// Basis functions M per half problem.
+        basis: usize,
+    },
+}
+
+/// Default Galerkin basis size M.
+pub const DEFAULT_BASIS: usize = 9;
+/// Largest Galerkin basis size accepted.
+pub const MAX_BASIS: usize = 24;
+
+impl Default for FluidMethod {
+    fn default() -> Self {
+        FluidMethod::Galerkin { basis: DEFAULT_BASIS }
+    }
+}
+
+impl FluidMethod {
+    /// "galerkin" or "plain".
+    pub fn name(&self) -> &'static str {
+        match self {
+            FluidMethod::Plain => "plain",
+            FluidMethod::Galerkin { .. } => "galerkin",
+        }
+    }
 }
 
 /// What the fluid problem depends on.
@@ -85,7 +112,7 @@ pub struct Geometry {
 
 impl Default for Geometry {
     fn default() -> Self {
-        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15, method: FluidMethod::Plain }
+        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15, method: FluidMethod::default() }
     }
 }
 
@@ -114,6 +141,11 @@ impl Geometry {
         }
         if self.modes < 1 || self.modes > MAX_MODES {
             return Err(err("modes", format!("{} is out of range; valid range is 1 to {MAX_MODES}", self.modes)));
+        }
+        if let FluidMethod::Galerkin { basis } = self.method {
+            if !(1..=MAX_BASIS).contains(&basis) {
+                return Err(err("basis", format!("{basis} is out of range; valid range is 1 to {MAX_BASIS}")));
+            }
         }
         Ok(())
     }

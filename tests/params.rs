@@ -14,6 +14,7 @@ fn refused(inp: Inputs, parameter: &str) {
 fn base_case_is_valid() {
     let (g, d, p) = Inputs::default().resolve().unwrap();
     assert_eq!(g, Geometry::default());
+    assert_eq!(g.method, FluidMethod::Galerkin { basis: DEFAULT_BASIS });
     assert_eq!(d, Dynamics::default());
     assert_eq!(p.len(), 50);
     assert_eq!((p[0], p[49]), (2.0, 20.0));
@@ -53,6 +54,9 @@ fn every_invalid_input_names_its_parameter() {
     refused(Inputs { period_min: 0.0, ..base() }, "period-min");
     refused(Inputs { period_min: 10.0, period_max: 5.0, ..base() }, "period-max");
     refused(Inputs { points: 0.0, ..base() }, "points");
+    refused(Inputs { method: "fem".into(), ..base() }, "method");
+    refused(Inputs { basis: 0.0, ..base() }, "basis");
+    refused(Inputs { basis: 99.0, ..base() }, "basis");
 }
 
 #[test]

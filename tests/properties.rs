@@ -29,6 +29,7 @@ proptest! {
             amplitude, youngs: Some(youngs), diameter, cd, cm, damping,
             inset: inset_frac * half_width, modes: modes as f64,
             periods: Some(vec![t1, t1 * 1.37]),
+            method: "plain".into(),
             ..Inputs::default()
         };
         let (g, d, p) = inp.resolve().unwrap();

@@ -5,7 +5,7 @@ use tlp_surge::sweep::{curve, Solver};
 
 #[test]
 fn dynamic_changes_reuse_the_fluid_solution_and_match_a_fresh_solve() {
-    let (g, d, p) = Inputs::default().resolve().unwrap();
+    let (g, d, p) = Inputs { method: "plain".into(), ..Inputs::default() }.resolve().unwrap();
     let mut s = Solver::new();
     s.curve(&g, &d, &p).unwrap();
     assert_eq!(s.fluid_solves, 50);
@@ -37,7 +37,7 @@ fn dynamic_changes_reuse_the_fluid_solution_and_match_a_fresh_solve() {
 
 #[test]
 fn profile_ends_at_the_seabed_and_the_platform() {
-    let (g, d, p) = Inputs::default().resolve().unwrap();
+    let (g, d, p) = Inputs { method: "plain".into(), ..Inputs::default() }.resolve().unwrap();
     let mut s = Solver::new();
     let c = s.curve(&g, &d, &p).unwrap();
     let prof = s.profile(&g, &d, &p, p[20], 41).unwrap();
@@ -47,4 +47,19 @@ fn profile_ends_at_the_seabed_and_the_platform() {
     let s_over_a = c[20].response.unwrap();
     assert!((prof.tether1[40] / d.amplitude - s_over_a).abs() < 1e-9 * s_over_a);
     assert!((prof.tether2[40] / d.amplitude - s_over_a).abs() < 1e-9 * s_over_a);
+}
+
+#[test]
+fn galerkin_is_the_default_and_inset_changes_extend_gap_modes_without_a_fluid_solve() {
+    let (g, d, p) = Inputs { periods: Some(vec![4.0, 10.0]), ..Inputs::default() }.resolve().unwrap();
+    assert_eq!(g.method.name(), "galerkin");
+    let mut s = Solver::new();
+    let c = s.curve(&g, &d, &p).unwrap();
+    // REFERENCE.md converged table: |S|/A with drag at T = 4 and 10 s.
+    assert!((c[0].response.unwrap() - 1.126829).abs() < 1e-4 * 1.126829, "{:?}", c[0].response);
+    assert!((c[1].response.unwrap() - 12.270298).abs() < 1e-4 * 12.270298, "{:?}", c[1].response);
+    let solves = s.fluid_solves;
+    let c2 = s.curve(&g, &Dynamics { inset: 0.3, ..d }, &p).unwrap();
+    assert_eq!(s.fluid_solves, solves, "an inset change must not re-solve the fluid problem");
+    assert!(c2[1].response != c[1].response);
 }

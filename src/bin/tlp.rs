@@ -21,7 +21,10 @@ GEOMETRY (both commands):
   --draft M            draft after pretension d, m (0 < d < h)  [2]
   --half-width M       platform half-width b, m                 [4]
   --gravity M_S2       gravitational acceleration g, m/s^2      [9.81]
-  --modes N            modes per series N (plain matching)      [15]
+  --method NAME        fluid solver: galerkin (converged, GALERKIN.md) or plain
+                       (the paper's eigenfunction matching, N modes)      [galerkin]
+  --basis M            Galerkin basis functions per half problem          [9]
+  --modes N            modes per series N (plain matching only)           [15]
   --water-density KG_M3  water density rho_w, kg/m^3            [1025]
 
 DYNAMICS (curve only):
@@ -45,11 +48,11 @@ PERIODS:
 
 OUTPUT:
   --format json|csv    [json]
-  curve JSON: {\"points\":[{\"period\",\"omega\",\"k\",\"reflection\",\"transmission\",\"response\",\"phase\",
+  curve JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"reflection\",\"transmission\",\"response\",\"phase\",
     \"reflection_no_drag\",\"transmission_no_drag\",\"response_no_drag\",\"rd1\",\"rd2\",\"iterations\",\"converged\",\"status\"}]}
     response = |S|/A; phase of S in degrees relative to the incident elevation at x = 0; rd in m;
     *_no_drag drop the tether loads F_d1, F_d2 and keep the elastic K*.
-  hydro JSON: {\"points\":[{\"period\",\"omega\",\"k\",\"added_mass\",\"radiation_damping\",\"excitation_force\",
+  hydro JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"added_mass\",\"radiation_damping\",\"excitation_force\",
     \"fixed_reflection\",\"fixed_transmission\"}]}  (kg/m, N s/m^2, |F_exc|/A in N/m^2)
 
 Invalid input: exit code 2 and one line on stderr naming the parameter and its valid range.
@@ -86,6 +89,8 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool), ParamError> {
             "--half-width" => "half-width",
             "--gravity" => "gravity",
             "--modes" => "modes",
+            "--method" => "method",
+            "--basis" => "basis",
             "--water-density" => "water-density",
             "--periods" => "periods",
             "--period-min" => "period-min",
@@ -121,6 +126,8 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool), ParamError> {
             "half-width" => inp.half_width = number(key, &value)?,
             "gravity" => inp.gravity = number(key, &value)?,
             "modes" => inp.modes = number(key, &value)?,
+            "method" => inp.method = value,
+            "basis" => inp.basis = number(key, &value)?,
             "water-density" => inp.water_density = number(key, &value)?,
             "periods" => {
                 inp.periods = Some(value.split(',').filter(|s| !s.trim().is_empty()).map(|s| number(key, s)).collect::<Result<Vec<_>, _>>()?)
@@ -190,13 +197,13 @@ fn run(args: &[String]) -> Result<String, ParamError> {
         Command::Curve => {
             let (g, d, p) = inp.resolve()?;
             let points = solver.curve(&g, &d, &p)?;
-            Ok(if csv { to_csv(&points) } else { serde_json::json!({ "points": points }).to_string() + "\n" })
+            Ok(if csv { to_csv(&points) } else { serde_json::json!({ "method": g.method.name(), "points": points }).to_string() + "\n" })
         }
         Command::Hydro => {
             let g = inp.geometry()?;
             let p = inp.period_list()?;
             let points = solver.hydro(&g, &p, inp.water_density)?;
-            Ok(if csv { to_csv(&points) } else { serde_json::json!({ "points": points }).to_string() + "\n" })
+            Ok(if csv { to_csv(&points) } else { serde_json::json!({ "method": g.method.name(), "points": points }).to_string() + "\n" })
         }
     }
 }

@@ -172,6 +172,7 @@ impl FluidSolution {
 pub fn solve(geometry: &Geometry, period: f64) -> FluidSolution {
     match geometry.method {
         crate::params::FluidMethod::Plain => split::solve(geometry, period),
+        crate::params::FluidMethod::Galerkin { basis } => galerkin::solve(geometry, basis, period),
     }
 }
 

@@ -8,8 +8,9 @@ use tlp_surge::tether::TetherGrid;
 
 pub const RHO: f64 = 1025.0;
 
+/// Plain matching with N modes (the paper's method).
 pub fn geometry(h: f64, d: f64, b: f64, n: usize) -> Geometry {
-    Geometry { depth: h, draft: d, half_width: b, modes: n, ..Geometry::default() }
+    Geometry { depth: h, draft: d, half_width: b, modes: n, method: tlp_surge::params::FluidMethod::Plain, ..Geometry::default() }
 }
 
 pub fn nylon() -> Dynamics {
