@@ -90,7 +90,7 @@ test('every preset draws its figure\'s curves', async () => {
       assert.deepEqual(r.pins.map((p) => p.label), ['D = 2.54 cm', 'D = 5.08 cm', 'D = 7.62 cm', 'D = 10.16 cm']);
       // A pin's numbers are the CLI's for its parameters.
       const ref = cli({ depth: 30, diameter: 0.1016, points: 200 });
-      r.pins[3].points.forEach((p, i) => assert.ok(close(p.response, ref[i].response), `fig15 D=10.16 point ${i}`));
+      r.pins[3].points.forEach((p, i) => assert.ok(close(p.response, ref[i].response, 1e-7), `fig15 D=10.16 point ${i}`));
     }
     if (id === 'fig3') {
       assert.deepEqual(r.pins.map((p) => p.state.modes), [5, 10, 15, 20, 30, 40]);
