@@ -16,7 +16,8 @@
 
 use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, Mooring};
-use crate::tether::{Deflection, StringResponse, TetherGrid, TetherModel};
+use crate::tether::prepared::{FastString, PreparedFlow};
+use crate::tether::{Deflection, StringResponse, TetherError, TetherGrid, TetherModel};
 use num_complex::Complex64 as C64;
 
 /// Relative tolerance of the Rd fixed point.
@@ -196,15 +197,79 @@ pub fn surge_without_drag(fluid: &FluidSolution, setup: &DynamicSetup) -> C64 {
     fluid.excitation * (rho * setup.dynamics.amplitude) / lhs
 }
 
-/// One step of the fixed-point map Rd → Rd'.
-fn lorentz_map(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, grid: &TetherGrid, rd: [f64; 2]) -> Result<([f64; 2], Coupled), crate::tether::TetherError> {
+/// What one evaluation of the drag map reports besides Rd'.
+struct Eval {
+    surge: C64,
+    loads: [C64; 2],
+}
+
+/// One step of the fixed-point map Rd → Rd' (direct path, all modes).
+fn lorentz_map(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, grid: &TetherGrid, rd: [f64; 2]) -> Result<([f64; 2], Eval), TetherError> {
     let c = coupled_at(fluid, setup, flow, rd)?;
     let cd = setup.dynamics.cd;
     let next = [
         c.strings[0].lorentz_rd(cd, grid, &c.flow[0], &c.deflections[0]),
         c.strings[1].lorentz_rd(cd, grid, &c.flow[1], &c.deflections[1]),
     ];
-    Ok((next, c))
+    Ok((next, Eval { surge: c.surge, loads: c.loads }))
+}
+
+/// Gap flows of both tethers tabulated on a grid: `flows[j] = [scattering
+/// per unit A, radiation per unit S]`. Depends on the fluid solution, the
+/// inset and the grid only, so a curve can cache it across mass, amplitude,
+/// material, diameter, Cd, Cm and damping changes.
+#[derive(Clone, Debug)]
+pub struct PreparedTethers {
+    /// Per tether: [scattering, radiation].
+    pub flows: [[PreparedFlow; 2]; 2],
+}
+
+impl PreparedTethers {
+    /// Tabulates the gap flow of `fluid` at both tethers.
+    pub fn new(fluid: &FluidSolution, inset: f64, grid: &TetherGrid) -> Self {
+        let b = fluid.geometry.half_width;
+        let one = |x: f64| {
+            let (s, r) = fluid.gap_velocity(x);
+            [PreparedFlow::new(grid, &s), PreparedFlow::new(grid, &r)]
+        };
+        PreparedTethers { flows: [one(-b + inset), one(b - inset)] }
+    }
+}
+
+/// One step of the drag map on prepared tables; `Ok(None)` when the mode
+/// expansion is not valid at this Rd (caller falls back to the direct path).
+fn prepared_map(fluid: &FluidSolution, setup: &DynamicSetup, tables: &PreparedTethers, grid: &TetherGrid, rd: [f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError> {
+    let omega = fluid.omega;
+    let rho = setup.dynamics.water_density;
+    let a = C64::new(setup.dynamics.amplitude, 0.0);
+    let zero = C64::new(0.0, 0.0);
+    let one = C64::new(1.0, 0.0);
+    let mut strings = Vec::with_capacity(2);
+    let mut ends = Vec::with_capacity(2);
+    let mut load_sc = [zero; 2];
+    let mut load_rad = [zero; 2];
+    for j in 0..2 {
+        let [sc, rad] = &tables.flows[j];
+        let Some(fs) = FastString::new(&setup.tether, omega, rd[j], sc)? else {
+            return Ok(None);
+        };
+        let (es, er) = (fs.ends(sc), fs.ends(rad));
+        load_sc[j] = fs.load(sc, &es, zero);
+        load_rad[j] = fs.load(rad, &er, one);
+        strings.push(fs);
+        ends.push((es, er));
+    }
+    let lhs = C64::new(setup.mooring.stiffness - omega * omega * setup.dynamics.mass, 0.0) - fluid.radiation * rho - load_rad[0] - load_rad[1];
+    let surge = (fluid.excitation * rho * a + (load_sc[0] + load_sc[1]) * a) / lhs;
+    let cd = setup.dynamics.cd;
+    let mut next = [0.0; 2];
+    for j in 0..2 {
+        let [sc, rad] = &tables.flows[j];
+        let (es, er) = &ends[j];
+        next[j] = strings[j].lorentz_rd(cd, grid, sc, es, a, rad, er, surge, surge);
+    }
+    let loads = [load_sc[0] * a + load_rad[0] * surge, load_sc[1] * a + load_rad[1] * surge];
+    Ok(Some((next, Eval { surge, loads })))
 }
 
 /// Anderson step from the last iterates `x` and their images `g` (depth
@@ -231,11 +296,10 @@ fn anderson(x: &[[f64; 2]], g: &[[f64; 2]]) -> Option<[f64; 2]> {
         let (b1, b2) = (dot(&d[0], &f[last]), dot(&d[1], &f[last]));
         let det = a11 * a22 - a12 * a12;
         if det.abs() <= 1e-14 * a11 * a22 {
-            let den = a22;
-            if den <= 0.0 {
+            if a22 <= 0.0 {
                 return None;
             }
-            vec![0.0, b2 / den]
+            vec![0.0, b2 / a22]
         } else {
             vec![(b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det]
         }
@@ -252,71 +316,49 @@ fn anderson(x: &[[f64; 2]], g: &[[f64; 2]]) -> Option<[f64; 2]> {
     }
 }
 
-/// Solves the response at one period. `start` warm-starts the Rd iteration
-/// (e.g. from the previous slider position); `None` starts from Rd = 0.
-pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
-    let flow = TetherFlow::new(fluid, setup);
-    let a = setup.dynamics.amplitude;
-    let s_nd = surge_without_drag(fluid, setup);
-    let rho = setup.dynamics.water_density;
-    let far = |s: C64| (fluid.scatter_reflected * a + fluid.radiation_reflected * s, fluid.scatter_transmitted * a + fluid.radiation_transmitted * s);
-    let (r_nd, t_nd) = far(s_nd);
-    let mut out = PointResponse {
-        period: fluid.period,
-        omega: fluid.omega,
-        k: fluid.k,
-        surge: C64::new(f64::NAN, f64::NAN),
-        surge_no_drag: s_nd,
-        reflected: C64::new(f64::NAN, f64::NAN),
-        transmitted: C64::new(f64::NAN, f64::NAN),
-        reflected_no_drag: r_nd,
-        transmitted_no_drag: t_nd,
-        rd: [f64::NAN; 2],
-        iterations: 0,
-        status: PointStatus::TetherResonance,
-        tether_loads: [C64::new(f64::NAN, f64::NAN); 2],
-        wave_force: C64::new(f64::NAN, f64::NAN),
-    };
+/// Outcome of the drag iteration: accepted Rd, the evaluation there,
+/// iterations and status; `Ok(None)` when the map asked for a fallback.
+type Iterated = Result<Option<([f64; 2], Option<Eval>, usize, PointStatus)>, TetherError>;
+
+/// Drives the Rd fixed point for any implementation of the map.
+fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
     let mut rd = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
-    let mut status = PointStatus::NotConverged;
-    let mut iterations = 0;
-    let mut accepted: Option<Coupled> = None;
-    // Anderson acceleration of depth 2 on the 2-vector Rd: x_{k+1} is the
-    // combination of the last images g that minimises the combined residual
-    // f = g - x; for a linear map in 2D it is exact after three steps, so
-    // near the fixed point it converges superlinearly. Falls back to the
-    // plain step when the combination leaves Rd ≥ 0.
-    let mut hist_x: Vec<[f64; 2]> = Vec::with_capacity(3);
-    let mut hist_g: Vec<[f64; 2]> = Vec::with_capacity(3);
+    let cd = setup.dynamics.cd;
+    // Anderson acceleration of depth 2 on the 2-vector Rd: for a linear map
+    // in 2D it is exact after three steps, so near the fixed point it
+    // converges superlinearly. Falls back to the plain step when the
+    // combination leaves Rd ≥ 0.
+    let mut hist_x: Vec<[f64; 2]> = Vec::with_capacity(4);
+    let mut hist_g: Vec<[f64; 2]> = Vec::with_capacity(4);
     let mut nudged = false;
+    let mut last: Option<Eval> = None;
+    let mut iterations = 0;
     while iterations < MAX_ITERATIONS {
         iterations += 1;
-        let (next, c) = match lorentz_map(fluid, setup, &flow, grid, rd) {
-            Ok(v) => v,
-            Err(_) => {
-                // Undamped resonance exactly at the current Rd (only possible at
-                // Rd = 0 with no structural damping): nudge Rd once.
-                if !nudged && rd == [0.0, 0.0] && setup.dynamics.cd > 0.0 {
+        let (next, eval) = match map(rd) {
+            Ok(Some(v)) => v,
+            Ok(None) => return Ok(None),
+            Err(e) => {
+                // Undamped resonance exactly at Rd = 0 with no structural
+                // damping: nudge Rd once, the drag damps it.
+                if !nudged && rd == [0.0, 0.0] && cd > 0.0 {
                     nudged = true;
                     rd = [1e-9 * setup.dynamics.diameter; 2];
                     continue;
                 }
-                out.iterations = iterations;
-                return out;
+                return Err(e);
             }
         };
         let scale = next[0].abs().max(next[1].abs()).max(1e-300);
         let change = (next[0] - rd[0]).abs().max((next[1] - rd[1]).abs()) / scale;
-        if change <= RD_TOLERANCE || setup.dynamics.cd == 0.0 {
-            // Report the state evaluated at rd; its image differs by ≤ tolerance.
-            if setup.dynamics.cd == 0.0 {
-                rd = next;
-            }
-            accepted = Some(c);
-            status = PointStatus::Converged;
-            break;
+        if cd == 0.0 {
+            return Ok(Some((next, Some(eval), iterations, PointStatus::Converged)));
         }
-        accepted = Some(c);
+        if change <= RD_TOLERANCE {
+            // The state evaluated at rd; its image differs by ≤ the tolerance.
+            return Ok(Some((rd, Some(eval), iterations, PointStatus::Converged)));
+        }
+        last = Some(eval);
         hist_x.push(rd);
         hist_g.push(next);
         if hist_x.len() > 3 {
@@ -325,26 +367,76 @@ pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, s
         }
         rd = anderson(&hist_x, &hist_g).unwrap_or(next);
     }
-    let c = match accepted {
-        Some(c) if status == PointStatus::Converged => c,
-        _ => match coupled_at(fluid, setup, &flow, rd) {
-            Ok(c) => c,
-            Err(_) => {
-                out.iterations = iterations;
-                return out;
-            }
-        },
-    };
-    let (r, t) = far(c.surge);
-    out.surge = c.surge;
-    out.reflected = r;
-    out.transmitted = t;
+    // Not converged: report the last evaluated state (at the previous iterate).
+    let rd_last = *hist_x.last().unwrap_or(&rd);
+    Ok(Some((rd_last, last, iterations, PointStatus::NotConverged)))
+}
+
+/// A response with only the no-drag part filled (drag part NaN, resonance).
+fn no_drag_response(fluid: &FluidSolution, setup: &DynamicSetup) -> PointResponse {
+    let a = setup.dynamics.amplitude;
+    let s_nd = surge_without_drag(fluid, setup);
+    let nan = C64::new(f64::NAN, f64::NAN);
+    PointResponse {
+        period: fluid.period,
+        omega: fluid.omega,
+        k: fluid.k,
+        surge: nan,
+        surge_no_drag: s_nd,
+        reflected: nan,
+        transmitted: nan,
+        reflected_no_drag: fluid.scatter_reflected * a + fluid.radiation_reflected * s_nd,
+        transmitted_no_drag: fluid.scatter_transmitted * a + fluid.radiation_transmitted * s_nd,
+        rd: [f64::NAN; 2],
+        iterations: 0,
+        status: PointStatus::TetherResonance,
+        tether_loads: [nan; 2],
+        wave_force: nan,
+    }
+}
+
+fn finish(fluid: &FluidSolution, setup: &DynamicSetup, mut out: PointResponse, rd: [f64; 2], eval: Eval, iterations: usize, status: PointStatus) -> PointResponse {
+    let a = setup.dynamics.amplitude;
+    let s = eval.surge;
+    out.surge = s;
+    out.reflected = fluid.scatter_reflected * a + fluid.radiation_reflected * s;
+    out.transmitted = fluid.scatter_transmitted * a + fluid.radiation_transmitted * s;
     out.rd = rd;
     out.iterations = iterations;
     out.status = status;
-    out.tether_loads = c.loads;
-    out.wave_force = (fluid.excitation * a + fluid.radiation * c.surge) * rho;
+    out.tether_loads = eval.loads;
+    out.wave_force = (fluid.excitation * a + fluid.radiation * s) * setup.dynamics.water_density;
     out
+}
+
+/// Solves the response at one period by the direct path (all gap modes
+/// summed at every iteration): the reference for [`respond_prepared`].
+/// `start` warm-starts the Rd iteration; `None` starts from Rd = 0.
+pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
+    let flow = TetherFlow::new(fluid, setup);
+    let out = no_drag_response(fluid, setup);
+    match iterate(setup, start, |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
+        Ok(Some((rd, eval, it, status))) => {
+            let eval = match eval {
+                Some(e) => e,
+                None => return PointResponse { iterations: it, ..out },
+            };
+            finish(fluid, setup, out, rd, eval, it, status)
+        }
+        _ => out,
+    }
+}
+
+/// Solves the response at one period on prepared tether tables (fast path;
+/// falls back to [`respond`] where the mode expansion is not valid).
+pub fn respond_prepared(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
+    let out = no_drag_response(fluid, setup);
+    match iterate(setup, start, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
+        Ok(Some((rd, Some(eval), it, status))) => finish(fluid, setup, out, rd, eval, it, status),
+        Ok(Some((_, None, it, _))) => PointResponse { iterations: it, ..out },
+        Ok(None) => respond(fluid, setup, grid, start),
+        Err(_) => out,
+    }
 }
 
 /// Tether deflection Z_j(z) (m, complex) at heights `z` (m, -h ≤ z ≤ -d) for

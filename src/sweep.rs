@@ -12,7 +12,7 @@
 
 use crate::fluid::FluidSolution;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{respond, tether_profile, DynamicSetup, PointResponse, PointStatus};
+use crate::platform::{respond, respond_prepared, tether_profile, DynamicSetup, PointResponse, PointStatus, PreparedTethers};
 use crate::tether::TetherGrid;
 use serde::Serialize;
 
@@ -136,6 +136,9 @@ pub struct Solver {
     fluid: Vec<FluidSolution>,
     grid: Option<TetherGrid>,
     warm: Vec<Option<[f64; 2]>>,
+    /// Tether tables per period and the inset they were built for.
+    prepared: Vec<PreparedTethers>,
+    prepared_inset: Option<f64>,
     last: Vec<PointResponse>,
     /// Number of single-period fluid problems solved so far.
     pub fluid_solves: u64,
@@ -161,6 +164,8 @@ impl Solver {
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
             self.warm = vec![None; periods.len()];
+            self.prepared.clear();
+            self.prepared_inset = None;
         }
         Ok(&self.fluid)
     }
@@ -186,12 +191,17 @@ impl Solver {
         let modes = self.fluid[0].gap_modes();
         if self.grid.as_ref().map(|g| (g.length, g.modes)) != Some((geometry.gap(), modes)) {
             self.grid = Some(TetherGrid::new(geometry.gap(), modes));
+            self.prepared.clear();
         }
         let grid = self.grid.as_ref().expect("grid built above");
+        if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
+            self.prepared = self.fluid.iter().map(|f| PreparedTethers::new(f, dynamics.inset, grid)).collect();
+            self.prepared_inset = Some(dynamics.inset);
+        }
         let mut out = Vec::with_capacity(periods.len());
         self.last.clear();
         for (i, f) in self.fluid.iter().enumerate() {
-            let p = respond(f, &setup, grid, self.warm[i]);
+            let p = respond_prepared(f, &setup, grid, &self.prepared[i], self.warm[i]);
             if p.converged() {
                 self.warm[i] = Some(p.rd);
             }

@@ -182,3 +182,30 @@ fn papers_trends_in_the_base_case() {
         last_t = t;
     }
 }
+
+#[test]
+fn prepared_fast_path_equals_the_direct_path() {
+    use tlp_surge::params::Geometry;
+    // Plain N = 15 (no mode expansion) and the Galerkin default (hundreds of
+    // gap modes, expansion in use), several insets, damping and materials.
+    let cases = [
+        (geometry(20.0, 2.0, 4.0, 15), nylon()),
+        (Geometry::default(), nylon()),
+        (Geometry::default(), Dynamics { inset: 0.4, damping: 20.0, ..with_material("gfrp") }),
+        (Geometry { depth: 10.0, draft: 1.0, half_width: 2.0, ..Geometry::default() }, Dynamics { amplitude: 0.5, ..with_material("polyethylene") }),
+    ];
+    for (g, d) in cases {
+        let setup = DynamicSetup::new(&g, &d);
+        for &t in &[2.0, 5.0, 9.5, 16.0] {
+            let mut f = tlp_surge::fluid::solve(&g, t);
+            f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+            let grid = TetherGrid::new(g.gap(), f.gap_modes());
+            let tables = PreparedTethers::new(&f, d.inset, &grid);
+            let fast = respond_prepared(&f, &setup, &grid, &tables, None);
+            let direct = respond(&f, &setup, &grid, None);
+            assert!(fast.converged() && direct.converged());
+            assert!((fast.surge - direct.surge).norm() < 1e-10 * direct.surge.norm(), "{:?} T={t}: {} vs {}", g.method, fast.surge, direct.surge);
+            assert!(rel(fast.rd[0], direct.rd[0]) < 1e-10 && rel(fast.rd[1], direct.rd[1]) < 1e-10, "Rd {:?} vs {:?}", fast.rd, direct.rd);
+        }
+    }
+}

@@ -23,6 +23,11 @@
 //! `λ_m² + a² = 0`) has no bounded solution; it is reported as
 //! [`TetherError::StringResonance`], never divided by zero.
 
+mod grid;
+pub mod prepared;
+
+pub use grid::{gauss_legendre, TetherGrid};
+
 use crate::params::{Dynamics, Geometry, Mooring};
 use crate::waves;
 use num_complex::Complex64 as C64;
@@ -55,94 +60,6 @@ pub fn expm1c(z: C64) -> C64 {
     let (s, c) = z.im.sin_cos();
     let h = (0.5 * z.im).sin();
     C64::new(z.re.exp_m1() * c - 2.0 * h * h, z.re.exp() * s)
-}
-
-/// Composite Gauss–Legendre nodes on the tether, with the gap modes
-/// tabulated at the nodes. Depends on the geometry only.
-#[derive(Clone, Debug)]
-pub struct TetherGrid {
-    /// Heights above the seabed s = z + h (m).
-    pub s: Vec<f64>,
-    /// Quadrature weights (m).
-    pub weights: Vec<f64>,
-    /// cos(λ_m s_q), row-major q * modes + m.
-    pub cos_table: Vec<f64>,
-    /// Gap modes tabulated.
-    pub modes: usize,
-    /// Tether length ℓ (m).
-    pub length: f64,
-    /// Number of equal panels.
-    pub panels: usize,
-    /// Node offsets inside a panel, (ξ + 1)/2 · H (m).
-    pub local: Vec<f64>,
-}
-
-/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
-pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = vec![0.0; n];
-    let mut w = vec![0.0; n];
-    for i in 0..n.div_ceil(2) {
-        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            // After the recurrence p1 = P_n(z), p0 = P_{n-1}(z).
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let kf = k as f64;
-                let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
-            z -= dz;
-            if dz.abs() < 1e-16 {
-                break;
-            }
-        }
-        x[i] = -z;
-        x[n - 1 - i] = z;
-        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
-        w[i] = wi;
-        w[n - 1 - i] = wi;
-    }
-    (x, w)
-}
-
-/// Gauss points per panel of the tether quadrature.
-const GAUSS_ORDER: usize = 8;
-
-impl TetherGrid {
-    /// Grid for `modes` gap modes on a tether of length ℓ: equal panels of
-    /// 8 Gauss points, about 1.3 panels per wavelength of the highest mode and
-    /// at least 12 (measured: Rd within 2e-9 of a 200-panel grid for N = 15).
-    pub fn new(gap_length: f64, modes: usize) -> Self {
-        let panels = ((2 * modes + 2) / 3).max(12);
-        Self::with_panels(gap_length, modes, panels)
-    }
-
-    /// Grid with an explicit panel count (used by convergence tests).
-    pub fn with_panels(gap_length: f64, modes: usize, panels: usize) -> Self {
-        let (gx, gw) = gauss_legendre(GAUSS_ORDER);
-        let h = gap_length / panels as f64;
-        let mut s = Vec::with_capacity(panels * GAUSS_ORDER);
-        let mut weights = Vec::with_capacity(panels * GAUSS_ORDER);
-        for p in 0..panels {
-            let a = p as f64 * h;
-            for (xi, wi) in gx.iter().zip(&gw) {
-                s.push(a + 0.5 * h * (xi + 1.0));
-                weights.push(0.5 * h * wi);
-            }
-        }
-        let mut cos_table = Vec::with_capacity(s.len() * modes);
-        for &sq in &s {
-            for m in 0..modes {
-                cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
-            }
-        }
-        let local = gx.iter().map(|xi| 0.5 * h * (xi + 1.0)).collect();
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, local }
-    }
 }
 
 /// Tether constants that do not depend on frequency.
@@ -259,6 +176,11 @@ impl StringResponse {
         Ok(StringResponse { omega, rd, a, forcing, modal_gain, deflection_load, half_tanh, denom, length: l })
     }
 
+    /// Tether length ℓ (m).
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
     /// Solves the string for flow modes `u` (m/s) and top motion `top` (m).
     pub fn solve(&self, u: &[C64], top: C64) -> Deflection {
         let mut alpha = Vec::with_capacity(u.len());
@@ -304,10 +226,9 @@ impl StringResponse {
     /// The Lorentz drag coefficient implied by flow `u` and deflection,
     /// `(4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m), integrated on `grid`.
     ///
-    /// Fast path: `e^{-a s}` at the nodes comes from one exponential per
-    /// panel and per in-panel offset (equal panels), and `e^{-a(ℓ-s)}` from
-    /// the mirrored node (the grid is symmetric). Tested against
-    /// [`StringResponse::lorentz_rd_direct`].
+    /// Fast path: `e^{-a s}` and `e^{-a(ℓ-s)}` at the nodes come from
+    /// [`TetherGrid::decays`] (one exponential per panel level and offset).
+    /// Tested against [`StringResponse::lorentz_rd_direct`].
     pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
         let nm = u.len().min(grid.modes);
         let iw = C64::new(0.0, self.omega);
@@ -325,20 +246,9 @@ impl StringResponse {
         let inv_d = 1.0 / self.denom;
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
-        let h = grid.length / grid.panels as f64;
-        let local: Vec<C64> = grid.local.iter().map(|&o| (-self.a * o).exp()).collect();
-        let step = (-self.a * h).exp();
         let e_l = (-self.a * grid.length).exp();
-        // x_q = e^{-a s_q} for every node, in order.
+        let (x, y) = grid.decays(self.a);
         let n = grid.s.len();
-        let mut x = Vec::with_capacity(n);
-        let mut pf = C64::new(1.0, 0.0);
-        for _ in 0..grid.panels {
-            for l in &local {
-                x.push(pf * l);
-            }
-            pf *= step;
-        }
         let (mut num, mut den) = (0.0, 0.0);
         for q in 0..n {
             let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
@@ -347,8 +257,7 @@ impl StringResponse {
                 vr += vm.re * c;
                 vi += vm.im * c;
             }
-            let xq = x[q];
-            let yq = x[n - 1 - q]; // e^{-a(ℓ - s_q)}
+            let (xq, yq) = (x[q], y[q]); // e^{-a s_q}, e^{-a(ℓ - s_q)}
             // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
             let v = C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l);
             let v2 = v.norm_sqr();

@@ -1,0 +1,186 @@
+//! Quadrature grids on the tether: composite Gauss–Legendre panels, equal
+//! panels for a few gap modes, geometrically graded towards the platform
+//! (s = ℓ) for many, with the gap modes tabulated at the nodes.
+//!
+//! s = z + h is the height above the seabed (m), 0 ≤ s ≤ ℓ. Panels are
+//! listed bottom to top; each has a *level*, and all panels of one level have
+//! the same length, so `e^{-a s}` at the nodes needs one exponential per
+//! level offset (see `StringResponse::lorentz_rd`).
+
+use crate::waves;
+use std::f64::consts::PI;
+
+/// Composite Gauss–Legendre nodes on the tether, with the gap modes
+/// tabulated at the nodes. Depends on the geometry (ℓ) and mode count only.
+#[derive(Clone, Debug)]
+pub struct TetherGrid {
+    /// Heights above the seabed s = z + h (m), panel by panel, bottom to top.
+    pub s: Vec<f64>,
+    /// Quadrature weights (m).
+    pub weights: Vec<f64>,
+    /// cos(λ_m s_q), row-major q * modes + m.
+    pub cos_table: Vec<f64>,
+    /// Gap modes tabulated.
+    pub modes: usize,
+    /// Tether length ℓ (m).
+    pub length: f64,
+    /// Panels bottom to top: (start s (m), level).
+    pub panels: Vec<(f64, usize)>,
+    /// Panel length of each level (m).
+    pub level_length: Vec<f64>,
+    /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
+    pub fractions: Vec<f64>,
+}
+
+/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n.div_ceil(2) {
+        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            // After the recurrence p1 = P_n(z), p0 = P_{n-1}(z).
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let kf = k as f64;
+                let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[i] = wi;
+        w[n - 1 - i] = wi;
+    }
+    (x, w)
+}
+
+/// Gauss points per panel of the tether quadrature.
+pub const GAUSS_ORDER: usize = 8;
+
+/// Above this many gap modes the grid is graded towards the platform.
+pub const GRADED_ABOVE: usize = 48;
+
+impl TetherGrid {
+    /// Default grid for `modes` gap modes on a tether of length ℓ.
+    /// Up to [`GRADED_ABOVE`] modes: equal panels, about 1.3 per wavelength of
+    /// the highest mode and at least 12 (Rd within 5e-9 of a 200-panel grid for
+    /// N = 15). Above: 16 equal panels, the top one graded geometrically
+    /// towards the platform down to panels of 2ℓ/modes (the finest scale the
+    /// modes resolve; there the flow varies on the inset scale).
+    pub fn new(gap_length: f64, modes: usize) -> Self {
+        if modes <= GRADED_ABOVE {
+            Self::with_panels(gap_length, modes, ((2 * modes + 2) / 3).max(12))
+        } else {
+            Self::graded(gap_length, modes, 16, 2.0 * gap_length / modes as f64)
+        }
+    }
+
+    /// Equal panels (used by convergence tests).
+    pub fn with_panels(gap_length: f64, modes: usize, panels: usize) -> Self {
+        let h = gap_length / panels as f64;
+        let list = (0..panels).map(|p| (p as f64 * h, 0)).collect();
+        Self::build(gap_length, modes, list, vec![h])
+    }
+
+    /// `coarse` equal panels, the top one split into panels of halving
+    /// length H/2, H/4, …, H/2^K, H/2^K with H/2^K ≤ `finest`.
+    pub fn graded(gap_length: f64, modes: usize, coarse: usize, finest: f64) -> Self {
+        let h = gap_length / coarse as f64;
+        let mut k = 0usize;
+        while h / 2f64.powi(k as i32) > finest && k < 40 {
+            k += 1;
+        }
+        let mut level_length = vec![h];
+        let mut list: Vec<(f64, usize)> = (0..coarse - 1).map(|p| (p as f64 * h, 0)).collect();
+        let mut start = (coarse - 1) as f64 * h;
+        for lev in 1..=k {
+            let len = h / 2f64.powi(lev as i32);
+            level_length.push(len);
+            list.push((start, lev));
+            start += len;
+        }
+        if k > 0 {
+            list.push((start, k));
+        } else {
+            list.push((start, 0));
+        }
+        Self::build(gap_length, modes, list, level_length)
+    }
+
+    fn build(gap_length: f64, modes: usize, panels: Vec<(f64, usize)>, level_length: Vec<f64>) -> Self {
+        let (gx, gw) = gauss_legendre(GAUSS_ORDER);
+        let fractions: Vec<f64> = gx.iter().map(|x| 0.5 * (x + 1.0)).collect();
+        let mut s = Vec::with_capacity(panels.len() * GAUSS_ORDER);
+        let mut weights = Vec::with_capacity(panels.len() * GAUSS_ORDER);
+        for &(a, lev) in &panels {
+            let len = level_length[lev];
+            for (f, wi) in fractions.iter().zip(&gw) {
+                s.push(a + f * len);
+                weights.push(0.5 * len * wi);
+            }
+        }
+        let mut cos_table = Vec::with_capacity(s.len() * modes);
+        for &sq in &s {
+            for m in 0..modes {
+                cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
+            }
+        }
+        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.s.len()
+    }
+
+    /// True when the grid has no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.s.is_empty()
+    }
+
+    /// `(e^{-a s_q}, e^{-a(ℓ - s_q)})` at every node with one exponential per
+    /// level and offset (products along the panels; |·| ≤ 1 for Re a ≥ 0).
+    pub fn decays(&self, a: num_complex::Complex64) -> (Vec<num_complex::Complex64>, Vec<num_complex::Complex64>) {
+        use num_complex::Complex64 as C64;
+        let levels = self.level_length.len();
+        let nf = self.fractions.len();
+        let mut local = vec![C64::new(0.0, 0.0); levels * nf];
+        let mut step = vec![C64::new(0.0, 0.0); levels];
+        for (lev, &len) in self.level_length.iter().enumerate() {
+            for (i, f) in self.fractions.iter().enumerate() {
+                local[lev * nf + i] = (-a * (f * len)).exp();
+            }
+            step[lev] = (-a * len).exp();
+        }
+        let n = self.s.len();
+        let mut x = vec![C64::new(0.0, 0.0); n];
+        let mut y = vec![C64::new(0.0, 0.0); n];
+        // Bottom to top: e^{-a start}; top to bottom: e^{-a(ℓ - end)}.
+        let mut base = C64::new(1.0, 0.0);
+        for (p, &(_, lev)) in self.panels.iter().enumerate() {
+            for i in 0..nf {
+                x[p * nf + i] = base * local[lev * nf + i];
+            }
+            base *= step[lev];
+        }
+        let mut base = C64::new(1.0, 0.0);
+        for (p, &(_, lev)) in self.panels.iter().enumerate().rev() {
+            for i in 0..nf {
+                // ℓ - s = (ℓ - end) + (1 - f) len, and 1 - f_i = f_{nf-1-i}.
+                y[p * nf + i] = base * local[lev * nf + (nf - 1 - i)];
+            }
+            base *= step[lev];
+        }
+        (x, y)
+    }
+}

@@ -1,0 +1,223 @@
+//! Fast tether evaluation for many gap modes, for the Rd fixed point.
+//!
+//! The particular solution `Z_p = f Σ_m γ_m u_m Y_m`, `γ_m = 1/(T*(λ_m² + a²))`,
+//! depends on Rd through f and a², so summed directly it costs
+//! nodes × modes per drag iteration. Here the first [`LOW_MODES`] modes are
+//! kept exact and the rest expanded,
+//! `γ_m = (1/T*) Σ_p (-a²)^p / λ_m^{2p+2}` (p < [`TAIL_TERMS`]),
+//! with the mode sums `E_p(s) = Σ_{m ≥ L} u_m cos(λ_m s)/λ_m^{2p+2}` tabulated
+//! once per (period, tether) at the quadrature nodes, with the flow itself
+//! U(s) and the end values. A drag iteration then costs
+//! nodes × (L + TAIL_TERMS), independent of the number of gap modes.
+//!
+//! Validity: the expansion is used only while `|a²| / λ_L² ≤` [`TAIL_RATIO`]
+//! (truncation ≤ ratio^TAIL_TERMS = 1e-16 relative); otherwise
+//! [`FastString::new`] returns `Ok(None)` and the caller uses the direct path
+//! ([`super::StringResponse`]). Everything is linear in the flow, so tables are
+//! built per unit incident amplitude (scattering) and per unit surge
+//! (radiation) and scaled at use.
+
+use super::{StringResponse, TetherError, TetherGrid, TetherModel};
+use crate::waves;
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+
+/// Gap modes handled exactly at every drag iteration.
+pub const LOW_MODES: usize = 16;
+/// Terms of the 1/(λ² + a²) expansion for the other modes.
+pub const TAIL_TERMS: usize = 4;
+/// Largest |a²|/λ_L² for which the expansion is used.
+pub const TAIL_RATIO: f64 = 1e-4;
+
+/// One gap flow `U = Σ u_m Y_m` tabulated for fast tether evaluation.
+#[derive(Clone, Debug)]
+pub struct PreparedFlow {
+    /// u_m for m < L (m/s per unit amplitude).
+    pub low: Vec<C64>,
+    /// U(s_q) at the grid nodes.
+    pub nodes: Vec<C64>,
+    /// E_p(s_q), row-major q * TAIL_TERMS + p (empty without a tail).
+    pub tail_nodes: Vec<C64>,
+    /// E_p(0) = Σ_{m≥L} u_m / λ_m^{2p+2}.
+    pub tail_bottom: [C64; TAIL_TERMS],
+    /// E_p(ℓ) = Σ_{m≥L} (-1)^m u_m / λ_m^{2p+2}.
+    pub tail_top: [C64; TAIL_TERMS],
+    /// λ_L² (1/m²), +∞ without a tail.
+    pub first_tail_lambda2: f64,
+}
+
+impl PreparedFlow {
+    /// Tabulates `u` (all its modes, at most `grid.modes`) on `grid`.
+    pub fn new(grid: &TetherGrid, u: &[C64]) -> Self {
+        let nm = u.len().min(grid.modes);
+        let low_n = nm.min(LOW_MODES);
+        let n = grid.len();
+        let zero = C64::new(0.0, 0.0);
+        let inv: Vec<f64> = (low_n..nm).map(|m| 1.0 / waves::gap_wavenumber(m, grid.length).powi(2)).collect();
+        let has_tail = nm > low_n;
+        let mut nodes = vec![zero; n];
+        let mut tail_nodes = vec![zero; if has_tail { n * TAIL_TERMS } else { 0 }];
+        // Scaled tail coefficients u_m / λ^{2p+2}, per p.
+        let mut coef = vec![[zero; TAIL_TERMS]; nm - low_n];
+        let mut tail_bottom = [zero; TAIL_TERMS];
+        let mut tail_top = [zero; TAIL_TERMS];
+        for (i, m) in (low_n..nm).enumerate() {
+            let mut w = u[m] * inv[i];
+            for p in 0..TAIL_TERMS {
+                coef[i][p] = w;
+                tail_bottom[p] += w;
+                if m % 2 == 0 {
+                    tail_top[p] += w;
+                } else {
+                    tail_top[p] -= w;
+                }
+                w *= inv[i];
+            }
+        }
+        for q in 0..n {
+            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
+            let (mut ur, mut ui) = (0.0, 0.0);
+            for (um, c) in u[..nm].iter().zip(row) {
+                ur += um.re * c;
+                ui += um.im * c;
+            }
+            nodes[q] = C64::new(ur, ui);
+            if has_tail {
+                let mut acc = [(0.0, 0.0); TAIL_TERMS];
+                for (cm, c) in coef.iter().zip(&row[low_n..]) {
+                    for p in 0..TAIL_TERMS {
+                        acc[p].0 += cm[p].re * c;
+                        acc[p].1 += cm[p].im * c;
+                    }
+                }
+                for p in 0..TAIL_TERMS {
+                    tail_nodes[q * TAIL_TERMS + p] = C64::new(acc[p].0, acc[p].1);
+                }
+            }
+        }
+        let first_tail_lambda2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { f64::INFINITY };
+        PreparedFlow { low: u[..low_n].to_vec(), nodes, tail_nodes, tail_bottom, tail_top, first_tail_lambda2 }
+    }
+}
+
+/// The string at one frequency and Rd, in the reduced form.
+#[derive(Clone, Debug)]
+pub struct FastString {
+    /// The exact transfer for the low modes (a, f, loads, resonance checks).
+    pub exact: StringResponse,
+    /// f (-a²)^p / T* for the tail terms.
+    pub tail_coef: [C64; TAIL_TERMS],
+}
+
+/// End values of the particular solution of one flow: (α_1, Z_p(0), Z_p(ℓ)).
+#[derive(Clone, Copy, Debug)]
+pub struct Ends {
+    /// Amplitude of the uniform mode α_1 (m).
+    pub alpha0: C64,
+    /// Z_p at the seabed (m).
+    pub bottom: C64,
+    /// Z_p at the platform (m).
+    pub top: C64,
+}
+
+impl FastString {
+    /// `Ok(None)` when the expansion is not accurate for this a (use the
+    /// direct path); errors on a string resonance of the low modes.
+    pub fn new(model: &TetherModel, omega: f64, rd: f64, flow: &PreparedFlow) -> Result<Option<Self>, TetherError> {
+        let exact = StringResponse::new(model, omega, rd, flow.low.len())?;
+        let a2 = exact.a * exact.a;
+        if a2.norm() > TAIL_RATIO * flow.first_tail_lambda2 {
+            return Ok(None);
+        }
+        let mut tail_coef = [C64::new(0.0, 0.0); TAIL_TERMS];
+        let mut c = exact.forcing / model.pretension;
+        for t in tail_coef.iter_mut() {
+            *t = c;
+            c *= -a2;
+        }
+        Ok(Some(FastString { exact, tail_coef }))
+    }
+
+    /// (α_1, Z_p(0), Z_p(ℓ)) of `flow` (per its unit amplitude).
+    pub fn ends(&self, flow: &PreparedFlow) -> Ends {
+        let f = self.exact.forcing;
+        let mut bottom = C64::new(0.0, 0.0);
+        let mut top = C64::new(0.0, 0.0);
+        for (m, (um, gm)) in flow.low.iter().zip(&self.exact.modal_gain).enumerate() {
+            let am = f * um * gm;
+            bottom += am;
+            if m % 2 == 0 {
+                top += am;
+            } else {
+                top -= am;
+            }
+        }
+        for p in 0..TAIL_TERMS {
+            bottom += self.tail_coef[p] * flow.tail_bottom[p];
+            top += self.tail_coef[p] * flow.tail_top[p];
+        }
+        Ends { alpha0: f * flow.low[0] * self.exact.modal_gain[0], bottom, top }
+    }
+
+    /// Load on the platform (N/m) of `flow` with top motion `top` (m).
+    pub fn load(&self, flow: &PreparedFlow, ends: &Ends, top: C64) -> C64 {
+        let s = &self.exact;
+        let l = s.length();
+        let integral = ends.alpha0 * l + (top - ends.top - ends.bottom) * s.half_tanh;
+        s.forcing * flow.low[0] * l + s.deflection_load * integral
+    }
+
+    /// Lorentz Rd (m) of the total flow `ks·sc + kr·rad` with top motion
+    /// `top`; `ends_*` are [`FastString::ends`] of each flow.
+    #[allow(clippy::too_many_arguments)]
+    pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, sc: &PreparedFlow, ends_sc: &Ends, ks: C64, rad: &PreparedFlow, ends_rad: &Ends, kr: C64, top: C64) -> f64 {
+        let s = &self.exact;
+        let iw = C64::new(0.0, s.omega);
+        let nl = sc.low.len().min(rad.low.len());
+        let mut alpha = [C64::new(0.0, 0.0); LOW_MODES];
+        for m in 0..nl {
+            alpha[m] = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
+        }
+        let has_tail = !sc.tail_nodes.is_empty() && !rad.tail_nodes.is_empty();
+        let mut cs = [C64::new(0.0, 0.0); TAIL_TERMS];
+        let mut cr = [C64::new(0.0, 0.0); TAIL_TERMS];
+        for p in 0..TAIL_TERMS {
+            cs[p] = iw * self.tail_coef[p] * ks;
+            cr[p] = iw * self.tail_coef[p] * kr;
+        }
+        let zb = ends_sc.bottom * ks + ends_rad.bottom * kr;
+        let zt = ends_sc.top * ks + ends_rad.top * kr;
+        let inv_d = 1.0 / s.denom;
+        let top_c = iw * (top - zt) * inv_d;
+        let bottom_c = iw * zb * inv_d;
+        let e_l = (-s.a * grid.length).exp();
+        let (x, y) = grid.decays(s.a);
+        let (mut num, mut den) = (0.0, 0.0);
+        for q in 0..grid.len() {
+            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nl];
+            let (mut vr, mut vi) = (0.0, 0.0);
+            for (am, c) in alpha[..nl].iter().zip(row) {
+                vr += am.re * c;
+                vi += am.im * c;
+            }
+            let mut v = C64::new(vr, vi) + sc.nodes[q] * ks + rad.nodes[q] * kr;
+            if has_tail {
+                let ts = &sc.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
+                let tr = &rad.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
+                for p in 0..TAIL_TERMS {
+                    v += cs[p] * ts[p] + cr[p] * tr[p];
+                }
+            }
+            let (xq, yq) = (x[q], y[q]);
+            v += top_c * (yq - xq * e_l) - bottom_c * (xq - yq * e_l);
+            let v2 = v.norm_sqr();
+            let w = grid.weights[q];
+            den += w * v2;
+            num += w * v2 * v2.sqrt();
+        }
+        if den == 0.0 {
+            return 0.0;
+        }
+        4.0 * cd / (3.0 * PI * s.omega) * num / den
+    }
+}
