@@ -148,39 +148,56 @@ impl TetherGrid {
         self.s.is_empty()
     }
 
-    /// `(e^{-a s_q}, e^{-a(ℓ - s_q)})` at every node with one exponential per
-    /// level and offset (products along the panels; |·| ≤ 1 for Re a ≥ 0).
-    pub fn decays(&self, a: num_complex::Complex64) -> (Vec<num_complex::Complex64>, Vec<num_complex::Complex64>) {
+    /// Calls `f(q, e^{-a s_q}, e^{-a(ℓ - s_q)})` for every node q in order,
+    /// with one exponential per level and offset and products along the
+    /// panels (|·| ≤ 1 for Re a ≥ 0); no allocation for up to 16 levels.
+    #[inline]
+    pub fn for_each_node(&self, a: num_complex::Complex64, mut f: impl FnMut(usize, num_complex::Complex64, num_complex::Complex64)) {
         use num_complex::Complex64 as C64;
+        const NF: usize = GAUSS_ORDER;
+        const STACK_LEVELS: usize = 16;
         let levels = self.level_length.len();
-        let nf = self.fractions.len();
-        let mut local = vec![C64::new(0.0, 0.0); levels * nf];
-        let mut step = vec![C64::new(0.0, 0.0); levels];
+        let zero = C64::new(0.0, 0.0);
+        let mut local_stack = [zero; NF * STACK_LEVELS];
+        let mut step_stack = [zero; STACK_LEVELS];
+        let mut local_heap = Vec::new();
+        let mut step_heap = Vec::new();
+        let (local, step): (&mut [C64], &mut [C64]) = if levels <= STACK_LEVELS {
+            (&mut local_stack[..NF * levels], &mut step_stack[..levels])
+        } else {
+            local_heap.resize(NF * levels, zero);
+            step_heap.resize(levels, zero);
+            (&mut local_heap, &mut step_heap)
+        };
         for (lev, &len) in self.level_length.iter().enumerate() {
-            for (i, f) in self.fractions.iter().enumerate() {
-                local[lev * nf + i] = (-a * (f * len)).exp();
+            for (i, fr) in self.fractions.iter().enumerate() {
+                local[lev * NF + i] = (-a * (fr * len)).exp();
             }
             step[lev] = (-a * len).exp();
         }
-        let n = self.s.len();
-        let mut x = vec![C64::new(0.0, 0.0); n];
-        let mut y = vec![C64::new(0.0, 0.0); n];
-        // Bottom to top: e^{-a start}; top to bottom: e^{-a(ℓ - end)}.
-        let mut base = C64::new(1.0, 0.0);
+        let e_l = (-a * self.length).exp();
+        let mut base = C64::new(1.0, 0.0); // e^{-a start}
         for (p, &(_, lev)) in self.panels.iter().enumerate() {
-            for i in 0..nf {
-                x[p * nf + i] = base * local[lev * nf + i];
+            let end = base * step[lev]; // e^{-a end}
+            let top = e_l / end; // e^{-a(ℓ - end)}
+            let loc = &local[lev * NF..(lev + 1) * NF];
+            for i in 0..NF {
+                // ℓ - s = (ℓ - end) + (1 - f_i) len, and 1 - f_i = f_{NF-1-i}.
+                f(p * NF + i, base * loc[i], top * loc[NF - 1 - i]);
             }
-            base *= step[lev];
+            base = end;
         }
-        let mut base = C64::new(1.0, 0.0);
-        for (p, &(_, lev)) in self.panels.iter().enumerate().rev() {
-            for i in 0..nf {
-                // ℓ - s = (ℓ - end) + (1 - f) len, and 1 - f_i = f_{nf-1-i}.
-                y[p * nf + i] = base * local[lev * nf + (nf - 1 - i)];
-            }
-            base *= step[lev];
-        }
+    }
+
+    /// `(e^{-a s_q}, e^{-a(ℓ - s_q)})` at every node (see
+    /// [`TetherGrid::for_each_node`]).
+    pub fn decays(&self, a: num_complex::Complex64) -> (Vec<num_complex::Complex64>, Vec<num_complex::Complex64>) {
+        let mut x = Vec::with_capacity(self.len());
+        let mut y = Vec::with_capacity(self.len());
+        self.for_each_node(a, |_, xq, yq| {
+            x.push(xq);
+            y.push(yq);
+        });
         (x, y)
     }
 }

@@ -247,24 +247,23 @@ impl StringResponse {
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
         let e_l = (-self.a * grid.length).exp();
-        let (x, y) = grid.decays(self.a);
-        let n = grid.s.len();
         let (mut num, mut den) = (0.0, 0.0);
-        for q in 0..n {
+        let v_modal = &*v_modal;
+        grid.for_each_node(self.a, |q, xq, yq| {
+            // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
             let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
             let (mut vr, mut vi) = (0.0, 0.0);
             for (vm, c) in v_modal.iter().zip(row) {
                 vr += vm.re * c;
                 vi += vm.im * c;
             }
-            let (xq, yq) = (x[q], y[q]); // e^{-a s_q}, e^{-a(ℓ - s_q)}
             // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
             let v = C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l);
             let v2 = v.norm_sqr();
             let w = grid.weights[q];
             den += w * v2;
             num += w * v2 * v2.sqrt();
-        }
+        });
         if den == 0.0 {
             return 0.0;
         }

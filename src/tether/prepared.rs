@@ -191,9 +191,9 @@ impl FastString {
         let top_c = iw * (top - zt) * inv_d;
         let bottom_c = iw * zb * inv_d;
         let e_l = (-s.a * grid.length).exp();
-        let (x, y) = grid.decays(s.a);
         let (mut num, mut den) = (0.0, 0.0);
-        for q in 0..grid.len() {
+        let alpha = &alpha;
+        grid.for_each_node(s.a, |q, xq, yq| {
             let row = &grid.cos_table[q * grid.modes..q * grid.modes + nl];
             let (mut vr, mut vi) = (0.0, 0.0);
             for (am, c) in alpha[..nl].iter().zip(row) {
@@ -208,13 +208,12 @@ impl FastString {
                     v += cs[p] * ts[p] + cr[p] * tr[p];
                 }
             }
-            let (xq, yq) = (x[q], y[q]);
             v += top_c * (yq - xq * e_l) - bottom_c * (xq - yq * e_l);
             let v2 = v.norm_sqr();
             let w = grid.weights[q];
             den += w * v2;
             num += w * v2 * v2.sqrt();
-        }
+        });
         if den == 0.0 {
             return 0.0;
         }
