@@ -3,11 +3,12 @@ import uPlot from './vendor/uPlot.esm.js';
 import { SolverClient } from './client.js';
 import {
   MATERIALS, PARAMS, XAXES, DEFAULTS, VIEW_DEFAULTS, toInputs, encodeHash, decodeHash, PRESETS, presetStates,
+  geometryKey, previewInputs,
 } from './model.js';
 
-// Set to true once the solver accepts `method` ("galerkin" | "plain"): shows
-// the "paper's truncation" toggle, which sends method "plain" with N = 15.
-const SUPPORTS_METHOD = false;
+// The "paper's truncation" toggle: method "plain" (eigenfunction matching with
+// N = the modes slider, 15 by default) instead of the converged "galerkin".
+const SUPPORTS_METHOD = true;
 
 const $ = (sel) => document.querySelector(sel);
 const PROFILE_POINTS = 101;
@@ -27,6 +28,8 @@ const app = {
   work: 0, // outstanding operations
   idleWaiters: [],
   lastHash: '',
+  seq: 0, // solveCurrent calls; only the newest result is labelled final
+  finalGeometry: null, // geometryKey of the last converged (main-solver) result
 };
 
 // ------------------------------------------------------------------ debug
@@ -39,6 +42,8 @@ const debug = {
   error: null,
   isIdle: false,
   solves: 0,
+  previews: 0,
+  final: false,
   skipped: 0,
   redraws: 0,
   maxRedrawMs: 0,
@@ -122,7 +127,6 @@ function buildControls() {
     t.closest('.param').hidden = false;
     t.addEventListener('change', () => {
       app.state.method = t.checked ? 'plain' : 'galerkin';
-      if (t.checked) app.state.modes = 15;
       syncControls();
       solveCurrent();
     });
@@ -145,6 +149,10 @@ function syncControls() {
   $('#in-youngs_gpa').value = fmtNum(s.youngs_gpa);
   $('#in-tether_density').value = fmtNum(s.tether_density);
   $('#in-x').value = app.view.x;
+  const paper = $('#in-paper');
+  if (paper) paper.checked = s.method === 'plain';
+  const modesRow = document.querySelector('.param[data-key="modes"]');
+  if (modesRow) modesRow.classList.toggle('inactive', s.method !== 'plain');
 }
 
 function setParam(key, value) {
@@ -184,11 +192,55 @@ function profileReq() {
   return { at: app.view.at, npoints: PROFILE_POINTS };
 }
 
+function methodLabel(state, final) {
+  if (state.method === 'plain') return `plain matching, N = ${state.modes} (the paper's truncation)`;
+  return final ? 'converged (Galerkin, M = 9)' : 'preview: plain matching N = 15, refining to the converged solution…';
+}
+
+function show(res, state, inputs, final) {
+  app.error = null;
+  debug.error = null;
+  app.current = { state, inputs, points: res.points, profile: res.profile, profileError: res.profileError, final };
+  debug.lastInputs = inputs;
+  debug.lastPoints = res.points;
+  debug.lastProfile = res.profile;
+  debug.final = final;
+  $('#method-state').textContent = methodLabel(state, final);
+  $('#method-state').classList.toggle('preview', !final);
+  showError(null);
+  redraw(false);
+}
+
+function fail(res) {
+  app.error = res.error;
+  debug.error = res.error;
+  showError(res.error);
+}
+
+// A converged (Galerkin) curve after a geometry change costs more than a
+// frame, so a plain N = 15 preview (its own solver and fluid cache) is drawn
+// first and labelled as such; the converged curve replaces it. Only the
+// newest request's converged result is labelled final.
 async function solveCurrent() {
+  const seq = ++app.seq;
   begin();
   try {
     const state = { ...app.state };
     const inputs = toInputs(state);
+    const key = geometryKey(state);
+    if (state.method !== 'plain' && key !== app.finalGeometry) {
+      const pre = await app.client.request({ kind: 'curve', solver: 'preview', inputs: previewInputs(inputs), profile: profileReq() }, { coalesce: true });
+      if (pre.superseded) {
+        debug.skipped += 1;
+        return;
+      }
+      debug.previews += 1;
+      if (!pre.ok) {
+        fail(pre);
+        return;
+      }
+      if (seq === app.seq) show(pre, state, inputs, false);
+    }
     const res = await app.client.request({ kind: 'curve', inputs, profile: profileReq() }, { coalesce: true });
     if (res.superseded) {
       debug.skipped += 1;
@@ -197,19 +249,11 @@ async function solveCurrent() {
     debug.solves += 1;
     debug.fluid_solves = res.fluid_solves;
     if (!res.ok) {
-      app.error = res.error;
-      debug.error = res.error;
-      showError(res.error);
+      fail(res);
       return;
     }
-    app.error = null;
-    debug.error = null;
-    app.current = { state, inputs, points: res.points, profile: res.profile, profileError: res.profileError };
-    debug.lastInputs = inputs;
-    debug.lastPoints = res.points;
-    debug.lastProfile = res.profile;
-    showError(null);
-    redraw(false);
+    app.finalGeometry = key;
+    show(res, state, inputs, seq === app.seq);
   } finally {
     end();
   }

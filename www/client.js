@@ -23,8 +23,8 @@ export class SolverClient {
     const c = new SolverClient(mode);
     if (mode === 'direct') {
       await init(DIST ? { module_or_path: DIST.wasm() } : undefined);
-      c.solver = new TlpSolver();
-      c.send = (req) => setTimeout(() => c.receive(compute(c.solver, req)), 0);
+      c.solvers = { main: new TlpSolver(), preview: new TlpSolver() };
+      c.send = (req) => setTimeout(() => c.receive(compute(c.solvers, req)), 0);
     } else {
       const url = DIST ? DIST.workerUrl() : new URL('./worker.js', import.meta.url);
       const w = new Worker(url, DIST ? undefined : { type: 'module' });

@@ -12,10 +12,15 @@ function errorOf(e) {
 }
 
 /**
- * req: {id, kind: 'curve', inputs, profile?: {at, npoints}}
+ * solvers: {main, preview} TlpSolvers, each with its own fluid cache (the
+ * preview one serves the quick plain-N drafts shown while a converged curve
+ * is computed, so the two never evict each other's cache).
+ * req: {id, kind: 'curve', solver?: 'main'|'preview', inputs, profile?: {at, npoints}}
  * -> {id, ok, points, profile, fluid_solves, ms} or {id, ok: false, error, fluid_solves}
+ * fluid_solves always counts the main solver's fluid solves.
  */
-export function compute(solver, req) {
+export function compute(solvers, req) {
+  const solver = req.solver === 'preview' ? solvers.preview : solvers.main;
   const t0 = performance.now();
   try {
     const curve = solver.curve(req.inputs);
@@ -36,9 +41,9 @@ export function compute(solver, req) {
     }
     return {
       id: req.id, ok: true, points: curve.points, profile, profileError,
-      fluid_solves: solver.fluid_solves, ms: performance.now() - t0,
+      fluid_solves: solvers.main.fluid_solves, ms: performance.now() - t0,
     };
   } catch (e) {
-    return { id: req.id, ok: false, error: errorOf(e), fluid_solves: solver.fluid_solves, ms: performance.now() - t0 };
+    return { id: req.id, ok: false, error: errorOf(e), fluid_solves: solvers.main.fluid_solves, ms: performance.now() - t0 };
   }
 }

@@ -41,6 +41,9 @@ export const DEFAULTS = Object.freeze({
   diameter: 0.0508, cd: 1, cm: 2, damping: 0, inset: 0.1, modes: 15,
   period_min: 2, period_max: 20, points: 200,
   water_density: 1025, gravity: 9.81,
+  // 'galerkin': converged (GALERKIN.md, M = 9); 'plain': the paper's
+  // eigenfunction matching with N = `modes`.
+  method: 'galerkin',
 });
 
 // View settings kept in the hash beside the parameters.
@@ -64,7 +67,7 @@ export function toInputs(s) {
   } else {
     inp.material = s.material;
   }
-  if (s.method) inp.method = s.method;
+  inp.method = s.method || 'galerkin';
   return inp;
 }
 
@@ -81,7 +84,6 @@ export function diff(s) {
   for (const k of STATE_KEYS) {
     if (s[k] !== DEFAULTS[k]) out[k] = s[k];
   }
-  if (s.method) out.method = s.method;
   return out;
 }
 
@@ -114,10 +116,10 @@ export function decodeHash(hash) {
       try {
         const o = JSON.parse(v);
         const ps = { ...DEFAULTS };
-        for (const [pk, pv] of Object.entries(o)) if (pk in DEFAULTS || pk === 'method') ps[pk] = pv;
+        for (const [pk, pv] of Object.entries(o)) if (pk in DEFAULTS) ps[pk] = pv;
         pins.push({ label: String(o.label ?? 'pin'), state: ps });
       } catch { /* ignore a broken pin */ }
-    } else if (k in DEFAULTS || k === 'method') state[k] = parseValue(k, v);
+    } else if (k in DEFAULTS) state[k] = parseValue(k, v);
   }
   return { state, view, pins };
 }
@@ -126,7 +128,7 @@ const fmt = (v) => String(+v.toPrecision(6));
 
 // The paper's figure studies: every value of `vary` becomes one pinned curve.
 export const PRESETS = [
-  { id: 'fig3', title: 'Fig 3: R against N', extra: { mass: 100 }, vary: 'modes', values: [5, 10, 15, 20, 30, 40], label: (v) => `N = ${v}` },
+  { id: 'fig3', title: 'Fig 3: R against N (plain matching)', extra: { mass: 100, method: 'plain' }, vary: 'modes', values: [5, 10, 15, 20, 30, 40], label: (v) => `N = ${v}` },
   { id: 'fig4', title: 'Figs 4-5: half-width b', extra: {}, vary: 'half_width', values: [2, 4, 6, 8], label: (v) => `b = ${fmt(v)} m` },
   { id: 'fig6', title: 'Figs 6-7: draft d', extra: {}, vary: 'draft', values: [1, 2, 4, 6], label: (v) => `d = ${fmt(v)} m` },
   { id: 'fig8', title: 'Figs 8-9: mass M', extra: {}, vary: 'mass', values: [500, 1000, 3000, 5000], label: (v) => `M = ${fmt(v)} kg/m` },
@@ -143,4 +145,14 @@ export function presetStates(preset) {
     current: base,
     curves: preset.values.map((v) => ({ label: preset.label(v), state: { ...base, [preset.vary]: v } })),
   };
+}
+
+/** The inputs that decide the fluid problem (a change needs a fluid solve). */
+export function geometryKey(s) {
+  return JSON.stringify([s.depth, s.draft, s.half_width, s.gravity, s.period_min, s.period_max, s.points, s.method, s.method === 'plain' ? s.modes : 0]);
+}
+
+/** The quick preview of a converged (Galerkin) request: plain matching, N = 15. */
+export function previewInputs(inputs) {
+  return { ...inputs, method: 'plain', modes: 15 };
 }

@@ -102,13 +102,13 @@ export const FLAG = {
   material: 'material', youngs: 'youngs', tether_density: 'tether-density', diameter: 'diameter', cd: 'cd',
   cm: 'cm', damping: 'damping', inset: 'inset', modes: 'modes', water_density: 'water-density',
   gravity: 'gravity', period_min: 'period-min', period_max: 'period-max', points: 'points',
+  method: 'method', basis: 'basis',
 };
 
 /** `tlp curve` for a solver `inputs` object; returns its points. */
 export function cli(inputs) {
   const args = ['curve', '--format', 'json'];
   for (const [k, v] of Object.entries(inputs)) {
-    if (k === 'method') continue;
     if (!FLAG[k]) throw new Error(`no CLI flag for ${k}`);
     args.push(`--${FLAG[k]}`, String(v));
   }
