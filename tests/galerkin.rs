@@ -431,3 +431,42 @@ fn gap_flow_extension_is_consistent() {
     let (ub, _) = f.gap_velocity(b - 0.1);
     assert!((ua[0] - ub[0]).norm() <= 1e-15 * ua[0].norm());
 }
+
+#[test]
+fn fast_band_agrees_with_exact_sums() {
+    // The default asymptotic band (GALERKIN.md §1.7: Hankel expansion, mode
+    // dependence in scalar sums, Nsum < m ≤ N2) against the reference path
+    // that sums every outer mode to the same N2 term by term with exact
+    // Bessel values (same closed-form tail). Errors absolute in R, T,
+    // relative in μ_a, λ_r, |F_exc|; T = 2..20 s. Tolerances are the solve's
+    // noise floors, not the band's error:
+    // * base M = 6, 12; shallow, deep draft M = 9: 1e-9 (measured ≤ 3e-11);
+    // * base M = 9: 2e-8 (measured 6e-9, μ_a at T = 2.5 s: the eigenvalue
+    //   near the 1e-15 cut, see tail_makes_results_independent_of_nsum);
+    // * thin b = 0.05 and deep h = 50, M = 9: 1e-6 (measured ≤ 6e-7; the
+    //   exact path itself moves by up to 2e-6 between Nsum = 100 and 400).
+    let cases = [
+        (base(), 6usize, 1e-9),
+        (base(), 12, 1e-9),
+        (geo(5.0, 1.0, 4.0), 9, 1e-9),
+        (geo(20.0, 6.0, 4.0), 9, 1e-9),
+        (base(), 9, 2e-8),
+        (geo(20.0, 2.0, 0.05), 9, 1e-6),
+        (geo(50.0, 2.0, 4.0), 9, 1e-6),
+    ];
+    let periods = [2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0];
+    for (g, m, tol) in cases {
+        let fast = GalerkinProblem::new(&g, m);
+        let exact = GalerkinProblem::with_exact_sums(&g, m);
+        assert_eq!(exact.exact_modes().0, exact.outer_modes());
+        assert_eq!(fast.outer_modes(), exact.outer_modes());
+        assert!(fast.exact_modes().0 < fast.outer_modes());
+        let mut worst: f64 = 0.0;
+        for &t in &periods {
+            let e = max_error(&quantities(&fast.solve(t)), &quantities(&exact.solve(t)));
+            assert!(e < tol, "h={} d={} b={} M={m} T={t}: fast vs exact sums {e:e}", g.depth, g.draft, g.half_width);
+            worst = worst.max(e);
+        }
+        eprintln!("h={} d={} b={} M={m}: fast vs exact sums {worst:e}", g.depth, g.draft, g.half_width);
+    }
+}

@@ -91,6 +91,9 @@ pub const MAX_EXACT_MODES: usize = 200_000;
 pub const GAP_MODES_RANGE: (usize, usize) = (16, 1200);
 /// Hankel terms β_0..β_{HANKEL_TERMS-1} used in the closed-form tails.
 const HANKEL_TERMS: usize = 6;
+/// Relative size (against the leading Hankel term) below which a higher
+/// Hankel order is dropped from the asymptotic band sums.
+const BAND_TOL: f64 = 1e-12;
 /// Relative eigenvalue cut of the truncated solve.
 const EIGEN_CUT: f64 = 1e-15;
 
@@ -280,6 +283,39 @@ impl Projector {
             *o = f.scale * pow[fam] * buf[fam][2 * f.degree];
         }
     }
+
+    /// `factor × e^{-y} ∫_0^1 w_i cosh yt dt` for every function, one scaled-I
+    /// run per family.
+    fn cosh_transforms_scaled(&self, y: f64, factor: f64) -> Vec<f64> {
+        if y == 0.0 {
+            return self.funcs.iter().map(|f| factor * f.cos_transform_at_zero()).collect();
+        }
+        let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
+        let mut buf = [[0.0f64; 64]; 3];
+        let mut pow = [0.0; 3];
+        let mut long: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        for fam in 0..3 {
+            let n = self.orders[fam];
+            if n > 0 {
+                if n <= 64 {
+                    bessel::bessel_i_scaled_orders(nus[fam], y, &mut buf[fam][..n]);
+                } else {
+                    long[fam] = vec![0.0; n];
+                    bessel::bessel_i_scaled_orders(nus[fam], y, &mut long[fam]);
+                }
+                pow[fam] = (2.0 * y).powf(-nus[fam]);
+            }
+        }
+        self.funcs
+            .iter()
+            .map(|f| {
+                let fam = f.family.index();
+                let v = if self.orders[fam] <= 64 { buf[fam][2 * f.degree] } else { long[fam][2 * f.degree] };
+                let sign = if f.degree % 2 == 0 { 1.0 } else { -1.0 };
+                factor * sign * f.scale * pow[fam] * v
+            })
+            .collect()
+    }
 }
 
 /// Process-wide table of `J_{ν+k}(mπ)` (k < orders) per family, grown on
@@ -457,53 +493,114 @@ fn oscillating_sum(s: f64, theta: f64, n0: usize) -> C64 {
     zn / one_minus * total
 }
 
-/// Closed-form tails of the outer-mode sums for one period:
+/// Phases y of the outer-mode sums `Σ D_n K_n^{-q} e^{iK_n y}`: 0, 2ℓ, h+ℓ,
+/// d, 2h (indices into [`ModeSums`]).
+const NY: usize = 5;
+const Y_0: usize = 0;
+const Y_2L: usize = 1;
+const Y_HL: usize = 2;
+const Y_D: usize = 3;
+const Y_2H: usize = 4;
+/// Hankel products CO_p, CS_p for p < NP.
+const NP: usize = 2 * HANKEL_TERMS - 1;
+/// Every exponent is q = r/3. Kernel: q = σ+1+p with σ = ν_i+ν_j ∈
+/// {1/3, …, 5/3}, so r ∈ [R_MIN, R_MAX].
+const R_MIN: usize = 4;
+const R_MAX: usize = 8 + 3 * (NP - 1);
+/// V_i: q = ν+3/2+k, ν ∈ {1/6, 1/2, 5/6}, so r ∈ [RV_MIN, RV_MAX].
+const RV_MIN: usize = 5;
+const RV_MAX: usize = 7 + 3 * (HANKEL_TERMS - 1);
+/// W_self: q = 2.
+const R_WSELF: usize = 6;
+const NR: usize = R_MAX + 1;
+/// Largest 3s of the E(s, θ) sums of the closed-form tail (s = 1+q+t, t ≤ 4).
+const S3_MAX: usize = R_MAX + 3 + 12;
+
+/// Whether the sum at (phase y, exponent r/3) is used.
+fn needed(y: usize, r: usize) -> bool {
+    match y {
+        Y_0 | Y_2L => (R_MIN..=R_MAX).contains(&r),
+        Y_HL | Y_D => (RV_MIN..=RV_MAX).contains(&r),
+        _ => r == R_WSELF,
+    }
+}
+
+/// `Σ D_n K_n^{-r/3} e^{i K_n y}` over a range of outer modes, [y][r].
+type ModeSums = [[C64; NR]; NY];
+
+/// Closed-form tails of the outer-mode sums:
 /// `T(q, y) = Σ_{m ≥ n0} D_n K_n^{-q} e^{i K_n y}` (n = m + 1 the mode,
 /// K_n h ≈ mπ - νh/(mπ)), from the large-m expansion
 /// `D_n K_n^{-q} ≈ (2/h)(mπ/h)^{-1-q}(1 + (2+q) c_K/m²)`, c_K = νh/π², and
-/// `e^{iK y} ≈ e^{imπy/h} e^{-iνy/(mπ)}` expanded to (1/m)^4.
+/// `e^{iK y} ≈ e^{imπy/h} e^{-iνy/(mπ)}` expanded to (1/m)^4. The sums
+/// `E(s, πy/h) = Σ_{m≥n0} m^{-s} e^{iπym/h}` do not depend on the period and
+/// are cached; per period only the (1/m)^t coefficients change.
+#[derive(Debug)]
 struct OuterTail {
     depth: f64,
-    nu: f64,
-    n0: usize,
+    ys: [f64; NY],
+    /// E(s3/3, πy/h), [y][s3] (zero where unused).
+    e: Vec<Vec<C64>>,
+    /// (2/h)(π/h)^{-1-r/3}.
+    pref: Vec<f64>,
 }
 
 impl OuterTail {
-    fn t(&self, q: f64, y: f64) -> C64 {
-        let h = self.depth;
-        let pref = (2.0 / h) * (PI / h).powf(-1.0 - q);
-        let theta = PI * y / h;
-        let delta = self.nu * y / PI;
-        let ck = self.nu * h / (PI * PI);
-        // Coefficients of u^t, u = 1/m: (1 + (2+q) c_K u²) Σ_r (-iδu)^r / r!
-        let mut ph = [C64::new(0.0, 0.0); 5];
-        let mut term = C64::new(1.0, 0.0);
-        for (r, p) in ph.iter_mut().enumerate() {
-            *p = term;
-            term *= C64::new(0.0, -delta) / (r + 1) as f64;
-        }
-        let c2 = (2.0 + q) * ck;
-        let mut coef = ph;
-        for t in 2..5 {
-            coef[t] += c2 * ph[t - 2];
-        }
-        let mut sum = C64::new(0.0, 0.0);
-        for (t, c) in coef.iter().enumerate() {
-            if c.norm() == 0.0 {
-                continue;
+    fn new(depth: f64, ys: [f64; NY], n0: usize) -> Self {
+        let zero = C64::new(0.0, 0.0);
+        let mut e = vec![vec![zero; S3_MAX + 1]; NY];
+        let mut done = vec![vec![false; S3_MAX + 1]; NY];
+        for y in 0..NY {
+            for r in R_MIN..=R_MAX {
+                if !needed(y, r) {
+                    continue;
+                }
+                for t in 0..5 {
+                    let s3 = 3 + r + 3 * t;
+                    if !done[y][s3] {
+                        e[y][s3] = oscillating_sum(s3 as f64 / 3.0, PI * ys[y] / depth, n0);
+                        done[y][s3] = true;
+                    }
+                }
             }
-            sum += c * oscillating_sum(1.0 + q + t as f64, theta, self.n0);
         }
-        pref * sum
+        let pref = (0..NR).map(|r| (2.0 / depth) * (PI / depth).powf(-1.0 - r as f64 / 3.0)).collect();
+        OuterTail { depth, ys, e, pref }
+    }
+
+    /// Adds T(r/3, y) for every needed (y, r) at ν = σ²/g.
+    fn add_to(&self, nu: f64, out: &mut ModeSums) {
+        let ck = nu * self.depth / (PI * PI);
+        for (y, row) in out.iter_mut().enumerate() {
+            let delta = nu * self.ys[y] / PI;
+            // (-iδu)^t / t!, u = 1/m
+            let mut ph = [C64::new(0.0, 0.0); 5];
+            let mut term = C64::new(1.0, 0.0);
+            for (t, p) in ph.iter_mut().enumerate() {
+                *p = term;
+                term *= C64::new(0.0, -delta) / (t + 1) as f64;
+            }
+            let ey = &self.e[y];
+            for (r, v) in row.iter_mut().enumerate() {
+                if !needed(y, r) {
+                    continue;
+                }
+                let c2 = (2.0 + r as f64 / 3.0) * ck;
+                let mut sum = ph[0] * ey[3 + r] + ph[1] * ey[6 + r];
+                for t in 2..5 {
+                    sum += (ph[t] + c2 * ph[t - 2]) * ey[3 + r + 3 * t];
+                }
+                *v += self.pref[r] * sum;
+            }
+        }
     }
 }
 
 /// Products of Hankel coefficient series: CO_p = Σ_{k+l=p} β_ik β_jl and
 /// CS_p = Σ_{k+l=p} β_ik conj(β_jl).
-fn hankel_products(bi: &[C64; HANKEL_TERMS], bj: &[C64; HANKEL_TERMS]) -> (Vec<C64>, Vec<C64>) {
-    let np = 2 * HANKEL_TERMS - 1;
-    let mut co = vec![C64::new(0.0, 0.0); np];
-    let mut cs = vec![C64::new(0.0, 0.0); np];
+fn hankel_products(bi: &[C64; HANKEL_TERMS], bj: &[C64; HANKEL_TERMS]) -> ([C64; NP], [C64; NP]) {
+    let mut co = [C64::new(0.0, 0.0); NP];
+    let mut cs = [C64::new(0.0, 0.0); NP];
     for k in 0..HANKEL_TERMS {
         for l in 0..HANKEL_TERMS {
             co[k + l] += bi[k] * bj[l];
@@ -513,10 +610,142 @@ fn hankel_products(bi: &[C64; HANKEL_TERMS], bj: &[C64; HANKEL_TERMS]) -> (Vec<C
     (co, cs)
 }
 
+/// Asymptotic kernel element of the pair (i, j), i ≥ j:
+/// `Σ D_n F_in F_jn = Re Σ_p [co_p A(2ℓ, r0+3p) + cs_p A(0, r0+3p)]` with the
+/// mode sums A of [`ModeSums`] and the prefactor ℓ² a_i a_j 2^{-σ}/π ℓ^{-q}
+/// folded into co, cs.
+#[derive(Debug)]
+struct PairCoef {
+    i: usize,
+    j: usize,
+    r0: usize,
+    co: [C64; NP],
+    cs: [C64; NP],
+}
+
+/// Asymptotic V_i: `Im Σ_k [b1_k (A(h+ℓ) - A(2ℓ)) + b2_k (A(d) - A(0))]` at
+/// r = r0 + 3k.
+#[derive(Debug)]
+struct VCoef {
+    r0: usize,
+    b1: [C64; HANKEL_TERMS],
+    b2: [C64; HANKEL_TERMS],
+}
+
+/// Root offsets ε_m = mπ - K_m h (m = m0, m0+1, …, written to `out`) of
+/// x + arctan(c/x) = mπ, c = νh, by Newton (GALERKIN.md §1.1) on
+/// F(ε) = arctan(c/(mπ - ε)) - ε. For c < mπ/5 the start is the large-m
+/// series ε ≈ c/M + α/M³ + (2cα - c²α + c⁴/3 - 2c⁵/15)/M⁵ (M = mπ,
+/// α = c² - c³/3), good to O((c/M)^7), so one step is enough; otherwise
+/// ε0 = arctan(c/M), from which Newton converges monotonically. For
+/// c < M/10 and M > 100 exactly one step is taken; otherwise iteration
+/// stops when the quadratic estimate of the remaining error, Δ² f''/(2f'),
+/// is below 1e-17 M. Working in ε keeps its full relative precision.
+fn evanescent_roots(c: f64, m0: usize, out: &mut [f64]) {
+    for (idx, o) in out.iter_mut().enumerate() {
+        let big = (m0 + idx) as f64 * PI;
+        let mut eps = if c < 0.2 * big {
+            let inv = 1.0 / big;
+            let inv2 = inv * inv;
+            let c2 = c * c;
+            let alpha = c2 - c2 * c / 3.0;
+            let beta = 2.0 * c * alpha - c2 * alpha + c2 * c2 / 3.0 - 2.0 * c2 * c2 * c / 15.0;
+            inv * (c + inv2 * (alpha + inv2 * beta))
+        } else {
+            (c / big).atan()
+        };
+        if c < 0.1 * big && big > 100.0 {
+            // Start error ≲ (c/M)^7 ≤ 1e-7: after one step (c/x³)·1e-14, far
+            // below round-off, so no convergence test is needed.
+            let x = big - eps;
+            let f = (c / x).atan() - eps;
+            *o = eps + f / (1.0 - c / (x * x + c * c));
+            continue;
+        }
+        // Bracket of ε: (0, π/2).
+        let (mut lo, mut hi) = (0.0f64, 0.5 * PI);
+        for _ in 0..100 {
+            let x = big - eps;
+            let r2 = x * x + c * c;
+            let f = (c / x).atan() - eps; // decreasing in ε
+            if f > 0.0 {
+                lo = lo.max(eps);
+            } else if f < 0.0 {
+                hi = hi.min(eps);
+            } else {
+                break;
+            }
+            let df = 1.0 - c / r2; // -dF/dε
+            let step = f / df;
+            let mut en = eps + step;
+            if !(en > lo && en < hi) {
+                en = 0.5 * (lo + hi);
+            }
+            let curv = c * x / (r2 * r2 * df); // f''/(2f')
+            eps = en;
+            if step * step * curv <= 1e-17 * big || step.abs() <= 1e-17 * eps {
+                break;
+            }
+        }
+        *o = eps;
+    }
+}
+
+/// Per-mode quantities of outer mode m at x = K_m h (c = νh), with the
+/// phase e^{iK h} = (-1)^m (x - ic)/√(x² + c²) taken from the root equation:
+/// (K, D = 1/(K N), sin Kh, e^{iKh}), using N = (h/2)(1 - c/(x² + c²)).
+#[inline]
+fn outer_mode(h: f64, c: f64, m: usize, x: f64) -> (f64, f64, C64) {
+    let kk = x / h;
+    let r2 = x * x + c * c;
+    let inv = 1.0 / r2.sqrt();
+    let sgn = if m % 2 == 0 { 1.0 } else { -1.0 };
+    let eh = C64::new(sgn * x * inv, -sgn * c * inv);
+    let nn = 0.5 * h * (1.0 - c / r2);
+    let dn = 1.0 / (kk * nn);
+    (kk, dn, eh)
+}
+
+/// cos φ, sin φ for |φ| ≤ 0.2 by their Taylor series (to φ^15, error below
+/// 1e-23), else by `sin_cos`.
+#[inline]
+fn small_cos_sin(phi: f64) -> (f64, f64) {
+    if phi.abs() > 0.2 {
+        let (s, c) = phi.sin_cos();
+        return (c, s);
+    }
+    let p2 = phi * phi;
+    // Horner in φ²: cos = Σ (-1)^k φ^{2k}/(2k)!, sin = φ Σ (-1)^k φ^{2k}/(2k+1)!
+    const C: [f64; 8] = [1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0, -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0];
+    const S: [f64; 8] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0, -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0];
+    let mut c = C[7];
+    let mut s = S[7];
+    for k in (0..7).rev() {
+        c = c * p2 + C[k];
+        s = s * p2 + S[k];
+    }
+    (c, phi * s)
+}
+
+/// Period-independent data of the asymptotic band nsum < m ≤ N2:
+/// (mπ/h)^{-1/3} and e^{imπℓ/h} per mode, and per exponent r the number of
+/// band modes over which the sums of exponent r/3 are needed.
+#[derive(Debug, Default)]
+struct BandData {
+    /// (mπ/h)^{-1/3}.
+    t0: Vec<f64>,
+    /// cos, sin (mπℓ/h).
+    zc: Vec<f64>,
+    zs: Vec<f64>,
+    /// Modes (from the band start) carrying exponent r; non-increasing in r.
+    counts: Vec<usize>,
+}
+
 /// The period-independent part of the Galerkin problem of one geometry and
 /// basis size: the gap-region Gram matrices (exact sums plus ζ tail), the
-/// gap projections, the truncation parameters. [`GalerkinProblem::solve`]
-/// then costs one outer-mode sum per period.
+/// gap projections, the truncation parameters, the closed-form tail sums and
+/// the Hankel combination coefficients. [`GalerkinProblem::solve`] then costs
+/// one outer-mode sum per period.
 #[derive(Debug)]
 pub struct GalerkinProblem {
     geometry: Geometry,
@@ -524,17 +753,25 @@ pub struct GalerkinProblem {
     /// Even basis (M+1 functions); the odd basis is its first M.
     funcs: Vec<BasisFunction>,
     projector: Projector,
-    hankel: Vec<[C64; HANKEL_TERMS]>,
-    /// Outer evanescent modes m = 1..outer_exact summed term by term.
-    outer_exact: usize,
+    /// Outer evanescent modes m = 1..=nsum summed term by term with exact
+    /// Bessel values.
+    nsum: usize,
+    /// N2: modes nsum < m ≤ N2 form the asymptotic band (scalar sums), the
+    /// closed-form tail starts at N2 + 1. With exact sums nsum = N2.
+    outer_modes: usize,
     /// Gap modes m = 0..gap_exact-1 summed term by term.
     gap_exact: usize,
     /// Σ_m (g_m/L_m) P_im P_jm, odd (g_1 = b, g_m = tanh λb/λ), (M+1)².
     gap_gram_odd: DMatrix<f64>,
     /// Σ_{m≥2} (g_m/L_m) P_im P_jm, even (g_m = coth λb/λ), (M+1)².
     gap_gram_even: DMatrix<f64>,
-    /// m_i = ∫_gap w_i dz (m): the zero-flux constraint of the even part.
-    flux: Vec<f64>,
+    /// Orthonormal null space ((M+1) × M) of the zero-flux constraint of
+    /// the even part, m_i = ∫_gap w_i dz.
+    null_q: DMatrix<f64>,
+    tail: OuterTail,
+    pairs: Vec<PairCoef>,
+    vcoef: Vec<VCoef>,
+    band: BandData,
     projections: Arc<GapProjections>,
 }
 
@@ -552,6 +789,22 @@ impl GalerkinProblem {
 
     /// Problem with an explicit Nsum (GALERKIN.md §1.7; N2 = 16 Nsum or more).
     pub fn with_nsum(geometry: &Geometry, basis: usize, nsum: usize) -> Self {
+        Self::build(geometry, basis, nsum, false)
+    }
+
+    /// Reference problem that sums every outer mode up to N2 term by term
+    /// with exact Bessel values (no asymptotic band): slower (≈ 0.6 ms per
+    /// period at M = 9), same N2 and closed-form tail as [`Self::new`].
+    pub fn with_exact_sums(geometry: &Geometry, basis: usize) -> Self {
+        Self::build(geometry, basis, DEFAULT_NSUM, true)
+    }
+
+    /// [`Self::with_exact_sums`] with an explicit Nsum (which sets N2).
+    pub fn with_nsum_exact(geometry: &Geometry, basis: usize, nsum: usize) -> Self {
+        Self::build(geometry, basis, nsum, true)
+    }
+
+    fn build(geometry: &Geometry, basis: usize, nsum: usize, exact: bool) -> Self {
         assert!(basis >= 1, "galerkin: basis size must be at least 1");
         let h = geometry.depth;
         let d = geometry.draft;
@@ -563,7 +816,8 @@ impl GalerkinProblem {
         let hankel: Vec<_> = funcs.iter().map(|f| f.hankel_betas()).collect();
         let nsum_outer = nsum.max((2.0 * mu * mu * h / (PI * l)).ceil() as usize + 1).max((2.0 * mu * mu / PI).ceil() as usize + 1);
         let theta_min = phase_distance(PI * d / h).min(phase_distance(2.0 * PI * l / h)).min(phase_distance(PI * (h + l) / h));
-        let outer_exact = (16 * nsum_outer).max((40.0 / theta_min).ceil() as usize).min(MAX_EXACT_MODES);
+        let outer_modes = (16 * nsum_outer).max((40.0 / theta_min).ceil() as usize).min(MAX_EXACT_MODES);
+        let nsum_outer = if exact { outer_modes } else { nsum_outer.min(outer_modes) };
         let nsum_gap = nsum.max((2.0 * mu * mu / PI).ceil() as usize + 1);
         let gap_exact = (16 * nsum_gap).max((20.0 * l / (PI * b)).ceil() as usize + 1).max(GAP_MODES_RANGE.1 + 1).min(MAX_EXACT_MODES);
         let nf = funcs.len();
@@ -593,19 +847,38 @@ impl GalerkinProblem {
             }
         }
         // ζ tail, tanh = coth = 1: (g/L) P_i P_j = ℓ² a_i a_j 2^{-σ}/π Re Σ_p (CO_p + CS_p) 2 x^{-σ-2-p}, x = mπ.
+        let mut pairs = Vec::with_capacity(nf * (nf + 1) / 2);
+        // Largest x = Kℓ at which the term of exponent r/3 still matters
+        // (relative size BAND_TOL against the leading Hankel term).
+        let mut reach = vec![0.0f64; NR];
+        let mut need = |r: usize, p: usize, mag: f64| {
+            let x = if p == 0 { f64::INFINITY } else { (mag / BAND_TOL).powf(1.0 / p as f64) };
+            reach[r] = reach[r].max(x);
+        };
         for j in 0..nf {
             for i in j..nf {
                 let (fi, fj) = (&funcs[i], &funcs[j]);
                 let sig = fi.nu + fj.nu;
                 let (co, cs) = hankel_products(&hankel[i], &hankel[j]);
                 let mut s = 0.0;
-                for p in 0..co.len() {
+                for p in 0..NP {
                     let q = sig + 2.0 + p as f64;
                     s += (co[p] + cs[p]).re * 2.0 * PI.powf(-q) * hurwitz_zeta(q, gap_exact as f64);
                 }
-                let tail = l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI * s;
+                let pre = l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI;
+                let tail = pre * s;
                 odd[(i, j)] += tail;
                 even[(i, j)] += tail;
+                // Outer asymptotic kernel coefficients.
+                let r0 = (3.0 * (sig + 1.0)).round() as usize;
+                let mut pc = PairCoef { i, j, r0, co: [C64::new(0.0, 0.0); NP], cs: [C64::new(0.0, 0.0); NP] };
+                for p in 0..NP {
+                    need(r0 + 3 * p, p, co[p].norm().max(cs[p].norm()));
+                    let lq = l.powf(-(sig + 1.0 + p as f64));
+                    pc.co[p] = co[p] * (pre * lq);
+                    pc.cs[p] = cs[p] * (pre * lq);
+                }
+                pairs.push(pc);
             }
         }
         for j in 0..nf {
@@ -614,9 +887,60 @@ impl GalerkinProblem {
                 even[(j, i)] = even[(i, j)];
             }
         }
-        let flux = p0.to_vec();
+        let vcoef = funcs
+            .iter()
+            .zip(&hankel)
+            .map(|(f, beta)| {
+                let pre = l * f.scale * 2f64.powf(-f.nu) * (2.0 / PI).sqrt() * 0.5;
+                for (k, bk) in beta.iter().enumerate() {
+                    need((3.0 * (f.nu + 1.5)).round() as usize + 3 * k, k, bk.norm());
+                }
+                let mut vc = VCoef { r0: (3.0 * (f.nu + 1.5)).round() as usize, b1: [C64::new(0.0, 0.0); HANKEL_TERMS], b2: [C64::new(0.0, 0.0); HANKEL_TERMS] };
+                for k in 0..HANKEL_TERMS {
+                    let lq = l.powf(-(f.nu + 0.5 + k as f64));
+                    vc.b1[k] = beta[k] * (pre * lq);
+                    vc.b2[k] = beta[k].conj() * (pre * lq);
+                }
+                vc
+            })
+            .collect();
+        let null_q = null_space(p0);
+        let band = if exact {
+            BandData::default()
+        } else {
+            let nb = outer_modes - nsum_outer;
+            // K_m ℓ > (m - 1/2)πℓ/h: modes past m_end never reach below `reach`.
+            let mut counts: Vec<usize> = reach
+                .iter()
+                .map(|&x| if x.is_finite() { ((x * h / (PI * l) + 1.5).floor() as usize).saturating_sub(nsum_outer).min(nb) } else { nb })
+                .collect();
+            for r in (0..NR - 1).rev() {
+                counts[r] = counts[r].max(counts[r + 1]);
+            }
+            let ms = nsum_outer + 1..=outer_modes;
+            let t0 = ms.clone().map(|m| (m as f64 * PI / h).powf(-1.0 / 3.0)).collect();
+            let (zs, zc) = ms.map(|m| (m as f64 * PI * l / h).sin_cos()).unzip();
+            BandData { t0, zc, zs, counts }
+        };
+        let tail = OuterTail::new(h, [0.0, 2.0 * l, h + l, d, 2.0 * h], outer_modes + 1);
         let projections = Arc::new(GapProjections { projector: projector.clone(), gap_length: l, rows: gap_exact, table });
-        GalerkinProblem { geometry: *geometry, basis, funcs, projector, hankel, outer_exact, gap_exact, gap_gram_odd: odd, gap_gram_even: even, flux, projections }
+        GalerkinProblem {
+            geometry: *geometry,
+            basis,
+            funcs,
+            projector,
+            nsum: nsum_outer,
+            outer_modes,
+            gap_exact,
+            gap_gram_odd: odd,
+            gap_gram_even: even,
+            null_q,
+            tail,
+            pairs,
+            vcoef,
+            band,
+            projections,
+        }
     }
 
     /// The geometry solved.
@@ -629,9 +953,81 @@ impl GalerkinProblem {
         self.basis
     }
 
-    /// (outer modes summed per period, gap modes summed once) term by term.
+    /// (outer modes summed per period with exact Bessel values, gap modes
+    /// summed once) term by term.
     pub fn exact_modes(&self) -> (usize, usize) {
-        (self.outer_exact, self.gap_exact)
+        (self.nsum, self.gap_exact)
+    }
+
+    /// N2: the last outer mode of the asymptotic band (the closed-form tail
+    /// starts after it). Equal to `exact_modes().0` for [`Self::with_exact_sums`].
+    pub fn outer_modes(&self) -> usize {
+        self.outer_modes
+    }
+
+    /// Outer-mode sums of one period: K^R's outer part (nf × nf, lower
+    /// triangle filled and mirrored), the real part of V (Σ_{n≥2}) and of W_self.
+    fn outer_sums(&self, nu: f64) -> (DMatrix<f64>, Vec<f64>, f64) {
+        let geo = &self.geometry;
+        let (h, d, l) = (geo.depth, geo.draft, geo.gap());
+        let _ = d;
+        let nf = self.funcs.len();
+        let c = nu * h;
+        let mut eps = vec![0.0; self.outer_modes];
+        evanescent_roots(c, 1, &mut eps);
+        let mut outer = DMatrix::<f64>::zeros(nf, nf);
+        let mut vsum = vec![0.0; nf];
+        let mut wself = 0.0;
+        // Exact part m = 1..=nsum.
+        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut fin = vec![0.0; nf];
+        for (idx, &e) in eps[..self.nsum].iter().enumerate() {
+            let m = idx + 1;
+            let (kk, dn, eh) = outer_mode(h, c, m, m as f64 * PI - e);
+            let wn = (eh.im - (kk * l).sin()) / kk;
+            self.projector.cos_transforms(kk * l, &mut buf, &mut fin);
+            for (i, fv) in fin.iter_mut().enumerate() {
+                *fv *= l;
+                vsum[i] += dn * *fv * wn;
+            }
+            for j in 0..nf {
+                let dfj = dn * fin[j];
+                for i in j..nf {
+                    outer[(i, j)] += dfj * fin[i];
+                }
+            }
+            wself += dn * wn * wn;
+        }
+        // Asymptotic sums: closed-form tail (m > N2), W_self's part of it,
+        // then the band nsum < m ≤ N2.
+        let zero = C64::new(0.0, 0.0);
+        let mut sums: ModeSums = [[zero; NR]; NY];
+        self.tail.add_to(nu, &mut sums);
+        let r = R_WSELF;
+        wself += (sums[Y_0][r] - 0.5 * sums[Y_2H][r] - sums[Y_D][r] + sums[Y_HL][r] - 0.5 * sums[Y_2L][r]).re;
+        wself += band_sums(h, l, c, self.nsum + 1, &eps[self.nsum..], &self.band, &mut sums);
+        for pc in &self.pairs {
+            let mut s = 0.0;
+            for p in 0..NP {
+                let r = pc.r0 + 3 * p;
+                s += (pc.co[p] * sums[Y_2L][r] + pc.cs[p] * sums[Y_0][r]).re;
+            }
+            outer[(pc.i, pc.j)] += s;
+        }
+        for (vs, vc) in vsum.iter_mut().zip(&self.vcoef) {
+            let mut s = 0.0;
+            for k in 0..HANKEL_TERMS {
+                let r = vc.r0 + 3 * k;
+                s += (vc.b1[k] * (sums[Y_HL][r] - sums[Y_2L][r]) + vc.b2[k] * (sums[Y_D][r] - sums[Y_0][r])).im;
+            }
+            *vs += s;
+        }
+        for j in 0..nf {
+            for i in j..nf {
+                outer[(j, i)] = outer[(i, j)];
+            }
+        }
+        (outer, vsum, wself)
     }
 
     /// Solves the fluid problem at `period` (s).
@@ -651,81 +1047,14 @@ impl GalerkinProblem {
         let wall1 = (tanh - waves::sinh_over_cosh(k, l, h)) / k;
         let c1 = 1.0 / (k * norm1);
         let shift = 2.0 * (-k * d).exp() / (1.0 + e2);
-        let f1: Vec<f64> = self.funcs.iter().map(|f| l * f.cosh_transform_scaled(k * l) * shift).collect();
-        // Evanescent modes m = 1..outer_exact, term by term.
-        let kn = waves::evanescent_wavenumbers(omega, h, g, self.outer_exact);
-        let mut outer = DMatrix::<f64>::zeros(nf, nf);
-        let mut vsum = vec![0.0; nf];
-        let mut wself = 0.0;
-        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-        let mut fin = vec![0.0; nf];
-        for &kk in &kn {
-            let x = kk * l;
-            self.projector.cos_transforms(x, &mut buf, &mut fin);
-            let nn = 0.5 * h + (2.0 * kk * h).sin() / (4.0 * kk);
-            let dn = 1.0 / (kk * nn);
-            let wn = ((kk * h).sin() - (kk * l).sin()) / kk;
-            for (i, fv) in fin.iter_mut().enumerate() {
-                *fv *= l;
-                vsum[i] += dn * *fv * wn;
-            }
-            for j in 0..nf {
-                let dfj = dn * fin[j];
-                for i in j..nf {
-                    outer[(i, j)] += dfj * fin[i];
-                }
-            }
-            wself += dn * wn * wn;
-        }
-        // Closed-form tails from m = outer_exact + 1.
-        let tail = OuterTail { depth: h, nu, n0: self.outer_exact + 1 };
-        let mut tcache: Vec<((i64, usize, i64), C64)> = Vec::new();
-        let mut tq = |q: f64, y: f64| -> C64 {
-            let key = ((q * 6.0).round() as i64, 0usize, (y * 1e6).round() as i64);
-            if let Some((_, v)) = tcache.iter().find(|(kk, _)| *kk == key) {
-                return *v;
-            }
-            let v = tail.t(q, y);
-            tcache.push((key, v));
-            v
-        };
-        for j in 0..nf {
-            for i in j..nf {
-                let (fi, fj) = (&self.funcs[i], &self.funcs[j]);
-                let sig = fi.nu + fj.nu;
-                let (co, cs) = hankel_products(&self.hankel[i], &self.hankel[j]);
-                let mut s = 0.0;
-                for p in 0..co.len() {
-                    let q = sig + 1.0 + p as f64;
-                    let lq = l.powf(-q);
-                    s += (co[p] * tq(q, 2.0 * l) * lq + cs[p] * tq(q, 0.0) * lq).re;
-                }
-                outer[(i, j)] += l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI * s;
-            }
-        }
-        for (i, f) in self.funcs.iter().enumerate() {
-            let mut s = 0.0;
-            for (kk, beta) in self.hankel[i].iter().enumerate() {
-                let q = f.nu + 0.5 + kk as f64;
-                let lq = l.powf(-q);
-                let u1 = (tq(q + 1.0, h + l) - tq(q + 1.0, 2.0 * l)) * lq;
-                let u2 = (tq(q + 1.0, d) - tq(q + 1.0, 0.0)) * lq;
-                s += (beta * u1 + beta.conj() * u2).im;
-            }
-            vsum[i] += l * f.scale * 2f64.powf(-f.nu) * (2.0 / PI).sqrt() * 0.5 * s;
-        }
-        wself += (tq(2.0, 0.0) - 0.5 * tq(2.0, 2.0 * h) - tq(2.0, d) + tq(2.0, h + l) - 0.5 * tq(2.0, 2.0 * l)).re;
-        for j in 0..nf {
-            for i in j..nf {
-                outer[(j, i)] = outer[(i, j)];
-            }
-        }
+        let f1 = self.projector.cosh_transforms_scaled(k * l, l * shift);
+        let (outer, vsum, wself) = self.outer_sums(nu);
         let i1 = C64::new(0.0, 1.0);
         let v: Vec<C64> = (0..nf).map(|i| C64::new(vsum[i], 0.0) + i1 * c1 * f1[i] * wall1).collect();
         let w_self = C64::new(wself, 0.0) + i1 * c1 * wall1 * wall1;
         let phase = C64::from_polar(1.0, -k * b); // e^{-ikb}
         // Odd part: M functions, scattering and radiation.
-        let kr_odd = (&outer + &self.gap_gram_odd).view((0, 0), (m_odd, m_odd)).into_owned();
+        let kr_odd = DMatrix::from_fn(m_odd, m_odd, |i, j| outer[(i, j)] + self.gap_gram_odd[(i, j)]);
         let f1o = &f1[..m_odd];
         let rhs_r: Vec<C64> = v[..m_odd].iter().map(|&vi| -i1 * nu * vi).collect();
         let mut odd = solve_rank_one(&kr_odd, f1o, c1, &[rhs_r]);
@@ -734,12 +1063,10 @@ impl GalerkinProblem {
         let alpha_o: Vec<C64> = odd.unit.iter().map(|a| -phase * a).collect();
         let f_alpha_o = -phase * odd.g / (C64::new(1.0, 0.0) + i1 * c1 * odd.g);
         // Even part: M+1 functions restricted to flux·α = 0; r = +e^{-ikb} F_1.
-        let kr_even = &outer + &self.gap_gram_even;
-        let q = null_space(&self.flux);
-        let kr_e = q.transpose() * &kr_even * &q;
-        let f1v = DMatrix::from_column_slice(nf, 1, &f1);
-        let f1e_m = q.transpose() * f1v;
-        let f1e: Vec<f64> = f1e_m.iter().copied().collect();
+        let kr_even = outer + &self.gap_gram_even;
+        let q = &self.null_q;
+        let kr_e = q.tr_mul(&(kr_even * q));
+        let f1e: Vec<f64> = (0..nf - 1).map(|c| (0..nf).map(|i| q[(i, c)] * f1[i]).sum()).collect();
         let even = solve_rank_one(&kr_e, &f1e, c1, &[]);
         let f_alpha_e = phase * even.g / (C64::new(1.0, 0.0) + i1 * c1 * even.g);
         let alpha_e: Vec<C64> = (0..nf).map(|i| (0..nf - 1).map(|c| phase * even.unit[c] * q[(i, c)]).sum()).collect();
@@ -773,6 +1100,124 @@ impl GalerkinProblem {
             gap_source: Some(Arc::new(source)),
         }
     }
+}
+
+/// Asymptotic band of the outer-mode sums (GALERKIN.md §1.7): adds
+/// `Σ_m D_m K_m^{-r/3} e^{iK_m y}` over the modes m = m0, m0+1, … with root
+/// offsets `eps` (K h = mπ - ε) to `sums` for y = 0, 2ℓ (kernel) and h+ℓ, d
+/// (V), and returns Σ D_m W_m². No transcendental calls for the usual
+/// |ε| ℓ/h ≤ 0.2: e^{iKℓ} = e^{imπℓ/h} e^{-iεℓ/h} with the first factor
+/// cached and the second by Taylor series, e^{iKh} algebraic, K^{-1/3} from
+/// the cached (mπ/h)^{-1/3} times the binomial series of (1-ε/(mπ))^{-1/3}.
+/// The powers K^{-r/3} are stepped in place, each r one pass over the first
+/// `band.counts[r]` modes (the higher Hankel orders are needed only near the
+/// band start).
+fn band_sums(h: f64, l: f64, c: f64, m0: usize, eps: &[f64], band: &BandData, sums: &mut ModeSums) -> f64 {
+    let n = eps.len();
+    if n == 0 {
+        return 0.0;
+    }
+    // Column arrays: p (D K^{-r/3}), k3 = K^{-1/3}, then the phases.
+    let mut cols = vec![0.0; 8 * n];
+    let (p, rest) = cols.split_at_mut(n);
+    let (k3, rest) = rest.split_at_mut(n);
+    let (c2l, rest) = rest.split_at_mut(n);
+    let (s2l, rest) = rest.split_at_mut(n);
+    let (chl, rest) = rest.split_at_mut(n);
+    let (shl, rest) = rest.split_at_mut(n);
+    let (cd, sd) = rest.split_at_mut(n);
+    let mut wself = 0.0;
+    let lh = l / h;
+    // (1-δ)^{-1/3} = Σ_k Π_{j<k}(1/3+j)/k! δ^k
+    const B: [f64; 8] = [1.0, 1.0 / 3.0, 2.0 / 9.0, 14.0 / 81.0, 35.0 / 243.0, 91.0 / 729.0, 728.0 / 6561.0, 1976.0 / 19683.0];
+    for idx in 0..n {
+        let m = m0 + idx;
+        let big = m as f64 * PI;
+        let e = eps[idx];
+        let x = big - e;
+        let (kk, dn, eh) = outer_mode(h, c, m, x);
+        let (cf, sf) = small_cos_sin(e * lh);
+        // e^{iKℓ} = z_m e^{-iεℓ/h}
+        let (zc, zs) = (band.zc[idx], band.zs[idx]);
+        let el = C64::new(zc * cf + zs * sf, zs * cf - zc * sf);
+        let wn = (eh.im - el.im) / kk;
+        wself += dn * wn * wn;
+        let e2l = el * el;
+        let ehl = eh * el;
+        let ed = eh * el.conj();
+        let delta = e / big;
+        let t = if delta.abs() < 5e-3 {
+            let mut ser = B[7];
+            for k in (0..7).rev() {
+                ser = ser * delta + B[k];
+            }
+            band.t0[idx] * ser
+        } else {
+            1.0 / kk.cbrt()
+        };
+        let t2 = t * t;
+        p[idx] = dn * t2 * t2; // r = 4
+        k3[idx] = t;
+        c2l[idx] = e2l.re;
+        s2l[idx] = e2l.im;
+        chl[idx] = ehl.re;
+        shl[idx] = ehl.im;
+        cd[idx] = ed.re;
+        sd[idx] = ed.im;
+    }
+    for r in R_MIN..=R_MAX {
+        let nr = band.counts[r].min(n);
+        if nr == 0 {
+            break;
+        }
+        if r > R_MIN {
+            for (pv, kv) in p[..nr].iter_mut().zip(&k3[..nr]) {
+                *pv *= kv;
+            }
+        }
+        if (RV_MIN..=RV_MAX).contains(&r) {
+            let a = sums7(&p[..nr], [&c2l[..nr], &s2l[..nr], &chl[..nr], &shl[..nr], &cd[..nr], &sd[..nr]]);
+            sums[Y_0][r] += a[0];
+            sums[Y_2L][r] += C64::new(a[1], a[2]);
+            sums[Y_HL][r] += C64::new(a[3], a[4]);
+            sums[Y_D][r] += C64::new(a[5], a[6]);
+        } else {
+            let a = sums7(&p[..nr], [&c2l[..nr], &s2l[..nr]]);
+            sums[Y_0][r] += a[0];
+            sums[Y_2L][r] += C64::new(a[1], a[2]);
+        }
+    }
+    wself
+}
+
+/// [Σ p, Σ p w_1, …, Σ p w_W] with two interleaved partial sums per column.
+#[inline(always)]
+fn sums7<const W: usize>(p: &[f64], w: [&[f64]; W]) -> [f64; 7] {
+    let n = p.len();
+    let mut a = [[0.0f64; 2]; 7];
+    let pairs = n / 2;
+    for q in 0..pairs {
+        let i = 2 * q;
+        let (v0, v1) = (p[i], p[i + 1]);
+        a[0][0] += v0;
+        a[0][1] += v1;
+        for (k, wk) in w.iter().enumerate() {
+            a[k + 1][0] += v0 * wk[i];
+            a[k + 1][1] += v1 * wk[i + 1];
+        }
+    }
+    if n % 2 == 1 {
+        let i = n - 1;
+        a[0][0] += p[i];
+        for (k, wk) in w.iter().enumerate() {
+            a[k + 1][0] += p[i] * wk[i];
+        }
+    }
+    let mut out = [0.0; 7];
+    for k in 0..=W {
+        out[k] = a[k][0] + a[k][1];
+    }
+    out
 }
 
 /// Orthonormal basis (n × (n-1)) of the null space of cᵀ, from the
