@@ -30,6 +30,9 @@ pub struct TetherGrid {
     pub level_length: Vec<f64>,
     /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
     pub fractions: Vec<f64>,
+    /// cos(λ_m s_q) of the first [`super::prepared::LOW_MODES`] modes,
+    /// mode-major (m * nodes + q), for loops over nodes that vectorise.
+    pub cos_low: Vec<f64>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -135,7 +138,14 @@ impl TetherGrid {
                 cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
             }
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions }
+        let low = modes.min(super::prepared::LOW_MODES);
+        let mut cos_low = Vec::with_capacity(low * s.len());
+        for m in 0..low {
+            for q in 0..s.len() {
+                cos_low.push(cos_table[q * modes + m]);
+            }
+        }
+        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_low }
     }
 
     /// Number of nodes.

@@ -191,16 +191,23 @@ impl FastString {
         let top_c = iw * (top - zt) * inv_d;
         let bottom_c = iw * zb * inv_d;
         let e_l = (-s.a * grid.length).exp();
-        let (mut num, mut den) = (0.0, 0.0);
-        let alpha = &alpha;
-        grid.for_each_node(s.a, |q, xq, yq| {
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nl];
-            let (mut vr, mut vi) = (0.0, 0.0);
-            for (am, c) in alpha[..nl].iter().zip(row) {
-                vr += am.re * c;
-                vi += am.im * c;
-            }
-            let mut v = C64::new(vr, vi) + sc.nodes[q] * ks + rad.nodes[q] * kr;
+        let n = grid.len();
+        // V without the homogeneous part, as separate re/im arrays: the flow
+        // tables and tails per node, then the low modes mode by mode (the
+        // inner loop over nodes carries no dependency and vectorises).
+        let mut stack_re = [0.0f64; 256];
+        let mut stack_im = [0.0f64; 256];
+        let mut heap_re = Vec::new();
+        let mut heap_im = Vec::new();
+        let (vre, vim): (&mut [f64], &mut [f64]) = if n <= 256 {
+            (&mut stack_re[..n], &mut stack_im[..n])
+        } else {
+            heap_re.resize(n, 0.0);
+            heap_im.resize(n, 0.0);
+            (&mut heap_re, &mut heap_im)
+        };
+        for q in 0..n {
+            let mut v = sc.nodes[q] * ks + rad.nodes[q] * kr; // ks is real in practice (A)
             if has_tail {
                 let ts = &sc.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
                 let tr = &rad.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
@@ -208,7 +215,23 @@ impl FastString {
                     v += cs[p] * ts[p] + cr[p] * tr[p];
                 }
             }
-            v += top_c * (yq - xq * e_l) - bottom_c * (xq - yq * e_l);
+            vre[q] = v.re;
+            vim[q] = v.im;
+        }
+        for (m, am) in alpha[..nl].iter().enumerate() {
+            let row = &grid.cos_low[m * n..(m + 1) * n];
+            let (ar, ai) = (am.re, am.im);
+            for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
+                *r += ar * c;
+                *i += ai * c;
+            }
+        }
+        // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
+        let hp = top_c + bottom_c * e_l;
+        let hq = top_c * e_l + bottom_c;
+        let (mut num, mut den) = (0.0, 0.0);
+        grid.for_each_node(s.a, |q, xq, yq| {
+            let v = C64::new(vre[q], vim[q]) + yq * hp - xq * hq;
             let v2 = v.norm_sqr();
             let w = grid.weights[q];
             den += w * v2;
