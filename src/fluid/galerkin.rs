@@ -20,22 +20,36 @@
 //! is no gap/outer inner product, so K_n = λ_m is not special.
 //!
 //! Mode sums (§1.7). Terms decay like n^{-7/3}, so:
-//! * n ≤ N2 (per period, outer modes) and m ≤ N2g (gap modes, period
-//!   independent, cached per geometry): summed term by term with the exact
-//!   K_n, N_n, W_n and J_μ. This covers GALERKIN.md's "exact" and
-//!   "asymptotic" bands at once: above x = 25 [`crate::bessel`] evaluates
-//!   J_μ by the full Hankel expansion (to round-off, not 4 terms) plus a
-//!   recurrence, which in compiled code costs about what the scalar tail
-//!   sums cost in numpy, and is more accurate. N2 = max(16 Nsum, 40/θ_min)
-//!   with Nsum raised to 2μ_max² h/(πℓ)+1 and 2μ_max²/π+1, exactly as §1.7.
-//! * beyond: closed form. J_μ by its Hankel expansion (β_k, k ≤ 5), K_n and
+//! * exact, m ≤ Nsum (outer modes, per period) and m ≤ N2g (gap modes,
+//!   period independent, cached per geometry): term by term with the exact
+//!   K_n, N_n, W_n and J_μ ([`crate::bessel`]). Nsum = 100 raised to
+//!   2μ_max² h/(πℓ)+1 and 2μ_max²/π+1, exactly as §1.7;
+//! * asymptotic band, Nsum < m ≤ N2 = max(16 Nsum, 40/θ_min): exact K_n, D_n,
+//!   W_n, and J_μ by its Hankel expansion (β_k, k ≤ 5), so that the mode
+//!   dependence collapses into the scalar sums `Σ D_n K_n^{-r/3} e^{iK_n y}`
+//!   (y = 0, 2ℓ for the kernel, h+ℓ, d for V; W_self summed directly),
+//!   combined per pair with cached coefficients: O(N2) scalar work plus
+//!   O(M² p) per period, no Bessel calls. Hankel orders whose relative size
+//!   falls below 1e-12 are dropped where x = K_nℓ is large enough (the top
+//!   orders are summed only near the band start). Per mode there is one
+//!   arctan (one Newton step from the large-m series of the root offset ε)
+//!   and no other transcendental call (cached e^{imπℓ/h}, (mπ/h)^{-1/3},
+//!   Taylor series in ε);
+//! * beyond N2: closed form. J_μ by its Hankel expansion, K_n and
 //!   D_n K_n^{-q} by their large-n expansions with the c_K/m² terms, the
 //!   phases `e^{iK y} = z^m e^{-iνy/(mπ)}` expanded to (1/m)^4;
 //!   non-oscillating sums by the Hurwitz ζ (Euler–Maclaurin), oscillating ones
 //!   by 8-fold summation by parts (differences of m^{-s} from their exact
-//!   Stirling/derivative series, so no cancellation). The W_self term
-//!   cos 2K_n h → 1 - 2ε² (the 2(νh/π)² ζ(5) term) falls out of the same
-//!   phase expansion at y = 2h.
+//!   Stirling/derivative series, so no cancellation). The E(s, θ) sums are
+//!   period independent and cached. The W_self term cos 2K_n h → 1 - 2ε²
+//!   (the 2(νh/π)² ζ(5) term) falls out of the same phase expansion at y = 2h.
+//!
+//! [`GalerkinProblem::with_exact_sums`] keeps the reference path: every outer
+//! mode to N2 term by term with exact Bessel values, same tail. The band
+//! agrees with it to the solve's noise floor (tests/galerkin.rs
+//! `fast_band_agrees_with_exact_sums`: ≤ 3e-11 at M = 6, 12 in the base case,
+//! 6e-9 at M = 9, ≤ 6e-7 thin/deep, where the exact path itself moves by
+//! 2e-6 with Nsum).
 //!
 //! Linear algebra (§1.8): K^R (real symmetric) is Jacobi-scaled, eigen-
 //! decomposed, eigenvalues below 1e-15 λ_max dropped, and the rank-one
@@ -62,14 +76,18 @@
 //!   GALERKIN.md quotes 6e-9 for numpy), ~1e-6 for the thin body; M = 6 and
 //!   12 are quieter (≤ 1e-10 base).
 //!
-//! Cost (release, shared 2-core machine): ≈ 1 ms per geometry for the
-//! cached gap sums, ≈ 0.5–1 ms per period at M = 9 (1600 outer modes, most
-//! of it Bessel evaluations), against 0.014 ms (N = 15) and ≈ 0.1 ms
-//! (N = 30) for plain split matching.
+//! Cost (release, native, shared 2-core machine, base case, 200-period
+//! sweep): ≈ 1 ms per geometry for the cached gap sums and tail tables;
+//! per period ≈ 0.10 ms (M = 3), 0.12–0.13 ms (M = 6, 9), 0.17–0.25 ms
+//! (M = 12, 15), against 0.014 ms (N = 15) and 0.07 ms (N = 30) for plain
+//! split matching; the exact-sum reference path costs ≈ 0.47 ms at M = 9.
+//! At M = 9 about 40 % of it is the band sums, 15 % the Bessel values of the
+//! first Nsum modes, 15 % the 1600 root solves (examples/galerkin_check.rs).
 //!
 //! Not done: the basis is ACB only (no "A alone" option in the public API);
-//! [`crate::params::FluidMethod`] has no Galerkin variant yet, so
-//! [`super::solve`] does not dispatch here (callers use [`solve`] directly).
+//! N2 stays at GALERKIN.md's 16 Nsum (a longer closed-form tail expansion,
+//! e.g. the (c²-c³/3)/M³ phase and the O(1/m⁴) D_n terms, would allow a
+//! shorter band).
 
 use super::{FluidSolution, GapFlow, GapSource};
 use crate::bessel;
