@@ -74,7 +74,7 @@ build_page() {
     ensure_build_tools
     log "cargo build --lib --release --target $WASM_TARGET"
     cargo build --lib --release --target "$WASM_TARGET"
-    local raw="target/$WASM_TARGET/release/$CRATE.wasm"
+    local raw="${CARGO_TARGET_DIR:-target}/$WASM_TARGET/release/$CRATE.wasm"
     mkdir -p www/pkg www/vendor
     log "wasm-bindgen --target web"
     wasm-bindgen --target web --out-dir www/pkg "$raw"
@@ -157,7 +157,7 @@ browser_tests() {
     log "cargo build --release --bin tlp (reference numbers for the browser tests)"
     cargo build --release --bin tlp || return 1
     mkdir -p test-output
-    TLP_BIN="$ROOT/target/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+    TLP_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
 }
 
 cmd_test() {
