@@ -1188,19 +1188,15 @@ fn band_sums(h: f64, l: f64, c: f64, m0: usize, eps: &[f64], band: &BandData, su
         if nr == 0 {
             break;
         }
-        if r > R_MIN {
-            for (pv, kv) in p[..nr].iter_mut().zip(&k3[..nr]) {
-                *pv *= kv;
-            }
-        }
+        let step = r > R_MIN;
         if (RV_MIN..=RV_MAX).contains(&r) {
-            let a = sums7(&p[..nr], [&c2l[..nr], &s2l[..nr], &chl[..nr], &shl[..nr], &cd[..nr], &sd[..nr]]);
+            let a = sums7(&mut p[..nr], &k3[..nr], step, [&c2l[..nr], &s2l[..nr], &chl[..nr], &shl[..nr], &cd[..nr], &sd[..nr]]);
             sums[Y_0][r] += a[0];
             sums[Y_2L][r] += C64::new(a[1], a[2]);
             sums[Y_HL][r] += C64::new(a[3], a[4]);
             sums[Y_D][r] += C64::new(a[5], a[6]);
         } else {
-            let a = sums7(&p[..nr], [&c2l[..nr], &s2l[..nr]]);
+            let a = sums7(&mut p[..nr], &k3[..nr], step, [&c2l[..nr], &s2l[..nr]]);
             sums[Y_0][r] += a[0];
             sums[Y_2L][r] += C64::new(a[1], a[2]);
         }
@@ -1208,14 +1204,19 @@ fn band_sums(h: f64, l: f64, c: f64, m0: usize, eps: &[f64], band: &BandData, su
     wself
 }
 
-/// [Σ p, Σ p w_1, …, Σ p w_W] with two interleaved partial sums per column.
+/// [Σ p, Σ p w_1, …, Σ p w_W] with two interleaved partial sums per column,
+/// after stepping p *= k3 in place if `step`.
 #[inline(always)]
-fn sums7<const W: usize>(p: &[f64], w: [&[f64]; W]) -> [f64; 7] {
+fn sums7<const W: usize>(p: &mut [f64], k3: &[f64], step: bool, w: [&[f64]; W]) -> [f64; 7] {
     let n = p.len();
     let mut a = [[0.0f64; 2]; 7];
     let pairs = n / 2;
     for q in 0..pairs {
         let i = 2 * q;
+        if step {
+            p[i] *= k3[i];
+            p[i + 1] *= k3[i + 1];
+        }
         let (v0, v1) = (p[i], p[i + 1]);
         a[0][0] += v0;
         a[0][1] += v1;
@@ -1226,6 +1227,9 @@ fn sums7<const W: usize>(p: &[f64], w: [&[f64]; W]) -> [f64; 7] {
     }
     if n % 2 == 1 {
         let i = n - 1;
+        if step {
+            p[i] *= k3[i];
+        }
         a[0][0] += p[i];
         for (k, wk) in w.iter().enumerate() {
             a[k + 1][0] += p[i] * wk[i];
