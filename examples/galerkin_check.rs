@@ -12,8 +12,9 @@ fn quantities(f: &FluidSolution) -> [f64; 5] {
     [f.fixed_reflection(), f.fixed_transmission(), f.added_mass(1025.0), f.radiation_damping(1025.0), f.excitation_force(1025.0).norm()]
 }
 
+/// Absolute in R, T; relative in μ_a, λ_r, |F_exc| (as tests/galerkin.rs).
 fn rel(a: &[f64; 5], b: &[f64; 5]) -> f64 {
-    (0..5).map(|i| ((a[i] - b[i]) / b[i]).abs()).fold(0.0, f64::max)
+    (0..5).map(|i| if i < 2 { (a[i] - b[i]).abs() } else { ((a[i] - b[i]) / b[i]).abs() }).fold(0.0, f64::max)
 }
 
 /// Best of `reps` runs of the sweep, ms per period.
@@ -55,7 +56,7 @@ fn main() {
         });
         let dev = periods.iter().step_by(10).map(|&t| rel(&quantities(&fast.solve(t)), &quantities(&exact.solve(t)))).fold(0.0, f64::max);
         println!(
-            "galerkin M={m}: setup {setup:.2} ms; fast {tf:.4} ms/period ({:.1}x plain N=15), exact sums {te:.4} ms/period ({:.1}x), speed-up {:.1}x; Nsum {} N2 {}; max rel. fast-exact {dev:.1e}",
+            "galerkin M={m}: setup {setup:.2} ms; fast {tf:.4} ms/period ({:.1}x plain N=15), exact sums {te:.4} ms/period ({:.1}x), speed-up {:.1}x; Nsum {} N2 {}; max dev. fast-exact {dev:.1e}",
             tf / plain[0],
             te / plain[0],
             te / tf,

@@ -87,12 +87,13 @@ pub fn hankel_coefficient(mu: f64, k: usize) -> f64 {
 /// start to grow: the series is asymptotic).
 fn hankel_pq(mu: f64, x: f64) -> (f64, f64) {
     let m4 = 4.0 * mu * mu;
+    let inv8x = 0.125 / x;
     let (mut p, mut q) = (1.0, 0.0);
     let mut term = 1.0f64;
     let mut last = f64::INFINITY;
     for k in 1..200 {
         let o = (2 * k - 1) as f64;
-        term *= (m4 - o * o) / (8.0 * k as f64 * x);
+        term *= (m4 - o * o) * inv8x / k as f64;
         let a = term.abs();
         if a > last {
             break;
@@ -113,11 +114,9 @@ fn hankel_pq(mu: f64, x: f64) -> (f64, f64) {
 }
 
 /// J_μ(x) from the Hankel expansion alone (x large compared with μ²),
-/// given (sin x, cos x).
-fn bessel_j_hankel(mu: f64, x: f64, (sx, cx): (f64, f64)) -> f64 {
+/// given (sin x, cos x) and (sin, cos) of the phase (μ/2 + 1/4)π.
+fn bessel_j_hankel(mu: f64, x: f64, (sx, cx): (f64, f64), (sp, cp): (f64, f64)) -> f64 {
     let (p, q) = hankel_pq(mu, x);
-    let phase = (0.5 * mu + 0.25) * PI;
-    let (sp, cp) = phase.sin_cos();
     let cos_chi = cx * cp + sx * sp;
     let sin_chi = sx * cp - cx * sp;
     (2.0 / (PI * x)).sqrt() * (p * cos_chi - q * sin_chi)
@@ -150,9 +149,11 @@ pub fn bessel_j_orders_with(nu: f64, x: f64, sin_cos: (f64, f64), out: &mut [f64
     }
     let top = nu + (count - 1) as f64;
     if x >= HANKEL_MIN_X && top + 1.0 < x {
-        out[0] = bessel_j_hankel(nu, x, sin_cos);
+        // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
+        let (sp, cp) = ((0.5 * nu + 0.25) * PI).sin_cos();
+        out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
         if count > 1 {
-            out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos);
+            out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
         }
         for k in 2..count {
             let mu = nu + (k - 1) as f64;
