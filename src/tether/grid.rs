@@ -30,9 +30,9 @@ pub struct TetherGrid {
     pub level_length: Vec<f64>,
     /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
     pub fractions: Vec<f64>,
-    /// cos(λ_m s_q) of the first [`super::prepared::LOW_MODES`] modes,
-    /// mode-major (m * nodes + q), for loops over nodes that vectorise.
-    pub cos_low: Vec<f64>,
+    /// cos(λ_m s_q) mode-major (m * nodes + q), for loops over the nodes
+    /// that carry no dependency and vectorise.
+    pub cos_by_mode: Vec<f64>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -138,14 +138,13 @@ impl TetherGrid {
                 cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
             }
         }
-        let low = modes.min(super::prepared::LOW_MODES);
-        let mut cos_low = Vec::with_capacity(low * s.len());
-        for m in 0..low {
+        let mut cos_by_mode = Vec::with_capacity(modes * s.len());
+        for m in 0..modes {
             for q in 0..s.len() {
-                cos_low.push(cos_table[q * modes + m]);
+                cos_by_mode.push(cos_table[q * modes + m]);
             }
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_low }
+        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_by_mode }
     }
 
     /// Number of nodes.

@@ -30,20 +30,30 @@ pub const TAIL_TERMS: usize = 4;
 pub const TAIL_RATIO: f64 = 1e-4;
 
 /// One gap flow `U = Σ u_m Y_m` tabulated for fast tether evaluation.
+/// Node arrays are stored as separate real and imaginary parts.
 #[derive(Clone, Debug)]
 pub struct PreparedFlow {
     /// u_m for m < L (m/s per unit amplitude).
     pub low: Vec<C64>,
-    /// U(s_q) at the grid nodes.
-    pub nodes: Vec<C64>,
-    /// E_p(s_q), row-major q * TAIL_TERMS + p (empty without a tail).
-    pub tail_nodes: Vec<C64>,
+    /// Re U(s_q), Im U(s_q) at the grid nodes.
+    pub nodes: [Vec<f64>; 2],
+    /// Re, Im E_p(s_q), p-major (p * nodes + q); empty without a tail.
+    pub tail_nodes: [Vec<f64>; 2],
     /// E_p(0) = Σ_{m≥L} u_m / λ_m^{2p+2}.
     pub tail_bottom: [C64; TAIL_TERMS],
     /// E_p(ℓ) = Σ_{m≥L} (-1)^m u_m / λ_m^{2p+2}.
     pub tail_top: [C64; TAIL_TERMS],
     /// λ_L² (1/m²), +∞ without a tail.
     pub first_tail_lambda2: f64,
+}
+
+/// `acc[q] += c * row[q]` for re/im arrays (a loop that vectorises).
+#[inline]
+fn axpy(re: &mut [f64], im: &mut [f64], c: C64, row: &[f64]) {
+    for ((r, i), x) in re.iter_mut().zip(im.iter_mut()).zip(row) {
+        *r += c.re * x;
+        *i += c.im * x;
+    }
 }
 
 impl PreparedFlow {
@@ -53,46 +63,32 @@ impl PreparedFlow {
         let low_n = nm.min(LOW_MODES);
         let n = grid.len();
         let zero = C64::new(0.0, 0.0);
-        let inv: Vec<f64> = (low_n..nm).map(|m| 1.0 / waves::gap_wavenumber(m, grid.length).powi(2)).collect();
         let has_tail = nm > low_n;
-        let mut nodes = vec![zero; n];
-        let mut tail_nodes = vec![zero; if has_tail { n * TAIL_TERMS } else { 0 }];
-        // Scaled tail coefficients u_m / λ^{2p+2}, per p.
-        let mut coef = vec![[zero; TAIL_TERMS]; nm - low_n];
+        let mut nodes = [vec![0.0; n], vec![0.0; n]];
+        let tail_len = if has_tail { n * TAIL_TERMS } else { 0 };
+        let mut tail_nodes = [vec![0.0; tail_len], vec![0.0; tail_len]];
         let mut tail_bottom = [zero; TAIL_TERMS];
         let mut tail_top = [zero; TAIL_TERMS];
-        for (i, m) in (low_n..nm).enumerate() {
-            let mut w = u[m] * inv[i];
+        // Mode by mode, all nodes at once: no dependency between nodes.
+        for m in 0..nm {
+            let row = &grid.cos_by_mode[m * n..(m + 1) * n];
+            let [nr, ni] = &mut nodes;
+            axpy(nr, ni, u[m], row);
+            if m < low_n {
+                continue;
+            }
+            let inv = 1.0 / waves::gap_wavenumber(m, grid.length).powi(2);
+            let mut w = u[m] * inv;
+            let [tr, ti] = &mut tail_nodes;
             for p in 0..TAIL_TERMS {
-                coef[i][p] = w;
                 tail_bottom[p] += w;
                 if m % 2 == 0 {
                     tail_top[p] += w;
                 } else {
                     tail_top[p] -= w;
                 }
-                w *= inv[i];
-            }
-        }
-        for q in 0..n {
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
-            let (mut ur, mut ui) = (0.0, 0.0);
-            for (um, c) in u[..nm].iter().zip(row) {
-                ur += um.re * c;
-                ui += um.im * c;
-            }
-            nodes[q] = C64::new(ur, ui);
-            if has_tail {
-                let mut acc = [(0.0, 0.0); TAIL_TERMS];
-                for (cm, c) in coef.iter().zip(&row[low_n..]) {
-                    for p in 0..TAIL_TERMS {
-                        acc[p].0 += cm[p].re * c;
-                        acc[p].1 += cm[p].im * c;
-                    }
-                }
-                for p in 0..TAIL_TERMS {
-                    tail_nodes[q * TAIL_TERMS + p] = C64::new(acc[p].0, acc[p].1);
-                }
+                axpy(&mut tr[p * n..(p + 1) * n], &mut ti[p * n..(p + 1) * n], w, row);
+                w *= inv;
             }
         }
         let first_tail_lambda2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { f64::INFINITY };
@@ -178,7 +174,7 @@ impl FastString {
         for m in 0..nl {
             alpha[m] = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
         }
-        let has_tail = !sc.tail_nodes.is_empty() && !rad.tail_nodes.is_empty();
+        let has_tail = !sc.tail_nodes[0].is_empty() && !rad.tail_nodes[0].is_empty();
         let mut cs = [C64::new(0.0, 0.0); TAIL_TERMS];
         let mut cr = [C64::new(0.0, 0.0); TAIL_TERMS];
         for p in 0..TAIL_TERMS {
@@ -206,25 +202,29 @@ impl FastString {
             heap_im.resize(n, 0.0);
             (&mut heap_re, &mut heap_im)
         };
-        for q in 0..n {
-            let mut v = sc.nodes[q] * ks + rad.nodes[q] * kr; // ks is real in practice (A)
+        vre.fill(0.0);
+        vim.fill(0.0);
+        let has_tail = has_tail && sc.tail_nodes[0].len() == n * TAIL_TERMS && rad.tail_nodes[0].len() == n * TAIL_TERMS;
+        // U = ks U_sc + kr U_rad, then the tails Σ_p (cs_p E_sc,p + cr_p E_rad,p).
+        for (flow, k, c) in [(sc, ks, &cs), (rad, kr, &cr)] {
+            let (fr, fi) = (&flow.nodes[0], &flow.nodes[1]);
+            for q in 0..n {
+                vre[q] += k.re * fr[q] - k.im * fi[q];
+                vim[q] += k.re * fi[q] + k.im * fr[q];
+            }
             if has_tail {
-                let ts = &sc.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
-                let tr = &rad.tail_nodes[q * TAIL_TERMS..(q + 1) * TAIL_TERMS];
                 for p in 0..TAIL_TERMS {
-                    v += cs[p] * ts[p] + cr[p] * tr[p];
+                    let (er, ei) = (&flow.tail_nodes[0][p * n..(p + 1) * n], &flow.tail_nodes[1][p * n..(p + 1) * n]);
+                    let cp = c[p];
+                    for q in 0..n {
+                        vre[q] += cp.re * er[q] - cp.im * ei[q];
+                        vim[q] += cp.re * ei[q] + cp.im * er[q];
+                    }
                 }
             }
-            vre[q] = v.re;
-            vim[q] = v.im;
         }
         for (m, am) in alpha[..nl].iter().enumerate() {
-            let row = &grid.cos_low[m * n..(m + 1) * n];
-            let (ar, ai) = (am.re, am.im);
-            for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
-                *r += ar * c;
-                *i += ai * c;
-            }
+            axpy(vre, vim, *am, &grid.cos_by_mode[m * n..(m + 1) * n]);
         }
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
