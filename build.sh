@@ -85,7 +85,7 @@ build_page() {
     log "wasm-opt -Oz ($(stat -c %s "$bg") bytes before)"
     node_modules/.bin/wasm-opt -Oz \
         --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-        --enable-mutable-globals --enable-reference-types --enable-multivalue \
+        --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd \
         "$bg" -o "$bg.opt"
     mv "$bg.opt" "$bg"
     log "wasm: $(stat -c %s "$bg") bytes"

@@ -9,7 +9,7 @@
 //! damping or inset re-runs only the dynamics (`fluid_solves` counts real
 //! fluid solves).
 
-use crate::inputs::Inputs;
+use crate::inputs::{Inputs, FIELDS};
 use crate::params::ParamError;
 use crate::sweep::Solver;
 use serde::Serialize;
@@ -27,12 +27,12 @@ fn param_error(e: ParamError) -> JsValue {
 
 fn inputs(v: JsValue) -> Result<Inputs, JsValue> {
     // serde-wasm-bindgen looks up only the known fields of a struct, so a
-    // misspelt field would be silently ignored: `deny_unknown_fields` is
-    // enforced through the JSON text (values still come from serde-wasm-bindgen).
-    if let Some(text) = js_sys::JSON::stringify(&v).ok().and_then(|s| s.as_string()) {
-        if let Err(e) = serde_json::from_str::<Inputs>(&text) {
-            if e.to_string().starts_with("unknown field") {
-                return Err(js_error("inputs", &format!("inputs: {e}")));
+    // misspelt field would be silently ignored: check the object's own keys.
+    if v.is_object() {
+        for key in js_sys::Object::keys(&js_sys::Object::from(v.clone())).iter() {
+            let key = key.as_string().unwrap_or_default();
+            if !FIELDS.contains(&key.as_str()) {
+                return Err(js_error("inputs", &format!("inputs: unknown field `{key}`, expected one of {}", FIELDS.join(", "))));
             }
         }
     }

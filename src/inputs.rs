@@ -8,10 +8,10 @@
 //! `period_min..period_max` with `points` values (both ends included).
 
 use crate::params::{material, period_range, Dynamics, Geometry, ParamError};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Raw inputs (SI units), every field optional in JSON.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct Inputs {
     /// h (m).
@@ -59,6 +59,14 @@ pub struct Inputs {
     /// Range point count.
     pub points: f64,
 }
+
+/// Every field name of [`Inputs`] (for boundaries that cannot rely on
+/// `deny_unknown_fields`, such as serde-wasm-bindgen, which only looks up
+/// the known fields). Tested against the struct.
+pub const FIELDS: &[&str] = &[
+    "depth", "draft", "half_width", "mass", "amplitude", "material", "youngs", "tether_density", "diameter", "cd", "cm", "damping", "inset",
+    "modes", "method", "basis", "water_density", "gravity", "periods", "period_min", "period_max", "points",
+];
 
 impl Default for Inputs {
     fn default() -> Self {

@@ -73,3 +73,12 @@ fn presets_and_overrides() {
     assert_eq!((d.youngs, d.tether_density), (1.5e9, 950.0));
     assert_eq!(period_range(2.0, 20.0, 3).unwrap(), vec![2.0, 11.0, 20.0]);
 }
+
+#[test]
+fn field_list_matches_the_inputs_struct() {
+    let v = serde_json::to_value(Inputs::default()).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(keys, tlp_surge::inputs::FIELDS);
+    // And deny_unknown_fields is on for JSON callers.
+    assert!(serde_json::from_str::<Inputs>(r#"{"drafts": 2}"#).is_err());
+}
