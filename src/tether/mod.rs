@@ -62,6 +62,31 @@ pub fn expm1c(z: C64) -> C64 {
     C64::new(z.re.exp_m1() * c - 2.0 * h * h, z.re.exp() * s)
 }
 
+/// Running sums of the Lorentz linearisation, `∫|V|³ dz` and `∫|V|² dz`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LorentzSums {
+    cubic: f64,
+    square: f64,
+}
+
+impl LorentzSums {
+    /// Adds a node with weight `w` (m) and relative velocity `v` (m/s).
+    #[inline]
+    pub fn add(&mut self, w: f64, v: C64) {
+        let v2 = v.norm_sqr();
+        self.square += w * v2;
+        self.cubic += w * v2 * v2.sqrt();
+    }
+
+    /// `Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m); 0 for a tether at rest.
+    pub fn rd(&self, cd: f64, omega: f64) -> f64 {
+        if self.square == 0.0 {
+            return 0.0;
+        }
+        4.0 * cd / (3.0 * PI * omega) * self.cubic / self.square
+    }
+}
+
 /// Tether constants that do not depend on frequency.
 #[derive(Clone, Copy, Debug)]
 pub struct TetherModel {
@@ -247,7 +272,7 @@ impl StringResponse {
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
         let e_l = (-self.a * grid.length).exp();
-        let (mut num, mut den) = (0.0, 0.0);
+        let mut sums = LorentzSums::default();
         let v_modal = &*v_modal;
         grid.for_each_node(self.a, |q, xq, yq| {
             // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
@@ -258,16 +283,9 @@ impl StringResponse {
                 vi += vm.im * c;
             }
             // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
-            let v = C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l);
-            let v2 = v.norm_sqr();
-            let w = grid.weights[q];
-            den += w * v2;
-            num += w * v2 * v2.sqrt();
+            sums.add(grid.weights[q], C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
         });
-        if den == 0.0 {
-            return 0.0;
-        }
-        4.0 * cd / (3.0 * PI * self.omega) * num / den
+        sums.rd(cd, self.omega)
     }
 
     /// Reference path of [`StringResponse::lorentz_rd`]: every node evaluated
@@ -278,7 +296,7 @@ impl StringResponse {
         let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
         let top = iw * (defl.top - defl.zp_top);
         let bottom = iw * defl.zp_bottom;
-        let (mut num, mut den) = (0.0, 0.0);
+        let mut sums = LorentzSums::default();
         for (q, (&s, &w)) in grid.s.iter().zip(&grid.weights).enumerate() {
             let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
             let mut v = C64::new(0.0, 0.0);
@@ -286,13 +304,8 @@ impl StringResponse {
                 v += vm * c;
             }
             v += top * self.sinh_ratio(s) - bottom * self.sinh_ratio(self.length - s);
-            let v2 = v.norm_sqr();
-            den += w * v2;
-            num += w * v2 * v2.sqrt();
+            sums.add(w, v);
         }
-        if den == 0.0 {
-            return 0.0;
-        }
-        4.0 * cd / (3.0 * PI * self.omega) * num / den
+        sums.rd(cd, self.omega)
     }
 }

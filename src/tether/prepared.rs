@@ -17,10 +17,9 @@
 //! built per unit incident amplitude (scattering) and per unit surge
 //! (radiation) and scaled at use.
 
-use super::{StringResponse, TetherError, TetherGrid, TetherModel};
+use super::{LorentzSums, StringResponse, TetherError, TetherGrid, TetherModel};
 use crate::waves;
 use num_complex::Complex64 as C64;
-use std::f64::consts::PI;
 
 /// Gap modes handled exactly at every drag iteration.
 pub const LOW_MODES: usize = 16;
@@ -229,17 +228,8 @@ impl FastString {
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
         let hq = top_c * e_l + bottom_c;
-        let (mut num, mut den) = (0.0, 0.0);
-        grid.for_each_node(s.a, |q, xq, yq| {
-            let v = C64::new(vre[q], vim[q]) + yq * hp - xq * hq;
-            let v2 = v.norm_sqr();
-            let w = grid.weights[q];
-            den += w * v2;
-            num += w * v2 * v2.sqrt();
-        });
-        if den == 0.0 {
-            return 0.0;
-        }
-        4.0 * cd / (3.0 * PI * s.omega) * num / den
+        let mut sums = LorentzSums::default();
+        grid.for_each_node(s.a, |q, xq, yq| sums.add(grid.weights[q], C64::new(vre[q], vim[q]) + yq * hp - xq * hq));
+        sums.rd(cd, s.omega)
     }
 }
