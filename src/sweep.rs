@@ -83,7 +83,7 @@ pub struct Profile {
     pub tether1: Vec<f64>,
     /// |Z_2(z)| at x = b - ε (m).
     pub tether2: Vec<f64>,
-    /// Re Z_1 (m): deflection at the instant the incident crest passes... t = 0.
+    /// Re Z_1 (m): the deflection at t = 0 (time factor e^{-iσt}).
     pub tether1_re: Vec<f64>,
     /// Re Z_2 (m).
     pub tether2_re: Vec<f64>,

@@ -114,7 +114,8 @@ impl FluidSolution {
         self.scatter_transmitted.norm()
     }
 
-    /// Excitation force per unit wave amplitude (N/m² per m of amplitude... N/m per m of length per m of A).
+    /// Excitation force per unit wave amplitude, F_exc/A (N/m per m of
+    /// amplitude, i.e. N/m²), complex.
     pub fn excitation_force(&self, water_density: f64) -> C64 {
         self.excitation * water_density
     }
