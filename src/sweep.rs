@@ -136,6 +136,8 @@ pub struct Solver {
     fluid: Vec<FluidSolution>,
     grid: Option<TetherGrid>,
     warm: Vec<Option<[f64; 2]>>,
+    /// The Rd before `warm` at each period (for a linear predictor).
+    warm_prev: Vec<Option<[f64; 2]>>,
     /// Tether tables per period and the inset they were built for.
     prepared: Vec<PreparedTethers>,
     prepared_inset: Option<f64>,
@@ -164,6 +166,7 @@ impl Solver {
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
             self.warm = vec![None; periods.len()];
+            self.warm_prev = vec![None; periods.len()];
             self.prepared.clear();
             self.prepared_inset = None;
         }
@@ -201,8 +204,18 @@ impl Solver {
         let mut out = Vec::with_capacity(periods.len());
         self.last.clear();
         for (i, f) in self.fluid.iter().enumerate() {
-            let p = respond_prepared(f, &setup, grid, &self.prepared[i], self.warm[i]);
+            // Warm start: the previous Rd, or the linear extrapolation of the
+            // last two when the inputs move steadily (a dragged slider).
+            let start = match (self.warm[i], self.warm_prev[i]) {
+                (Some(a), Some(b)) => {
+                    let x = [2.0 * a[0] - b[0], 2.0 * a[1] - b[1]];
+                    Some(if x[0] > 0.0 && x[1] > 0.0 { x } else { a })
+                }
+                (a, _) => a,
+            };
+            let p = respond_prepared(f, &setup, grid, &self.prepared[i], start);
             if p.converged() {
+                self.warm_prev[i] = self.warm[i];
                 self.warm[i] = Some(p.rd);
             }
             out.push(to_point(&p, dynamics.amplitude));
