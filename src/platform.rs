@@ -228,11 +228,13 @@ impl PreparedTethers {
     /// Tabulates the gap flow of `fluid` at both tethers.
     pub fn new(fluid: &FluidSolution, inset: f64, grid: &TetherGrid) -> Self {
         let b = fluid.geometry.half_width;
-        let one = |x: f64| {
-            let (s, r) = fluid.gap_velocity(x);
-            [PreparedFlow::new(grid, &s), PreparedFlow::new(grid, &r)]
-        };
-        PreparedTethers { flows: [one(-b + inset), one(b - inset)] }
+        let (s1, r1) = fluid.gap_velocity(-b + inset);
+        let (s2, r2) = fluid.gap_velocity(b - inset);
+        let rad1 = PreparedFlow::new(grid, &r1);
+        // Surge radiation is odd in x, so its flow ∂ψ/∂x is even: the same
+        // at both tethers (bitwise, for solvers that store it symmetrically).
+        let rad2 = if r1 == r2 { rad1.clone() } else { PreparedFlow::new(grid, &r2) };
+        PreparedTethers { flows: [[PreparedFlow::new(grid, &s1), rad1], [PreparedFlow::new(grid, &s2), rad2]] }
     }
 }
 

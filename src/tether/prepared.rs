@@ -68,6 +68,11 @@ impl PreparedFlow {
         let mut tail_nodes = [vec![0.0; tail_len], vec![0.0; tail_len]];
         let mut tail_bottom = [zero; TAIL_TERMS];
         let mut tail_top = [zero; TAIL_TERMS];
+        // Terms p ≥ 1 of a mode enter multiplied by (-a²)^p with
+        // |a²| ≤ TAIL_RATIO λ_L²; node tables skip those below 1e-17 of the
+        // tail's size Σ|u_m|/λ_m² (the end values keep every term).
+        let lam_l2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { 1.0 };
+        let scale: f64 = (low_n..nm).map(|m| u[m].norm() / waves::gap_wavenumber(m, grid.length).powi(2)).sum();
         // Mode by mode, all nodes at once: no dependency between nodes.
         for m in 0..nm {
             let row = &grid.cos_by_mode[m * n..(m + 1) * n];
@@ -78,6 +83,7 @@ impl PreparedFlow {
             }
             let inv = 1.0 / waves::gap_wavenumber(m, grid.length).powi(2);
             let mut w = u[m] * inv;
+            let mut bound = u[m].norm() * inv;
             let [tr, ti] = &mut tail_nodes;
             for p in 0..TAIL_TERMS {
                 tail_bottom[p] += w;
@@ -86,8 +92,11 @@ impl PreparedFlow {
                 } else {
                     tail_top[p] -= w;
                 }
-                axpy(&mut tr[p * n..(p + 1) * n], &mut ti[p * n..(p + 1) * n], w, row);
+                if p == 0 || bound > 1e-17 * scale {
+                    axpy(&mut tr[p * n..(p + 1) * n], &mut ti[p * n..(p + 1) * n], w, row);
+                }
                 w *= inv;
+                bound *= inv * TAIL_RATIO * lam_l2;
             }
         }
         let first_tail_lambda2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { f64::INFINITY };
