@@ -663,7 +663,7 @@ async function main() {
   const params = new URLSearchParams(location.search);
   const mode = params.has('direct') || localStorage.getItem('tlpDirect') === '1' ? 'direct' : 'worker';
   debug.mode = mode;
-  $('#mode').textContent = mode === 'direct' ? 'main thread (?direct)' : 'Web Worker';
+  $('#mode').textContent = mode === 'direct' ? 'main thread (?direct)' : 'Web Workers';
   buildControls();
   const presetBox = $('#presets');
   for (const p of PRESETS) {
@@ -709,7 +709,11 @@ async function main() {
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(resizePlots, 100); });
   begin();
   try {
-    app.client = await SolverClient.create(mode);
+    app.client = await SolverClient.create(mode, { workers: Number(params.get('workers')) || undefined });
+    if (app.client.workers) {
+      const n = app.client.workers.length;
+      $('#mode').textContent = `${n} Web Worker${n > 1 ? 's' : ''}, each solving part of the periods`;
+    }
     debug.client = app.client;
     debug.ready = true;
     await loadHash();

@@ -1,10 +1,65 @@
-// Solver client: a Web Worker owning a TlpSolver (default) or the same solver
-// on the main thread (`?direct`). Interactive requests are coalesced: while
-// one is being solved only the newest waiting one is kept, so intermediate
-// slider positions may be skipped but the final one never is. Queued
+// Solver client: Web Workers owning TlpSolvers (two on a 2-core machine,
+// cores - 1 on larger ones, at most four; `?workers=K` overrides), each solving
+// a contiguous part of the period list with its own fluid cache; the parts
+// are merged, so the page sees one curve. Or one solver on the main thread
+// (`?direct`). Every period is solved independently, so the
+// split changes no number. Interactive requests are coalesced: while one is
+// being solved only the newest waiting one is kept, so intermediate slider
+// positions may be skipped but the final one never is. Queued
 // (non-coalesced) requests, e.g. the curves of a preset, all run in order.
 import init, { TlpSolver } from './pkg/tlp_surge.js';
 import { compute } from './engine.js';
+
+/** The periods `tlp` uses for period_min..period_max with `points` values. */
+function periodList(inp) {
+  if (Array.isArray(inp.periods)) return inp.periods;
+  const n = inp.points ?? 50;
+  const a = inp.period_min ?? 2;
+  const b = inp.period_max ?? 20;
+  if (!(Number.isInteger(n) && n >= 2 && Number.isFinite(a) && Number.isFinite(b) && a > 0 && b >= a)) return null;
+  return Array.from({ length: n }, (_, i) => a + (b - a) * i / (n - 1));
+}
+
+/**
+ * Splits a curve request into one per worker (contiguous halves of the
+ * periods, the profile asked of the part that holds the nearest period), or
+ * returns null when the request is better sent whole (invalid ranges keep
+ * their own error messages).
+ */
+function split(req, parts) {
+  const periods = periodList(req.inputs);
+  if (parts < 2 || !periods || periods.length < 2 * parts) return null;
+  const size = Math.ceil(periods.length / parts);
+  let near = 0;
+  if (req.profile) {
+    periods.forEach((t, i) => { if (Math.abs(t - req.profile.at) < Math.abs(periods[near] - req.profile.at)) near = i; });
+  }
+  const out = [];
+  for (let k = 0; k < parts; k++) {
+    const part = periods.slice(k * size, (k + 1) * size);
+    if (!part.length) break;
+    const inputs = { ...req.inputs, periods: part };
+    delete inputs.period_min;
+    delete inputs.period_max;
+    delete inputs.points;
+    const holds = near >= k * size && near < (k + 1) * size;
+    out.push({ ...req, inputs, profile: req.profile && holds ? req.profile : null, part: k });
+  }
+  return out;
+}
+
+/** Merges the per-worker results of one split request. */
+function merge(id, results, counters) {
+  const fluid_solves = counters.reduce((a, b) => a + b, 0);
+  const bad = results.find((r) => !r.ok);
+  if (bad) return { ...bad, id, fluid_solves };
+  const withProfile = results.find((r) => r.profile || r.profileError);
+  return {
+    id, ok: true, points: results.flatMap((r) => r.points),
+    profile: withProfile ? withProfile.profile : null, profileError: withProfile ? withProfile.profileError : null,
+    fluid_solves, ms: Math.max(...results.map((r) => r.ms)),
+  };
+}
 
 const DIST = globalThis.__TLP_DIST || null;
 
@@ -19,7 +74,16 @@ export class SolverClient {
     this.skipped = 0;
   }
 
-  static async create(mode) {
+  /**
+   * Workers for this machine: 2, or cores - 1 on more than 3 cores (at most
+   * 4). Measured on 2 cores: two workers halve the solve time and cause no
+   * main-thread task over 50 ms while a slider is dragged (bench.html).
+   */
+  static defaultWorkers() {
+    return Math.max(2, Math.min(4, (navigator.hardwareConcurrency || 2) - 1));
+  }
+
+  static async create(mode, { workers } = {}) {
     const c = new SolverClient(mode);
     if (mode === 'direct') {
       await init(DIST ? { module_or_path: DIST.wasm() } : undefined);
@@ -27,19 +91,29 @@ export class SolverClient {
       c.send = (req) => setTimeout(() => c.receive(compute(c.solvers, req)), 0);
     } else {
       const url = DIST ? DIST.workerUrl() : new URL('./worker.js', import.meta.url);
-      const w = new Worker(url, DIST ? undefined : { type: 'module' });
-      c.worker = w;
-      await new Promise((resolve, reject) => {
-        w.onmessage = (ev) => {
-          if (ev.data.type === 'ready') resolve();
-          else if (ev.data.type === 'failed') reject(new Error(ev.data.message));
-          else c.receive(ev.data.result);
-        };
-        w.onerror = (ev) => reject(new Error(ev.message || 'worker failed to start'));
-        w.postMessage({ type: 'init', wasm: DIST ? DIST.wasm() : null });
-      });
-      w.onmessage = (ev) => c.receive(ev.data.result);
-      c.send = (req) => w.postMessage(req);
+      const count = Math.max(1, Math.min(4, Math.floor(workers || SolverClient.defaultWorkers())));
+      c.workers = [];
+      c.counters = new Array(count).fill(0);
+      for (let k = 0; k < count; k++) {
+        const w = new Worker(url, DIST ? undefined : { type: 'module' });
+        await new Promise((resolve, reject) => {
+          w.onmessage = (ev) => {
+            if (ev.data.type === 'ready') resolve();
+            else if (ev.data.type === 'failed') reject(new Error(ev.data.message));
+          };
+          w.onerror = (ev) => reject(new Error(ev.message || 'worker failed to start'));
+          w.postMessage({ type: 'init', wasm: DIST ? DIST.wasm() : null });
+        });
+        w.onmessage = (ev) => c.receivePart(k, ev.data.result);
+        c.workers.push(w);
+      }
+      c.worker = c.workers[0];
+      c.parts = null;
+      c.send = (req) => {
+        const pieces = split(req, c.workers.length) || [{ ...req, part: 0 }];
+        c.parts = { id: req.id, results: new Array(pieces.length), left: pieces.length };
+        pieces.forEach((piece) => c.workers[piece.part].postMessage(piece));
+      };
     }
     return c;
   }
@@ -77,6 +151,18 @@ export class SolverClient {
     if (!item) return;
     this.inflight = item;
     this.send(item.req);
+  }
+
+  /** One worker's part of the request in flight. */
+  receivePart(k, result) {
+    if (typeof result.fluid_solves === 'number') this.counters[k] = result.fluid_solves;
+    const p = this.parts;
+    if (!p || result.id !== p.id) return;
+    p.results[result.part ?? k] = result;
+    p.left -= 1;
+    if (p.left > 0) return;
+    this.parts = null;
+    this.receive(p.results.length === 1 ? { ...p.results[0], fluid_solves: this.counters.reduce((a, b) => a + b, 0) } : merge(p.id, p.results, this.counters));
   }
 
   receive(result) {

@@ -40,10 +40,10 @@ export function compute(solvers, req) {
       }
     }
     return {
-      id: req.id, ok: true, points: curve.points, profile, profileError,
+      id: req.id, part: req.part, ok: true, points: curve.points, profile, profileError,
       fluid_solves: solvers.main.fluid_solves, ms: performance.now() - t0,
     };
   } catch (e) {
-    return { id: req.id, ok: false, error: errorOf(e), fluid_solves: solvers.main.fluid_solves, ms: performance.now() - t0 };
+    return { id: req.id, part: req.part, ok: false, error: errorOf(e), fluid_solves: solvers.main.fluid_solves, ms: performance.now() - t0 };
   }
 }

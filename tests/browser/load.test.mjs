@@ -46,7 +46,9 @@ test('page loads from the local server with no console error and no failed reque
   assert.deepEqual(problems, []);
   for (const u of requests) assert.ok(u.startsWith(server.url) || u.startsWith('data:') || u.startsWith('blob:'), `off-site request ${u}`);
   const wasm = requests.filter((u) => u.endsWith('.wasm'));
-  assert.equal(wasm.length, 1, 'only the worker loads the wasm');
+  const workers = await page.evaluate(() => tlpDebug.client.workers.length);
+  assert.ok(workers >= 1);
+  assert.equal(wasm.length, workers, 'only the workers load the wasm, once each (none on the main thread)');
   const dir = await ensureOut();
   await page.screenshot({ path: `${dir}/page.png` });
   await context.close();
