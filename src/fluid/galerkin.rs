@@ -22,7 +22,9 @@
 //! Mode sums (§1.7). Terms decay like n^{-7/3}, so:
 //! * exact, m ≤ Nsum (outer modes, per period) and m ≤ N2g (gap modes,
 //!   period independent, cached per geometry): term by term with the exact
-//!   K_n, N_n, W_n and J_μ ([`crate::bessel`]). Nsum = 100 raised to
+//!   K_n, N_n, W_n and J_μ ([`crate::bessel`]). Nsum = 50 (GALERKIN.md
+//!   suggests 100 and measures every Nsum from 25 to 800 within 6e-9 of
+//!   Nsum = 3000 at M = 9; 50 halves the per-period cost) raised to
 //!   2μ_max² h/(πℓ)+1 and 2μ_max²/π+1, exactly as §1.7;
 //! * asymptotic band, Nsum < m ≤ N2 = max(16 Nsum, 40/θ_min): exact K_n, D_n,
 //!   W_n, and J_μ by its Hankel expansion (β_k, k ≤ 5), so that the mode
@@ -100,8 +102,10 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 /// Default number of basis functions per half problem (GALERKIN.md §6).
 pub const DEFAULT_BASIS: usize = 9;
-/// Default Nsum of GALERKIN.md §1.7 (sets N2 = 16 Nsum).
-pub const DEFAULT_NSUM: usize = 100;
+/// Default Nsum of GALERKIN.md §1.7 (sets N2 = 16 Nsum). 50 rather than the
+/// suggested 100: the same results to the solver's noise floor (tested in
+/// `tail_makes_results_independent_of_nsum`) at about half the cost.
+pub const DEFAULT_NSUM: usize = 50;
 /// Cap on the outer modes summed term by term per period and on the gap
 /// modes summed per geometry.
 pub const MAX_EXACT_MODES: usize = 200_000;
@@ -800,7 +804,7 @@ fn phase_distance(theta: f64) -> f64 {
 }
 
 impl GalerkinProblem {
-    /// Problem with M = `basis` functions per half problem, Nsum = 100.
+    /// Problem with M = `basis` functions per half problem, Nsum = [`DEFAULT_NSUM`].
     pub fn new(geometry: &Geometry, basis: usize) -> Self {
         Self::with_nsum(geometry, basis, DEFAULT_NSUM)
     }

@@ -1,0 +1,14 @@
+//! Best-of-7 time of the 200-period Galerkin fluid sweep (release build).
+use std::time::Instant;
+use tlp_surge::params::*;
+fn main() {
+    let p = period_range(2.0, 20.0, 200).unwrap();
+    let mut best = f64::INFINITY;
+    for i in 0..7 {
+        let g = Geometry { draft: 2.0 + 0.01 * i as f64, ..Geometry::default() };
+        let t0 = Instant::now();
+        let _: Vec<_> = p.iter().map(|&t| tlp_surge::fluid::solve(&g, t)).collect();
+        best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    println!("galerkin 200-period fluid sweep: best {best:.1} ms");
+}
