@@ -252,8 +252,18 @@ impl Solver {
         };
         fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
         let setup = DynamicSetup::new(geometry, dynamics);
-        let grid = TetherGrid::new(geometry.gap(), fluid.gap_modes());
-        let p = respond(&fluid, &setup, &grid, None);
+        // The curve's grid when it fits (the profile is redrawn with every
+        // curve on the page), else one for this solution.
+        let own;
+        let grid = match &self.grid {
+            Some(g) if g.length == geometry.gap() && g.modes == fluid.gap_modes() => g,
+            _ => {
+                own = TetherGrid::new(geometry.gap(), fluid.gap_modes());
+                &own
+            }
+        };
+        let start = if idx < periods.len() { self.warm.get(idx).copied().flatten() } else { None };
+        let p = respond(&fluid, &setup, grid, start);
         let n = points.clamp(2, 10_000);
         let (h, d) = (geometry.depth, geometry.draft);
         let z: Vec<f64> = (0..n).map(|i| -h + (h - d) * i as f64 / (n - 1) as f64).collect();

@@ -1,27 +1,12 @@
 //! Bessel functions of fractional order (src/bessel.rs) against closed forms,
 //! numerical quadrature of integral representations and identities that the
 //! algorithms do not use. Tolerances are stated per test.
+mod common;
+use common::tanh_sinh;
 
 use std::f64::consts::PI;
 use tlp_surge::bessel::*;
 
-/// Tanh-sinh quadrature of f over [0, 1]; f gets (t, 1 - t), both accurate.
-fn tanh_sinh(f: impl Fn(f64, f64) -> f64) -> f64 {
-    let h = 1.0 / 128.0;
-    let mut sum = 0.0;
-    let kmax = (4.5 / h) as i64;
-    for k in -kmax..=kmax {
-        let u = k as f64 * h;
-        let v = 0.5 * PI * u.sinh();
-        let t = 1.0 / (1.0 + (-2.0 * v).exp());
-        let tc = 1.0 / (1.0 + (2.0 * v).exp());
-        let w = 0.5 * PI * u.cosh() * 2.0 / (v.exp() + (-v).exp()).powi(2);
-        if t > 0.0 && tc > 0.0 {
-            sum += w * f(t, tc);
-        }
-    }
-    sum * h
-}
 
 /// Poisson integral J_ν(x) = 2 (x/2)^ν/(√π Γ(ν+½)) ∫_0^{π/2} cos(x cos θ) sin^{2ν}θ dθ.
 fn j_by_quadrature(nu: f64, x: f64) -> f64 {

@@ -2,6 +2,8 @@
 //! identities for every basis size, agreement with plain matching
 //! extrapolated in N, the converged REFERENCE.md table, convergence in M,
 //! and the gap flow at the tether. Tolerances are stated per test.
+mod common;
+use common::tanh_sinh;
 
 use std::f64::consts::PI;
 use tlp_surge::fluid::galerkin::{self, acb_basis, gegenbauer, hurwitz_zeta, BasisFunction, Family, GalerkinProblem};
@@ -41,23 +43,6 @@ fn haskind_ratio(f: &FluidSolution, g: &Geometry) -> f64 {
     fe * fe / (2.0 * RHO * g.gravity * f.group_velocity) / lam
 }
 
-/// Tanh-sinh quadrature over [0, 1]; f gets (t, 1 - t).
-fn tanh_sinh(f: impl Fn(f64, f64) -> f64) -> f64 {
-    let h = 1.0 / 128.0;
-    let mut sum = 0.0;
-    let kmax = (4.5 / h) as i64;
-    for k in -kmax..=kmax {
-        let u = k as f64 * h;
-        let v = 0.5 * PI * u.sinh();
-        let t = 1.0 / (1.0 + (-2.0 * v).exp());
-        let tc = 1.0 / (1.0 + (2.0 * v).exp());
-        let w = 0.5 * PI * u.cosh() * 2.0 / (v.exp() + (-v).exp()).powi(2);
-        if t > 0.0 && tc > 0.0 {
-            sum += w * f(t, tc);
-        }
-    }
-    sum * h
-}
 
 fn weight(f: &BasisFunction, t: f64, tc: f64) -> f64 {
     (tc * (1.0 + t)).powf(f.nu - 0.5) * gegenbauer(2 * f.degree, f.nu, t)

@@ -1,18 +1,10 @@
 // Invalid input, presets, pins, CSV export, URL state, x axes, period pick.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { serve, launch, open, idle, setNumber, cli, close, ensureOut } from './helpers.mjs';
+import { useBrowser, open, idle, setNumber, cli, close, ensureOut } from './helpers.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 const allData = (page) => page.evaluate(() => Object.fromEntries(
   Object.entries(tlpDebug.plots).map(([k, u]) => [k, u.data.map((a) => Array.from(a, (v) => (v === undefined ? 'undef' : v)))]),
@@ -27,7 +19,7 @@ function assertNoNaN(data) {
 }
 
 test('slack tethers: message beside the mass input, last curves kept greyed, no NaN', async () => {
-  const { page, problems, context } = await open(browser, `${server.url}#points=60`);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60`);
   const good = await allData(page);
   await setNumber(page, 'mass', 20000);
   const row = page.locator('.param[data-key=mass]');
@@ -67,7 +59,7 @@ test('slack tethers: message beside the mass input, last curves kept greyed, no 
 const PRESET_COUNTS = { fig3: 6, fig4: 4, fig6: 4, fig8: 4, fig10: 5, fig11: 3, fig13: 3, fig15: 4 };
 
 test('every preset draws its figure\'s curves', async () => {
-  const { page, problems, context } = await open(browser, server.url);
+  const { page, problems, context } = await open(env.browser, env.server.url);
   for (const [id, n] of Object.entries(PRESET_COUNTS)) {
     await page.click(`button[data-preset=${id}]`);
     await page.waitForFunction((k) => tlpDebug.pins().length === k && tlpDebug.isIdle, n);
@@ -104,7 +96,7 @@ test('every preset draws its figure\'s curves', async () => {
 });
 
 test('pins persist across slider moves; clear pins removes them', async () => {
-  const { page, context } = await open(browser, `${server.url}#points=50`);
+  const { page, context } = await open(env.browser, `${env.server.url}#points=50`);
   const first = await page.evaluate(() => tlpDebug.lastPoints);
   await page.fill('#pin-label', 'base');
   await page.click('#pin');
@@ -128,7 +120,7 @@ test('pins persist across slider moves; clear pins removes them', async () => {
 });
 
 test('CSV export matches the plotted data (current curve and pins)', async () => {
-  const { page, context } = await open(browser, `${server.url}#points=30&mass=2000`);
+  const { page, context } = await open(env.browser, `${env.server.url}#points=30&mass=2000`);
   await page.click('#pin');
   await setNumber(page, 'amplitude', 0.3);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#csv')]);
@@ -160,7 +152,7 @@ test('CSV export matches the plotted data (current curve and pins)', async () =>
 });
 
 test('URL state round-trips: a link reproduces the view', async () => {
-  const { page, context } = await open(browser, `${server.url}#points=40`);
+  const { page, context } = await open(env.browser, `${env.server.url}#points=40`);
   await setNumber(page, 'draft', 3);
   await setNumber(page, 'mass', 2000);
   await page.selectOption('#in-material', 'gfrp');
@@ -173,7 +165,7 @@ test('URL state round-trips: a link reproduces the view', async () => {
   const url = page.url();
   assert.match(url, /#.*draft=3/);
   const a = await page.evaluate(() => ({ state: tlpDebug.state(), view: tlpDebug.view(), pins: tlpDebug.pins(), points: tlpDebug.lastPoints, x: tlpDebug.plots.response.data[0] }));
-  const other = await open(browser, url);
+  const other = await open(env.browser, url);
   const b = await other.page.evaluate(() => ({ state: tlpDebug.state(), view: tlpDebug.view(), pins: tlpDebug.pins(), points: tlpDebug.lastPoints, x: tlpDebug.plots.response.data[0] }));
   assert.deepEqual(b.state, a.state);
   assert.deepEqual(b.view, a.view);
@@ -191,7 +183,7 @@ test('URL state round-trips: a link reproduces the view', async () => {
 });
 
 test('x axes: ω, kh and ω²h/g are computed from the plotted points', async () => {
-  const { page, context } = await open(browser, `${server.url}#points=25&depth=15`);
+  const { page, context } = await open(env.browser, `${env.server.url}#points=25&depth=15`);
   for (const x of ['omega', 'kh', 'nondim', 'T']) {
     await page.selectOption('#in-x', x);
     await idle(page);
@@ -207,7 +199,7 @@ test('x axes: ω, kh and ω²h/g are computed from the plotted points', async ()
 });
 
 test('clicking a curve picks the period of the tether profile', async () => {
-  const { page, context } = await open(browser, `${server.url}#points=50`);
+  const { page, context } = await open(env.browser, `${env.server.url}#points=50`);
   const box = await page.locator('#plot-response .u-over').boundingBox();
   await page.mouse.move(box.x + box.width * 0.75, box.y + box.height / 2);
   await page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);

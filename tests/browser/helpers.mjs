@@ -1,6 +1,7 @@
 // Shared helpers of the browser tests: a static server for www/, headless
 // Debian Chromium through playwright-core, page loading with console and
 // request-failure capture, and the native CLI's numbers.
+import { before, after } from 'node:test';
 import { createServer } from 'node:http';
 import { readFile, mkdir } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
@@ -21,6 +22,23 @@ const TYPES = {
 };
 
 /** Serves www/ on 127.0.0.1 at a free port; resolves {url, close}. */
+/**
+ * A local server of www/ and a headless browser shared by the tests of one
+ * file: `const env = useBrowser();`, then `env.server.url`, `env.browser`.
+ */
+export function useBrowser() {
+  const env = {};
+  before(async () => {
+    env.server = await serve();
+    env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
+}
+
 export async function serve(dir = WWW) {
   const server = createServer(async (req, res) => {
     try {

@@ -1,20 +1,12 @@
 // The page loads cleanly from a local server and from dist/tlp-surge.html
 // (file://), both paths (worker, direct) give identical numbers, and a
 // screenshot is kept under test-output/.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
-import { serve, launch, open, ensureOut, distUrl, DIST } from './helpers.mjs';
+import { useBrowser, open, ensureOut, distUrl, DIST } from './helpers.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 function checkPlotted(dbg) {
   assert.equal(dbg.error, null);
@@ -37,14 +29,14 @@ const snapshot = (page) => page.evaluate(() => ({
 }));
 
 test('page loads from the local server with no console error and no failed request', async () => {
-  const { page, problems, requests, context } = await open(browser, server.url);
+  const { page, problems, requests, context } = await open(env.browser, env.server.url);
   const dbg = await snapshot(page);
   assert.equal(dbg.mode, 'worker');
   checkPlotted(dbg);
   assert.equal(dbg.fluid, 200, 'one fluid solve per period');
   assert.ok(dbg.profile && dbg.profile.z.length > 10, 'tether profile drawn');
   assert.deepEqual(problems, []);
-  for (const u of requests) assert.ok(u.startsWith(server.url) || u.startsWith('data:') || u.startsWith('blob:'), `off-site request ${u}`);
+  for (const u of requests) assert.ok(u.startsWith(env.server.url) || u.startsWith('data:') || u.startsWith('blob:'), `off-site request ${u}`);
   const wasm = requests.filter((u) => u.endsWith('.wasm'));
   const workers = await page.evaluate(() => tlpDebug.client.workers.length);
   assert.ok(workers >= 1);
@@ -56,7 +48,7 @@ test('page loads from the local server with no console error and no failed reque
 
 test('dist/tlp-surge.html works from file:// with no console error', async () => {
   assert.ok(existsSync(DIST), 'run ./build.sh dist first');
-  const { page, problems, requests, context } = await open(browser, distUrl());
+  const { page, problems, requests, context } = await open(env.browser, distUrl());
   const dbg = await snapshot(page);
   assert.equal(dbg.mode, 'worker');
   checkPlotted(dbg);
@@ -64,7 +56,7 @@ test('dist/tlp-surge.html works from file:// with no console error', async () =>
   for (const u of requests) assert.ok(/^(file|data|blob):/.test(u), `request outside the file: ${u}`);
   assert.equal(requests.filter((u) => u.startsWith('file:')).length, 1, 'only the HTML file itself is read');
   // The same numbers as the served page.
-  const served = await open(browser, server.url);
+  const served = await open(env.browser, env.server.url);
   assert.deepEqual(dbg.points, (await snapshot(served.page)).points);
   await page.click('button[data-preset=fig11]');
   await page.waitForFunction(() => tlpDebug.pins().length === 3);
@@ -78,8 +70,8 @@ test('dist/tlp-surge.html works from file:// with no console error', async () =>
 
 test('worker path and direct (?direct) path give identical numbers', async () => {
   const hash = '#draft=3&mass=3000&amplitude=0.25&material=gfrp&points=60&at=12';
-  const w = await open(browser, `${server.url}${hash}`);
-  const d = await open(browser, `${server.url}?direct${hash}`);
+  const w = await open(env.browser, `${env.server.url}${hash}`);
+  const d = await open(env.browser, `${env.server.url}?direct${hash}`);
   const a = await snapshot(w.page);
   const b = await snapshot(d.page);
   assert.equal(a.mode, 'worker');

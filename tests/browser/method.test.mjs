@@ -1,18 +1,10 @@
 // Converged default vs the paper's truncation: the toggle, the plain-N
 // preview shown while a converged curve is computed, and the final label.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launch, open, idle, setSlider, cli, close } from './helpers.mjs';
+import { useBrowser, open, idle, setSlider, cli, close } from './helpers.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 const TOL = Number(process.env.TLP_DRAG_RTOL || 1e-7);
 
@@ -27,7 +19,7 @@ function assertMatchesCli(points, inputs) {
 }
 
 test('default is the converged solver, labelled final, equal to tlp curve --method galerkin', async () => {
-  const { page, problems } = await open(browser, `${server.url}#points=40`);
+  const { page, problems } = await open(env.browser, `${env.server.url}#points=40`);
   const d = await page.evaluate(() => ({ final: tlpDebug.final, inputs: tlpDebug.lastInputs, points: tlpDebug.lastPoints }));
   assert.equal(d.inputs.method, 'galerkin');
   assert.equal(d.final, true);
@@ -37,7 +29,7 @@ test('default is the converged solver, labelled final, equal to tlp curve --meth
 });
 
 test('a geometry change shows a plain N = 15 preview first, then the converged curve as final', async () => {
-  const { page } = await open(browser, `${server.url}#points=40`);
+  const { page } = await open(env.browser, `${env.server.url}#points=40`);
   const before = await page.evaluate(() => tlpDebug.previews);
   await setSlider(page, 'draft', 3);
   const d = await page.evaluate(() => ({ final: tlpDebug.final, previews: tlpDebug.previews, inputs: tlpDebug.lastInputs, points: tlpDebug.lastPoints }));
@@ -53,7 +45,7 @@ test('a geometry change shows a plain N = 15 preview first, then the converged c
 });
 
 test("the paper's-truncation toggle switches to plain matching with N modes and back", async () => {
-  const { page } = await open(browser, `${server.url}#points=40`);
+  const { page } = await open(env.browser, `${env.server.url}#points=40`);
   const conv = await page.evaluate(() => tlpDebug.lastPoints);
   await page.check('#in-paper');
   await idle(page);
@@ -70,7 +62,7 @@ test("the paper's-truncation toggle switches to plain matching with N modes and 
   await idle(page);
   assert.equal(await page.evaluate(() => tlpDebug.lastInputs.method), 'galerkin');
   // The URL reproduces the plain view.
-  const { page: p2 } = await open(browser, `${server.url}${d.hash}`);
+  const { page: p2 } = await open(env.browser, `${env.server.url}${d.hash}`);
   assert.equal(await p2.evaluate(() => tlpDebug.lastInputs.method), 'plain');
   assert.ok(await p2.isChecked('#in-paper'));
 });

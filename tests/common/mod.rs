@@ -87,3 +87,21 @@ pub fn response_peak(g: &Geometry, d: &Dynamics, drag: bool) -> (f64, f64) {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
+
+/// Tanh-sinh quadrature of f over [0, 1]; f gets (t, 1 - t), both accurate.
+pub fn tanh_sinh(f: impl Fn(f64, f64) -> f64) -> f64 {
+    let h = 1.0 / 128.0;
+    let mut sum = 0.0;
+    let kmax = (4.5 / h) as i64;
+    for k in -kmax..=kmax {
+        let u = k as f64 * h;
+        let v = 0.5 * std::f64::consts::PI * u.sinh();
+        let t = 1.0 / (1.0 + (-2.0 * v).exp());
+        let tc = 1.0 / (1.0 + (2.0 * v).exp());
+        let w = 0.5 * std::f64::consts::PI * u.cosh() * 2.0 / (v.exp() + (-v).exp()).powi(2);
+        if t > 0.0 && tc > 0.0 {
+            sum += w * f(t, tc);
+        }
+    }
+    sum * h
+}
