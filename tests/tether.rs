@@ -171,3 +171,116 @@ fn fast_lorentz_quadrature_equals_the_direct_one() {
         }
     }
 }
+
+/// Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|² of both tethers at fixed `rd` by an
+/// independent dense quadrature: 20-point Gauss–Legendre on max(λ_max ℓ/2,
+/// ℓ |a|, 60) equal panels (λ_max h ≤ 2: 20 points integrate e^{iλs} to
+/// ~1e-20 there), the end
+/// panels split geometrically down to 1e-6 of their length, V summed mode by
+/// mode with `deflection_at` at every node.
+fn dense_rd(f: &tlp_surge::fluid::FluidSolution, setup: &tlp_surge::platform::DynamicSetup, rd: [f64; 2]) -> [f64; 2] {
+    use tlp_surge::platform::{coupled_at, TetherFlow};
+    let flow = TetherFlow::new(f, setup);
+    let c = coupled_at(f, setup, &flow, rd).unwrap();
+    let l = setup.geometry.gap();
+    let (gx, gw) = gauss_legendre(20);
+    [0, 1].map(|j| {
+        let st = &c.strings[j];
+        let nm = c.flow[j].len();
+        let lam_max = tlp_surge::waves::gap_wavenumber(nm - 1, l);
+        let panels = ((0.5 * lam_max * l).max(st.a.norm() * l).ceil() as usize).max(60);
+        let h = l / panels as f64;
+        let mut edges: Vec<f64> = (0..=panels).map(|p| l * p as f64 / panels as f64).collect();
+        let mut w = h;
+        while w > 1e-6 * h {
+            w *= 0.5;
+            edges.push(w);
+            edges.push(l - w);
+        }
+        edges.sort_by(f64::total_cmp);
+        let iw = C64::new(0.0, f.omega);
+        let (mut cube, mut square) = (0.0, 0.0);
+        for e in edges.windows(2) {
+            for (x, wt) in gx.iter().zip(&gw) {
+                let s = 0.5 * (e[0] + e[1]) + 0.5 * (e[1] - e[0]) * x;
+                let v = u_at(&c.flow[j], s, l) + iw * st.deflection_at(&c.deflections[j], s);
+                let v2 = v.norm_sqr();
+                square += 0.5 * (e[1] - e[0]) * wt * v2;
+                cube += 0.5 * (e[1] - e[0]) * wt * v2 * v2.sqrt();
+            }
+        }
+        4.0 * setup.dynamics.cd / (3.0 * PI * f.omega) * cube / square
+    })
+}
+
+/// Worst relative residual, over `periods`, of the solver's converged Rd
+/// (the curve's prepared path on its default grid) in the dense map, and the
+/// gap-mode count.
+fn dense_residual(inp: &tlp_surge::inputs::Inputs, periods: &[f64]) -> (f64, usize, String) {
+    let (g, d, _) = inp.resolve().unwrap();
+    let mut solver = tlp_surge::sweep::Solver::new();
+    solver.curve(&g, &d, periods).unwrap();
+    let responses = solver.last_responses().to_vec();
+    let fluid = solver.fluid(&g, periods).unwrap().to_vec();
+    let setup = tlp_surge::platform::DynamicSetup::new(&g, &d);
+    let mut worst = (0.0f64, 0, String::new());
+    for (f, p) in fluid.iter().zip(&responses) {
+        assert!(p.converged(), "T = {}: {:?}", p.period, p.status);
+        let image = dense_rd(f, &setup, p.rd);
+        let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].abs().max(image[1].abs());
+        if res >= worst.0 {
+            worst = (res, f.gap_modes(), format!("T = {} s: Rd {:?}, dense image {image:?}", p.period, p.rd));
+        }
+    }
+    worst
+}
+
+/// Issue 9's target: Rd within 1e-9 (relative) of a dense quadrature for the
+/// converged default (Galerkin M = 9: 230 gap modes at ε = 0.1 m, 58 at
+/// ε = 0.4 m), plain matching with 15 and 40 modes, short and long periods
+/// (1.2 to 60 s). (Where the modes exceed the table budget or do not resolve
+/// the inset, see `documented_quadrature_gaps_stay_within_their_bounds`.) Before the ripple rule of `TetherGrid::new` the base case was off
+/// by 2.6e-6..4.7e-6 and plain N = 15 at T = 2 s by 1.2e-9.
+#[test]
+fn rd_matches_a_dense_reference_over_insets_modes_and_periods() {
+    use tlp_surge::inputs::Inputs;
+    let periods = [1.2, 2.0, 8.0, 14.0, 60.0];
+    let cases = [
+        ("galerkin base", Inputs::default()),
+        ("galerkin inset 0.4 m", Inputs { inset: 0.4, ..Inputs::default() }),
+        ("plain N = 15", Inputs { method: "plain".into(), modes: 15.0, ..Inputs::default() }),
+        ("plain N = 40", Inputs { method: "plain".into(), modes: 40.0, ..Inputs::default() }),
+    ];
+    let mut report = Vec::new();
+    for (name, inp) in cases {
+        let (res, modes, what) = dense_residual(&inp, &periods);
+        eprintln!("{name}: {modes} gap modes, worst relative residual in the dense map {res:.2e} ({what})");
+        report.push((name, res, what));
+    }
+    for (name, res, what) in report {
+        assert!(res < 1e-9, "{name}: {res:e} at {what}");
+    }
+}
+
+/// The documented gaps of the quadrature (docs/model.md §11.5), measured so
+/// that they cannot grow unnoticed. (1) Above ~600 gap modes (Galerkin at
+/// ε = 1e-2 b: 573 modes; a 60 m deep base case: 739) the ripple rule would
+/// exceed the table budget and the grid keeps 16 coarse panels (1.1e-5 and
+/// 1.3e-5 measured). (2) Modes that do not resolve the inset (plain N = 100
+/// at ε = 0.02 m; b = 5 mm, ε = 1 mm, N = 150 in 200 m of water): the
+/// truncated flow's ripple is of the size of the flow itself (6e-6, 3e-7).
+#[test]
+fn documented_quadrature_gaps_stay_within_their_bounds() {
+    use tlp_surge::inputs::Inputs;
+    let cases = [
+        ("galerkin inset 1e-2 b", Inputs { inset: 0.04, ..Inputs::default() }, 3e-5),
+        ("galerkin depth 60 m", Inputs { depth: 60.0, ..Inputs::default() }, 3e-5),
+        ("plain N = 100, inset 0.02 m", Inputs { method: "plain".into(), modes: 100.0, inset: 0.02, ..Inputs::default() }, 2e-5),
+        ("b = 5 mm, inset 1 mm, N = 150", Inputs { method: "plain".into(), modes: 150.0, depth: 200.0, draft: 2.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..Inputs::default() }, 1e-6),
+    ];
+    for (name, inp, bound) in cases {
+        let (res, modes, what) = dense_residual(&inp, &[2.5, 8.0, 14.0]);
+        eprintln!("{name}: {modes} modes, {res:.2e} ({what})");
+        assert!(res < bound, "{name}: {res:e} at {what}");
+    }
+}

@@ -93,18 +93,65 @@ pub const MAX_TABLE_ENTRIES: usize = 4_000_000;
 /// Above this many gap modes the grid is graded towards the platform.
 pub const GRADED_ABOVE: usize = 48;
 
+/// Largest phase λ_max h (rad) of the highest gap mode across one panel of
+/// the default grid above [`GRADED_ABOVE`] modes (error model in
+/// [`TetherGrid::new`]).
+pub const RIPPLE_STEP: f64 = 12.0;
+
+/// Largest phase λ_max h (rad) across one equal panel of the default grid
+/// for up to [`GRADED_ABOVE`] modes.
+pub const FEW_MODES_STEP: f64 = 4.0;
+
+/// Fewest equal panels of the default grid.
+pub const MIN_PANELS: usize = 16;
+
+/// Cap on node × mode entries of the default grid (cost and memory: the
+/// prepared tables cost nodes × modes per period to build). Above about
+/// 600 gap modes the ripple rule of [`TetherGrid::new`] is cut back to it.
+pub const DEFAULT_TABLE_ENTRIES: usize = 400_000;
+
 impl TetherGrid {
     /// Default grid for `modes` gap modes on a tether of length ℓ.
-    /// Up to [`GRADED_ABOVE`] modes: equal panels, about 1.3 per wavelength of
-    /// the highest mode and at least 12 (Rd within 5e-9 of a 200-panel grid for
-    /// N = 15). Above: 16 equal panels, the top one graded geometrically
-    /// towards the platform down to panels of 2ℓ/modes (the finest scale the
-    /// modes resolve; there the flow varies on the inset scale).
+    ///
+    /// Error model. The truncated gap flow `U = Σ_{m<N} u_m cos λ_m s`
+    /// carries, along the whole tether, a ripple at the highest wavenumbers
+    /// λ ≈ λ_max = (N-1)π/ℓ (the truncation of a flow that varies on the
+    /// inset scale near the top). The Lorentz integrands |V|³ and |V|² are
+    /// smooth plus terms linear in that ripple; 8-point Gauss on a panel of
+    /// length h integrates `e^{iλs}` with relative error about
+    /// `2e-18 (λh/2)^16` while λh/2 < 8 and O(1) beyond (aliasing). With 16
+    /// equal panels for 230 modes (λ_max h ≈ 45, the former grid) that
+    /// aliasing put Rd off by 2.6e-6..4.7e-6 against a dense reference
+    /// (base case, Galerkin M = 9); with λ_max h ≤ [`RIPPLE_STEP`] = 12 it is
+    /// 3e-10 (tests/tether.rs `rd_matches_a_dense_reference_*`).
+    ///
+    /// Grid: up to [`GRADED_ABOVE`] modes, equal panels with λ_max h ≤
+    /// [`FEW_MODES_STEP`], at least [`MIN_PANELS`]. Above, equal panels
+    /// with λ_max h ≤ [`RIPPLE_STEP`] (at most [`DEFAULT_TABLE_ENTRIES`]
+    /// node × mode entries), the top one graded geometrically towards the
+    /// platform down to panels of 2ℓ/modes (the finest scale the modes
+    /// resolve; there the flow varies on the inset scale).
+    ///
+    /// Known limits: above about 600 modes (small insets; at the mode cap
+    /// the flow is not resolved by its modes and the ripple is large) the
+    /// rule would exceed [`DEFAULT_TABLE_ENTRIES`], and the grid keeps 16
+    /// coarse panels: Rd is then off by up to ~1e-4 (measured 4e-5 and
+    /// 9e-5 at ε = 1e-3 b, 1200 modes); where |V| has near-zeros
+    /// along the tether (few modes at a very small inset) |V|³ has kinks
+    /// the panels do not resolve (4e-7 measured at b = 5 mm, ε = 1 mm,
+    /// N = 150). Both are reported in docs/model.md §11.5.
     pub fn new(gap_length: f64, modes: usize) -> Self {
+        let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         if modes <= GRADED_ABOVE {
-            Self::with_panels(gap_length, modes, (2 * modes).div_ceil(3).max(12))
+            let panels = ((phase / FEW_MODES_STEP).ceil() as usize).max(MIN_PANELS);
+            Self::with_panels(gap_length, modes, panels)
         } else {
-            Self::graded(gap_length, modes, 16, 2.0 * gap_length / modes as f64)
+            let budget = DEFAULT_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
+            let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
+            // Beyond the budget the rule cannot be met: the ripple stays
+            // aliased whatever the panel count, so take the fewest panels.
+            let coarse = if wanted + 8 <= budget { wanted } else { MIN_PANELS };
+            Self::graded(gap_length, modes, coarse, 2.0 * gap_length / modes as f64)
         }
     }
 

@@ -36,7 +36,7 @@
 mod grid;
 pub mod prepared;
 
-pub use grid::{gauss_legendre, TetherGrid, LAYER_STEP, MAX_TABLE_ENTRIES};
+pub use grid::{gauss_legendre, TetherGrid, DEFAULT_TABLE_ENTRIES, FEW_MODES_STEP, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP};
 
 use crate::params::{Dynamics, Geometry, Mooring};
 use crate::waves;
