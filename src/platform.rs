@@ -411,6 +411,83 @@ fn clamp(x: [f64; 2]) -> [f64; 2] {
     [x[0].max(0.0), x[1].max(0.0)]
 }
 
+/// Map evaluations allowed to the continuation in Cd ([`iterate`]) after the
+/// safeguarded iteration gave up.
+pub const CONTINUATION_EVALUATIONS: usize = 4000;
+
+/// The Rd fixed point: the safeguarded iteration ([`iterate_once`]) and, if
+/// that finds none in [`MAX_ITERATIONS`] evaluations, continuation in the
+/// drag coefficient. Cd enters the map only as a factor of the Lorentz
+/// formula (V does not depend on Cd at fixed Rd), so the map of the problem
+/// with Cd scaled by t is t·G. At small t the fixed point is close to
+/// Rd = t·G(0) and the iteration converges at once; the continuation follows
+/// the fixed point from there to t = 1, each step warm-started from the
+/// previous point with a secant predictor, the step in t doubled after a
+/// success and halved after a failure. Not converged when t cannot be
+/// advanced (step below 1e-9) or the budget runs out: then the best
+/// iterate of the first attempt is reported.
+fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+    let first = iterate_once(setup, start, MAX_ITERATIONS, &mut map)?;
+    let Some(first) = first else { return Ok(None) };
+    if first.outcome.is_converged() || !matches!(first.outcome, DragOutcome::NotConverged { .. }) {
+        return Ok(Some(first));
+    }
+    let mut used = first.evaluations;
+    let scaled = |t: f64, x: Option<[f64; 2]>, budget: usize, map: &mut dyn FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>| {
+        let mut m = |y: [f64; 2]| map(y).map(|o| o.map(|(g, e)| ([t * g[0], t * g[1]], e)));
+        iterate_once(setup, x, budget, &mut m)
+    };
+    // A converged start at small t.
+    let mut t = 1.0 / 64.0;
+    let mut path: Vec<(f64, [f64; 2])> = Vec::new();
+    while path.is_empty() {
+        if t < 1e-6 || used >= CONTINUATION_EVALUATIONS {
+            return Ok(Some(first));
+        }
+        match scaled(t, None, 200, &mut map) {
+            Ok(Some(it)) => {
+                used += it.evaluations;
+                if it.outcome.is_converged() {
+                    path.push((t, it.rd));
+                } else {
+                    t *= 0.25;
+                }
+            }
+            _ => return Ok(Some(first)),
+        }
+    }
+    let mut dt = t;
+    loop {
+        let (t0, x0) = *path.last().expect("path has a start");
+        let t1 = (t0 + dt).min(1.0);
+        let guess = match path.len() {
+            1 => [x0[0] * t1 / t0, x0[1] * t1 / t0],
+            n => {
+                let (tp, xp) = path[n - 2];
+                let r = (t1 - t0) / (t0 - tp);
+                clamp([x0[0] + r * (x0[0] - xp[0]), x0[1] + r * (x0[1] - xp[1])])
+            }
+        };
+        if used >= CONTINUATION_EVALUATIONS || dt < 1e-9 {
+            return Ok(Some(first));
+        }
+        let it = match scaled(t1, Some(guess), 100, &mut map) {
+            Ok(Some(it)) => it,
+            _ => return Ok(Some(first)),
+        };
+        used += it.evaluations;
+        if it.outcome.is_converged() {
+            if t1 == 1.0 {
+                return Ok(Some(Iteration { evaluations: used, ..it }));
+            }
+            path.push((t1, it.rd));
+            dt *= 2.0;
+        } else {
+            dt *= 0.5;
+        }
+    }
+}
+
 /// Drives the Rd fixed point for any implementation of the map, from `start`
 /// (the warm start or the no-drag start; Rd = 0 when `None`).
 ///
@@ -425,7 +502,7 @@ fn clamp(x: [f64; 2]) -> [f64; 2] {
 /// r(x) = G(x) - x with a forward-difference Jacobian and a backtracking line
 /// search on |r| take over from the best iterate. Not converged only when the
 /// evaluation budget runs out; the best iterate is then reported.
-fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, budget: usize, map: &mut impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
     let cd = setup.dynamics.cd;
     let mut x0 = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
     if cd == 0.0 {
@@ -477,10 +554,10 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
     // `cur` is the current iterate of the relaxed iteration, `best` the one
     // with the smallest residual so far (what is reported if nothing converges).
     let mut cur = best;
-    while evaluations < MAX_ITERATIONS {
+    while evaluations < budget {
         if omega < 1.0 / 1024.0 {
             // Relaxation stalled: Newton steps from the best iterate.
-            match newton(&mut best, &mut eval_at, &mut evaluations) {
+            match newton(&mut best, &mut eval_at, &mut evaluations, budget) {
                 Err(()) => return Ok(None),
                 Ok(true) => return done(best, evaluations),
                 Ok(false) => {}
@@ -558,8 +635,8 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
 /// line search fails or the budget runs out; `Ok(true)` when converged
 /// (`best` is then the converged point). `Err` when the map asked for the
 /// fallback path.
-fn newton(best: &mut Point, eval_at: &mut impl FnMut([f64; 2], &mut usize) -> Result<Option<Point>, ()>, evaluations: &mut usize) -> Result<bool, ()> {
-    while *evaluations + 3 <= MAX_ITERATIONS {
+fn newton(best: &mut Point, eval_at: &mut impl FnMut([f64; 2], &mut usize) -> Result<Option<Point>, ()>, evaluations: &mut usize, budget: usize) -> Result<bool, ()> {
+    while *evaluations + 3 <= budget {
         let r = [best.g[0] - best.x[0], best.g[1] - best.x[1]];
         let scale = best.x[0].abs().max(best.x[1].abs()).max(best.g[0].abs()).max(best.g[1].abs()).max(1e-300);
         let mut jac = [[0.0; 2]; 2];
@@ -583,7 +660,7 @@ fn newton(best: &mut Point, eval_at: &mut impl FnMut([f64; 2], &mut usize) -> Re
         let step = [(-r[0] * jac[1][1] + r[1] * jac[0][1]) / det, (-r[1] * jac[0][0] + r[0] * jac[1][0]) / det];
         let mut t = 1.0;
         let mut accepted = false;
-        while t > 1e-6 && *evaluations < MAX_ITERATIONS {
+        while t > 1e-6 && *evaluations < budget {
             let y = clamp([best.x[0] + t * step[0], best.x[1] + t * step[1]]);
             if let Some(p) = eval_at(y, evaluations)? {
                 if p.relative() <= RD_TOLERANCE {

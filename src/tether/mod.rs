@@ -18,16 +18,32 @@
 //! Lorentz equivalent linearisation (eq 41):
 //! `Rd = (4 Cd/(3πσ)) ∫|V|³ dz / ∫|V|² dz`, `V = U + iσ Z` (relative velocity),
 //! integrated by composite Gauss–Legendre on a grid fixed by the geometry
-//! ([`TetherGrid`]), refined after convergence where it does not resolve the
-//! end layers of the homogeneous solution (`e^{-a s}`, `e^{-a(ℓ-s)}`, width
-//! 1/|a|: stiff, heavily damped or long tethers) with the error model of
-//! [`LAYER_STEP`] (`platform::layer_grid`).
+//! and the mode count ([`TetherGrid::new`]), refined after convergence where
+//! it does not resolve the end layers of the homogeneous solution
+//! (`e^{-a s}`, `e^{-a(ℓ-s)}`, width 1/|a|: stiff, heavily damped or long
+//! tethers) with the error model of [`LAYER_STEP`] (`platform::layer_grid`).
 //!
-//! Known quadrature gap: the equal panels for the gap modes are not
-//! error-controlled where the truncated flow at a very small inset has
-//! near-zeros along the tether (|V|³ is then not smooth): against a dense
-//! reference Rd is off by up to 2.4e-7 (the issue 9 example, 15 modes, ε =
-//! 1.2 mm on a 406 m tether) and 1e-5 on extreme draws (ε ~ 0.1 mm).
+//! Error model of the quadrature (docs/model.md §11.5). Three sources, each
+//! with its own rule: (1) the ripple of the truncated gap flow at the
+//! highest mode wavenumber λ_max = (N-1)π/ℓ, present along the whole tether:
+//! equal panels with λ_max h ≤ [`RIPPLE_STEP`] = 12 (above 48 modes) or
+//! [`FEW_MODES_STEP`] = 4 (up to 48), so 8-point Gauss does not alias it
+//! (relative error per panel ≈ ripple size × 2e-18 (λ_max h/2)^16); (2) the
+//! variation on the inset scale near the platform: the top panel graded
+//! geometrically down to 2ℓ/N; (3) the end layers: [`LAYER_STEP`]. Measured
+//! against a dense 20-point reference (tests/tether.rs): Rd within 3.1e-10
+//! (base case, 230 modes), 9.8e-10 (58 modes), 4e-10 (plain N = 15, T =
+//! 1.2..60 s), 2e-12 (N = 40).
+//!
+//! Known quadrature gaps (measured by tests/tether.rs
+//! `documented_quadrature_gaps_stay_within_their_bounds`): above about 600
+//! gap modes (insets below ~1e-2 b in the base geometry, deep water) rule (1)
+//! would exceed [`DEFAULT_TABLE_ENTRIES`] and the grid keeps 16 coarse
+//! panels: Rd off by up to ~1e-5 (1.1e-5 at ε = 1e-2 b, 9e-5 at 1e-3 b);
+//! where the modes do not resolve the inset (plain matching with few modes
+//! at a small inset) the ripple is as large as the flow and |V| has
+//! near-zeros (kinks of |V|³): 6e-6 at N = 100, ε = 0.02 m; 3e-7 at b = 5 mm,
+//! ε = 1 mm, N = 150.
 //!
 //! Failure mode: a string resonance (undamped, `sinh aℓ = 0` or
 //! `λ_m² + a² = 0`) has no bounded solution; it is reported as
