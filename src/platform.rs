@@ -21,10 +21,16 @@
 //! Rd + ω (G(Rd) - Rd) with ω halved on every rise when it does not, and a
 //! Newton step on G(Rd) - Rd = 0 with a finite-difference 2x2 Jacobian and a
 //! backtracking line search (iterates kept ≥ 0) when relaxation stalls.
+//! Should that find no fixed point in [`MAX_ITERATIONS`] evaluations (the
+//! fixed point on the flank of a sharp damped string resonance, far from
+//! where the iteration stalled), a ray search follows: the map is scanned
+//! along the direction of G at the best iterate, each sign change is
+//! bisected and polished by Newton steps (see [`iterate`]).
 //!
-//! Failure modes: no fixed point found in [`MAX_ITERATIONS`] evaluations of
-//! the map (reported as [`DragOutcome::NotConverged`] with the relative
-//! residual of the best iterate); an undamped tether string resonance is
+//! Failure modes: no fixed point found by the iteration and the ray search
+//! ([`MAX_ITERATIONS`] + [`RAY_EVALUATIONS`] evaluations of the map;
+//! reported as [`DragOutcome::NotConverged`] with the relative residual of
+//! the best iterate); an undamped tether string resonance is
 //! reported as [`DragOutcome::TetherResonance`].
 
 use crate::fluid::FluidSolution;
@@ -53,7 +59,7 @@ pub enum DragOutcome {
         /// Relative residual at the reported Rd.
         residual: f64,
     },
-    /// No fixed point found in [`MAX_ITERATIONS`] map evaluations; the
+    /// No fixed point found by the iteration and the ray search ([`iterate`]); the
     /// iterate with the smallest residual is reported.
     NotConverged {
         /// Relative residual at the reported Rd.
@@ -411,81 +417,135 @@ fn clamp(x: [f64; 2]) -> [f64; 2] {
     [x[0].max(0.0), x[1].max(0.0)]
 }
 
-/// Map evaluations allowed to the continuation in Cd ([`iterate`]) after the
+/// Map evaluations allowed to the ray search ([`iterate`]) after the
 /// safeguarded iteration gave up.
-pub const CONTINUATION_EVALUATIONS: usize = 4000;
+pub const RAY_EVALUATIONS: usize = 1500;
 
 /// The Rd fixed point: the safeguarded iteration ([`iterate_once`]) and, if
-/// that finds none in [`MAX_ITERATIONS`] evaluations, continuation in the
-/// drag coefficient. Cd enters the map only as a factor of the Lorentz
-/// formula (V does not depend on Cd at fixed Rd), so the map of the problem
-/// with Cd scaled by t is t·G. At small t the fixed point is close to
-/// Rd = t·G(0) and the iteration converges at once; the continuation follows
-/// the fixed point from there to t = 1, each step warm-started from the
-/// previous point with a secant predictor, the step in t doubled after a
-/// success and halved after a failure. Not converged when t cannot be
-/// advanced (step below 1e-9) or the budget runs out: then the best
-/// iterate of the first attempt is reported.
+/// that finds none in [`MAX_ITERATIONS`] evaluations, a search along a ray.
+///
+/// Where the fixed point sits on the flank of a sharp peak of the map (a
+/// damped tether-string resonance), the 2-D iteration can stall far from it;
+/// the two tethers' Rd are then nearly equal or in a fixed ratio, so the
+/// fixed point lies close to the ray Rd = r e, e the direction of G at the
+/// best iterate. The search scans ψ(r) = e·G(r e) − r on a logarithmic grid
+/// (20 points per decade, r from 1e-12 to 1e6 times the tether diameter),
+/// brackets each sign change by bisection, and polishes the point with
+/// Newton steps on the 2-D residual (forward-difference Jacobian,
+/// backtracking); the first bracket whose polish converges is taken.
+/// Not converged when no bracket polishes to a fixed point within
+/// [`RAY_EVALUATIONS`]: then the best iterate of the first attempt is
+/// reported.
 fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
     let first = iterate_once(setup, start, MAX_ITERATIONS, &mut map)?;
     let Some(first) = first else { return Ok(None) };
-    if first.outcome.is_converged() || !matches!(first.outcome, DragOutcome::NotConverged { .. }) {
+    if !matches!(first.outcome, DragOutcome::NotConverged { .. }) {
         return Ok(Some(first));
     }
     let mut used = first.evaluations;
-    let scaled = |t: f64, x: Option<[f64; 2]>, budget: usize, map: &mut dyn FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>| {
-        let mut m = |y: [f64; 2]| map(y).map(|o| o.map(|(g, e)| ([t * g[0], t * g[1]], e)));
-        iterate_once(setup, x, budget, &mut m)
-    };
-    // A converged start at small t.
-    let mut t = 1.0 / 64.0;
-    let mut path: Vec<(f64, [f64; 2])> = Vec::new();
-    while path.is_empty() {
-        if t < 1e-6 || used >= CONTINUATION_EVALUATIONS {
-            return Ok(Some(first));
+    let mut eval = |y: [f64; 2], used: &mut usize| -> Option<Point> {
+        *used += 1;
+        match map(y) {
+            Ok(Some((g, e))) if g.iter().all(|v| v.is_finite()) => Some(Point { x: y, g, eval: e }),
+            _ => None,
         }
-        match scaled(t, None, 200, &mut map) {
-            Ok(Some(it)) => {
-                used += it.evaluations;
-                if it.outcome.is_converged() {
-                    path.push((t, it.rd));
-                } else {
-                    t *= 0.25;
+    };
+    let Some(at_best) = eval(first.rd, &mut used) else { return Ok(Some(first)) };
+    let gn = at_best.g[0].hypot(at_best.g[1]);
+    let e = if gn > 0.0 { [at_best.g[0] / gn, at_best.g[1] / gn] } else { [std::f64::consts::FRAC_1_SQRT_2; 2] };
+    let psi = |p: &Point| p.g[0] * e[0] + p.g[1] * e[1] - (p.x[0] * e[0] + p.x[1] * e[1]);
+    let scale = setup.dynamics.diameter;
+    let mut prev: Option<(f64, f64)> = None;
+    let mut brackets = Vec::new();
+    for k in 0..=360 {
+        let r = scale * 1e-12 * 10f64.powf(k as f64 / 20.0);
+        let Some(p) = eval([r * e[0], r * e[1]], &mut used) else {
+            prev = None;
+            continue;
+        };
+        let v = psi(&p);
+        if let Some((r0, v0)) = prev {
+            if (v0 > 0.0) != (v > 0.0) {
+                brackets.push((r0, v0, r, v));
+            }
+        }
+        prev = Some((r, v));
+    }
+    // Nearest to the stalled iterate first.
+    let r_best = first.rd[0] * e[0] + first.rd[1] * e[1];
+    brackets.sort_by(|a, b| (a.0.ln() - r_best.max(1e-300).ln()).abs().total_cmp(&(b.0.ln() - r_best.max(1e-300).ln()).abs()));
+    for (mut lo, mut vlo, mut hi, _) in brackets {
+        let mut mid_point = None;
+        for _ in 0..60 {
+            if used >= MAX_ITERATIONS + RAY_EVALUATIONS {
+                return Ok(Some(first));
+            }
+            let mid = 0.5 * (lo + hi);
+            let Some(p) = eval([mid * e[0], mid * e[1]], &mut used) else { break };
+            let v = psi(&p);
+            if (v > 0.0) == (vlo > 0.0) {
+                lo = mid;
+                vlo = v;
+            } else {
+                hi = mid;
+            }
+            mid_point = Some(p);
+            if hi - lo <= 1e-13 * hi {
+                break;
+            }
+        }
+        let Some(mut p) = mid_point else { continue };
+        // Newton polish on the 2-D residual from the ray point.
+        for _ in 0..40 {
+            if p.relative() <= RD_TOLERANCE {
+                return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() } }));
+            }
+            if used + 3 >= MAX_ITERATIONS + RAY_EVALUATIONS {
+                return Ok(Some(first));
+            }
+            let r = [p.g[0] - p.x[0], p.g[1] - p.x[1]];
+            let sc = p.x[0].abs().max(p.x[1].abs()).max(1e-300);
+            let mut jac = [[0.0; 2]; 2];
+            let mut ok = true;
+            for j in 0..2 {
+                let h = 1e-7 * p.x[j].abs().max(1e-3 * sc);
+                let mut y = p.x;
+                y[j] += h;
+                match eval(y, &mut used) {
+                    Some(q) => {
+                        for i in 0..2 {
+                            jac[i][j] = ((q.g[i] - q.x[i]) - r[i]) / h;
+                        }
+                    }
+                    None => ok = false,
                 }
             }
-            _ => return Ok(Some(first)),
+            let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+            if !ok || !det.is_finite() || det == 0.0 {
+                break;
+            }
+            let step = [(-r[0] * jac[1][1] + r[1] * jac[0][1]) / det, (-r[1] * jac[0][0] + r[0] * jac[1][0]) / det];
+            let mut t = 1.0;
+            let mut next = None;
+            while t > 1e-6 {
+                if let Some(q) = eval(clamp([p.x[0] + t * step[0], p.x[1] + t * step[1]]), &mut used) {
+                    if q.norm() < (1.0 - 1e-4 * t) * p.norm() || q.relative() <= RD_TOLERANCE {
+                        next = Some(q);
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            match next {
+                Some(q) => p = q,
+                None => break,
+            }
+        }
+        if p.relative() <= RD_STALL_TOLERANCE {
+            return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() } }));
         }
     }
-    let mut dt = t;
-    loop {
-        let (t0, x0) = *path.last().expect("path has a start");
-        let t1 = (t0 + dt).min(1.0);
-        let guess = match path.len() {
-            1 => [x0[0] * t1 / t0, x0[1] * t1 / t0],
-            n => {
-                let (tp, xp) = path[n - 2];
-                let r = (t1 - t0) / (t0 - tp);
-                clamp([x0[0] + r * (x0[0] - xp[0]), x0[1] + r * (x0[1] - xp[1])])
-            }
-        };
-        if used >= CONTINUATION_EVALUATIONS || dt < 1e-9 {
-            return Ok(Some(first));
-        }
-        let it = match scaled(t1, Some(guess), 100, &mut map) {
-            Ok(Some(it)) => it,
-            _ => return Ok(Some(first)),
-        };
-        used += it.evaluations;
-        if it.outcome.is_converged() {
-            if t1 == 1.0 {
-                return Ok(Some(Iteration { evaluations: used, ..it }));
-            }
-            path.push((t1, it.rd));
-            dt *= 2.0;
-        } else {
-            dt *= 0.5;
-        }
-    }
+    Ok(Some(first))
 }
 
 /// Drives the Rd fixed point for any implementation of the map, from `start`

@@ -241,8 +241,7 @@ fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse,
 /// 10⁴ random valid inputs over the extreme ranges, half plain matching (two
 /// periods each) and half Galerkin (one period each): every point finite,
 /// energy-conserving without drag (1e-8), energy-consistent with drag
-/// (1e-10), and Rd a fixed point to 1e-10; at most 12 of the 15 000 points
-/// not converged (a known gap, listed by the test). Slow (run by `./build.sh test`); the count can
+/// (1e-10), Rd a fixed point to 1e-10, and every point converged. Slow (run by `./build.sh test`); the count can
 /// be lowered with TLP_PROPERTY_CASES for a quick look.
 #[test]
 #[ignore]
@@ -292,12 +291,48 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
     }
     let shown: Vec<&String> = failures.iter().take(8).collect();
     assert!(failures.is_empty(), "{} of {points_checked} points fail:\n{shown:#?}", failures.len());
-    // Known gap (issue 9 not closed): a few points whose fixed point sits on
-    // the steep flank of a sharp peak of the map (a damped tether-string
-    // resonance) still end not_converged; they are listed, and their number
-    // may not grow (11 of 15 000 at these seeds when this was written).
-    eprintln!("{} of {points_checked} points not converged:\n{not_converged:#?}", not_converged.len());
-    assert!(not_converged.len() <= 12, "{} of {points_checked} points not converged:\n{not_converged:#?}", not_converged.len());
+    // Every point converged (before the ray search of platform::iterate, 7
+    // of 15 000 at these seeds were not: the fixed point on the flank of a
+    // sharp damped string resonance).
+    eprintln!("{} of {points_checked} points not converged", not_converged.len());
+    assert!(not_converged.is_empty(), "{} of {points_checked} points not converged:\n{not_converged:#?}", not_converged.len());
+}
+
+/// The points the scale test (`ten_thousand_extreme_inputs_hold_the_physics`)
+/// left `not_converged` (7 of 15 000 with the ripple-resolving grid) before
+/// the ray search of `platform::iterate`: tiny half-widths and insets, the
+/// fixed point on the flank of a sharp damped string resonance, far from
+/// where the 2-D iteration stalled (a scan of the map along Rd1 = Rd2 shows
+/// the sign change at 0.045 m where it stalled at 0.016 m; at 22-40 m where
+/// it stalled at 0.6-2.5 m). Each must converge and pass the scale test's
+/// checks (energy with drag to 1e-10, Rd a fixed point of the direct map to
+/// 1e-10). Continuation in Cd from a converged small-Cd start was tried
+/// first and converged none of them.
+#[test]
+fn former_not_converged_points_converge_by_the_ray_search() {
+    let cases: Vec<(f64, Inputs)> = vec![
+        (2.4652115196524735, Inputs { depth: 2.059831456675379, draft: 0.030927855338186594, half_width: 0.005383191004811478, mass: 0.24128010298294017, amplitude: 0.00021666342048255234, diameter: 0.15118421337273116, cd: 8.44833666433716, cm: 0.17993346886036377, damping: 276.10287149444036, inset: 8.014868939599543e-5, modes: 7.0, material: "nylon".into(), method: "plain".into(), ..Inputs::default() }),
+        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 6.190482963082307, amplitude: 1.6769343316063645, diameter: 0.041076585997576014, cd: 9.389760313241899, cm: 2.372695366702686, damping: 1537.1378666205928, inset: 7.150194405528073e-6, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
+        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 4.0379185334281, amplitude: 1.2815914042386465, diameter: 0.06416215457942427, cd: 5.70155031046035, cm: 1.7189249611426178, damping: 586.2096303407832, inset: 9.665257991769397e-5, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
+        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 8.749191378098734, amplitude: 3.969894326809192, diameter: 0.1459410931550651, cd: 1.295080861140755, cm: 0.7808110612027069, damping: 422.53126695085115, inset: 7.150194405528073e-6, modes: 29.0, material: "nylon".into(), method: "galerkin".into(), ..Inputs::default() }),
+        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 15.598515558041667, amplitude: 0.6464340808434919, diameter: 0.1892617806248685, cd: 3.57361762777773, cm: 0.7739188230380445, damping: 3003.9324752467373, inset: 7.150194405528073e-6, modes: 29.0, material: "polyethylene".into(), method: "galerkin".into(), ..Inputs::default() }),
+        (76.7768272808362, Inputs { depth: 63.47285831977887, draft: 0.8795284977260014, half_width: 0.003781468833450432, mass: 5.408244310689021, amplitude: 0.32653682659632605, diameter: 0.003964315446937687, cd: 8.441748326887817, cm: 4.552295937114769, damping: 5.000245587971674, inset: 0.0012591683313762112, modes: 4.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
+        (99.83656458162545, Inputs { depth: 272.9580484800354, draft: 86.17228471429226, half_width: 0.00901253947761705, mass: 93.26897606793793, amplitude: 1.189775772936173, diameter: 0.7813162752163654, cd: 6.340905858567639, cm: 3.028844429439732, damping: 3113.080483251954, inset: 0.006028014897044888, modes: 23.0, material: "nylon".into(), method: "galerkin".into(), ..Inputs::default() }),
+    ];
+    let mut failures = Vec::new();
+    for (t, inp) in cases {
+        let inp = Inputs { periods: Some(vec![t]), ..inp };
+        let (g, d, periods) = inp.resolve().unwrap();
+        let mut solver = Solver::new();
+        solver.curve(&g, &d, &periods).unwrap();
+        let p = solver.last_responses()[0].clone();
+        let f = solver.fluid(&g, &periods).unwrap()[0].clone();
+        eprintln!("T = {t} s: {:?} after {} evaluations, Rd {:?}", p.status, p.iterations, p.rd);
+        if let Err(e) = check_point(&g, &d, &f, &p, &mut None) {
+            failures.push(format!("T = {t} s: {e}\n  {inp:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 /// The Lorentz map at `rd` with an independent dense quadrature: 20-point
@@ -392,5 +427,6 @@ fn rd_matches_a_dense_quadrature_reference() {
     // not reached for every input yet.
     assert!(worst.0 < 5e-7, "{}", worst.1);
 }
+
 
 
