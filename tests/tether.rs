@@ -116,9 +116,9 @@ fn tether_quadrature_is_converged() {
     let defl = st.solve(&u, C64::new(0.2, 0.05));
     let a = st.lorentz_rd(d.cd, &TetherGrid::new(m.length, u.len()), &u, &defl);
     let b = st.lorentz_rd(d.cd, &TetherGrid::with_panels(m.length, u.len(), 200), &u, &defl);
-    // The default grid (8 Gauss points per panel, panels = max(8, modes)) is
-    // converged to better than the 1e-8 the reference comparison needs.
-    assert!(rel(a, b) < 5e-9, "Rd {a} vs refined {b}");
+    // The default grid (8 Gauss points per panel, 16 panels for 15 modes:
+    // λ_max h ≤ FEW_MODES_STEP) agrees with 200 panels to issue 9's 1e-9.
+    assert!(rel(a, b) < 1e-9, "Rd {a} vs refined {b}");
 }
 
 #[test]
