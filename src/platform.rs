@@ -443,10 +443,17 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
         return Ok(Some(first));
     }
     let mut used = first.evaluations;
+    // `wants_direct` is set when the map asks for the direct path (prepared
+    // tables invalid at some Rd on the ray): the caller then re-solves there.
+    let mut wants_direct = false;
     let mut eval = |y: [f64; 2], used: &mut usize| -> Option<Point> {
         *used += 1;
         match map(y) {
             Ok(Some((g, e))) if g.iter().all(|v| v.is_finite()) => Some(Point { x: y, g, eval: e }),
+            Ok(None) => {
+                wants_direct = true;
+                None
+            }
             _ => None,
         }
     };
@@ -544,6 +551,9 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
         if p.relative() <= RD_STALL_TOLERANCE {
             return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() } }));
         }
+    }
+    if wants_direct {
+        return Ok(None);
     }
     Ok(Some(first))
 }
