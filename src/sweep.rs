@@ -15,7 +15,10 @@
 //! exist (drag response at a tether string resonance) are `None` → `null`.
 
 use crate::field::{Field, FieldRequest};
+use crate::fluid::interp::{FrequencyFit, InterpOptions};
 use crate::fluid::{FluidPlanner, FluidSolution};
+use crate::params::FluidMethod;
+use crate::tether::prepared::PreparedFlow;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
 use crate::platform::{respond, respond_prepared, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
 use crate::tether::TetherGrid;
@@ -137,6 +140,75 @@ pub fn hydro_point(f: &FluidSolution, water_density: f64) -> HydroPoint {
     }
 }
 
+/// Which sweeps [`Solver`] interpolates in frequency ([`crate::fluid::interp`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub enum Interpolation {
+    /// Galerkin sweeps of at least [`INTERP_MIN_PERIODS`] periods, with the
+    /// default [`InterpOptions`]; plain matching (the paper's truncation and
+    /// the benches' baseline, 0.07 ms a period) and shorter sweeps are
+    /// solved at every period.
+    #[default]
+    Auto,
+    /// Every period solved exactly.
+    Exact,
+    /// Every sweep of at least 3 periods interpolated with these options,
+    /// whatever the method (tests, benches).
+    With(InterpOptions),
+}
+
+/// Fewest periods for which [`Interpolation::Auto`] interpolates. Measured
+/// (docs/model.md §11.6): over 2-20 s the fit needs ≈ 160 exact solves
+/// (degree 64 to reach 1e-8, plus its check), over 0.5-60 s ≈ 540, so only
+/// sweeps of thousands of periods gain; shorter ones are solved exactly.
+pub const INTERP_MIN_PERIODS: usize = 2000;
+
+/// Largest number of f64 held by cached interpolated tether tables; longer
+/// sweeps combine each period's tables on the fly (no cache).
+const TABLE_CACHE_F64: usize = 8_000_000;
+
+/// Σ c_j tables[j] (every table field is linear in the gap flow).
+fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
+    let mix = |pick: &dyn Fn(&PreparedTethers) -> &PreparedFlow| -> PreparedFlow {
+        let first = pick(&tables[w[0].0]);
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        let mut out = PreparedFlow {
+            low: vec![zero; first.low.len()],
+            nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
+            tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
+            tail_bottom: [zero; crate::tether::prepared::TAIL_TERMS],
+            tail_top: [zero; crate::tether::prepared::TAIL_TERMS],
+            first_tail_lambda2: first.first_tail_lambda2,
+        };
+        for &(j, c) in w {
+            let f = pick(&tables[j]);
+            for (o, v) in out.low.iter_mut().zip(&f.low) {
+                *o += v * c;
+            }
+            for r in 0..2 {
+                for (o, v) in out.nodes[r].iter_mut().zip(&f.nodes[r]) {
+                    *o += v * c;
+                }
+                for (o, v) in out.tail_nodes[r].iter_mut().zip(&f.tail_nodes[r]) {
+                    *o += v * c;
+                }
+            }
+            for p in 0..crate::tether::prepared::TAIL_TERMS {
+                out.tail_bottom[p] += f.tail_bottom[p] * c;
+                out.tail_top[p] += f.tail_top[p] * c;
+            }
+        }
+        out
+    };
+    let rad = mix(&|t| &t.flows[0][1]);
+    let shared = tables.iter().all(|t| t.flows[0][1].nodes == t.flows[1][1].nodes && t.flows[0][1].low == t.flows[1][1].low);
+    let rad2 = if shared { rad.clone() } else { mix(&|t| &t.flows[1][1]) };
+    PreparedTethers { flows: [[mix(&|t| &t.flows[0][0]), rad], [mix(&|t| &t.flows[1][0]), rad2]] }
+}
+
+fn table_len(t: &PreparedTethers) -> usize {
+    t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
+}
+
 /// A stateful solver that caches the fluid solutions of the last geometry.
 #[derive(Default)]
 pub struct Solver {
@@ -151,6 +223,14 @@ pub struct Solver {
     prepared: Vec<PreparedTethers>,
     prepared_inset: Option<f64>,
     last: Vec<PointResponse>,
+    /// Which periods are interpolated in frequency ([`Interpolation`]).
+    pub interpolation: Interpolation,
+    /// The frequency fit of the cached sweep, when it is interpolated; then
+    /// `fluid` holds interpolated solutions, `weights` their coefficients.
+    fit: Option<FrequencyFit>,
+    weights: Vec<Vec<(usize, f64)>>,
+    /// Tether tables at the fit's nodes (for `prepared_inset` and `grid`).
+    node_prepared: Vec<PreparedTethers>,
     /// The fluid problem of the last geometry and the gap-Bessel table: every
     /// cache under the fluid solutions lives here, none in a `static`.
     planner: FluidPlanner,
@@ -174,8 +254,33 @@ impl Solver {
             self.cache_hits += 1;
         } else {
             let problem = self.planner.problem(geometry);
-            self.fluid = periods.iter().map(|&t| problem.solve(t)).collect();
-            self.fluid_solves += periods.len() as u64;
+            let opts = match self.interpolation {
+                Interpolation::Auto if matches!(geometry.method, FluidMethod::Galerkin { .. }) && periods.len() >= INTERP_MIN_PERIODS => Some(InterpOptions::default()),
+                Interpolation::With(o) if periods.len() >= 3 => Some(o),
+                _ => None,
+            };
+            let two_pi = 2.0 * std::f64::consts::PI;
+            let (lo, hi) = periods.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &t| (a.min(two_pi / t), b.max(two_pi / t)));
+            self.fit = None;
+            self.weights.clear();
+            self.node_prepared.clear();
+            if let Some(o) = opts.filter(|_| lo < hi) {
+                // The fit must save at least half the solves, else exact.
+                let o = InterpOptions { max_solves: o.max_solves.min(periods.len() / 2), ..o };
+                let fit = FrequencyFit::new(&problem, lo, hi, &o, &|_| {});
+                self.fluid_solves += fit.solves() as u64;
+                // A check that gave up (`converged` false with the check on):
+                // every period exactly.
+                if fit.converged || !o.check {
+                    self.weights = periods.iter().map(|&t| fit.weights(two_pi / t)).collect();
+                    self.fluid = periods.iter().zip(&self.weights).map(|(&t, w)| crate::fluid::interp::combine(&fit.nodes, w, t, two_pi / t)).collect();
+                    self.fit = Some(fit);
+                }
+            }
+            if self.fit.is_none() {
+                self.fluid = periods.iter().map(|&t| problem.solve(t)).collect();
+                self.fluid_solves += periods.len() as u64;
+            }
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
             self.warm = vec![None; periods.len()];
@@ -200,17 +305,44 @@ impl Solver {
         dynamics.validate(geometry)?;
         self.fluid(geometry, periods)?;
         let setup = DynamicSetup::new(geometry, dynamics);
-        let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
-        for f in self.fluid.iter_mut() {
-            f.ensure_gap_modes(wanted);
+        if let Some(fit) = &mut self.fit {
+            // Extend the nodes, then interpolate again (the weights stay).
+            let wanted = fit.nodes[0].wanted_gap_modes(dynamics.inset);
+            if fit.nodes[0].gap_modes() != wanted {
+                for f in fit.nodes.iter_mut() {
+                    f.ensure_gap_modes(wanted);
+                }
+                self.fluid = self.fluid.iter().zip(&self.weights).map(|(f, w)| crate::fluid::interp::combine(&fit.nodes, w, f.period, f.omega)).collect();
+                self.prepared.clear();
+                self.node_prepared.clear();
+            }
+        } else {
+            let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
+            for f in self.fluid.iter_mut() {
+                f.ensure_gap_modes(wanted);
+            }
         }
         let modes = self.fluid[0].gap_modes();
         if self.grid.as_ref().map(|g| (g.length, g.modes)) != Some((geometry.gap(), modes)) {
             self.grid = Some(TetherGrid::new(geometry.gap(), modes));
             self.prepared.clear();
+            self.node_prepared.clear();
         }
         let grid = self.grid.as_ref().expect("grid built above");
-        if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
+        // Interpolated sweeps: tables at the nodes, combined per period (and
+        // cached while they fit in TABLE_CACHE_F64).
+        let mut on_the_fly = false;
+        if let Some(fit) = &self.fit {
+            if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
+                self.node_prepared = fit.nodes.iter().map(|f| PreparedTethers::new(f, dynamics.inset, grid)).collect();
+                self.prepared.clear();
+                self.prepared_inset = Some(dynamics.inset);
+            }
+            on_the_fly = table_len(&self.node_prepared[0]) * self.fluid.len() > TABLE_CACHE_F64;
+            if !on_the_fly && self.prepared.len() != self.fluid.len() {
+                self.prepared = self.weights.iter().map(|w| combine_tables(&self.node_prepared, w)).collect();
+            }
+        } else if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
             self.prepared = self.fluid.iter().map(|f| PreparedTethers::new(f, dynamics.inset, grid)).collect();
             self.prepared_inset = Some(dynamics.inset);
         }
@@ -226,7 +358,14 @@ impl Solver {
                 }
                 (a, _) => a,
             };
-            let p = respond_prepared(f, &setup, grid, &self.prepared[i], start);
+            let fly;
+            let tables = if on_the_fly {
+                fly = combine_tables(&self.node_prepared, &self.weights[i]);
+                &fly
+            } else {
+                &self.prepared[i]
+            };
+            let p = respond_prepared(f, &setup, grid, tables, start);
             if p.converged() {
                 self.warm_prev[i] = self.warm[i];
                 self.warm[i] = Some(p.rd);
@@ -258,7 +397,14 @@ impl Solver {
         // the curve intact.
         let mut fluid = if idx < periods.len() {
             self.fluid(geometry, periods)?;
-            self.fluid[idx].clone()
+            match self.exact_cached(idx) {
+                Some(f) => f,
+                None => {
+                    // An interpolated period: its own exact solve.
+                    self.fluid_solves += 1;
+                    self.planner.problem(geometry).solve(period)
+                }
+            }
         } else {
             self.fluid_solves += 1;
             self.planner.problem(geometry).solve(period)
@@ -314,9 +460,16 @@ impl Solver {
         let (x, z) = crate::field::sample_points(geometry, k, request)?;
         let cached = self.geometry.as_ref() == Some(geometry) && self.periods == periods && self.fluid.len() == periods.len();
         let idx = if cached { periods.iter().position(|&t| t == period) } else { None };
-        let (mut fluid, start) = match idx {
-            Some(i) => (self.fluid[i].clone(), self.warm.get(i).copied().flatten()),
-            None => {
+        // An interpolated period is solved exactly (its near field needs the
+        // solver's outer amplitudes), warm-started from the curve's Rd.
+        let exact = idx.and_then(|i| self.exact_cached(i));
+        let (mut fluid, start) = match (idx, exact) {
+            (Some(i), Some(f)) => (f, self.warm.get(i).copied().flatten()),
+            (Some(i), None) => {
+                self.fluid_solves += 1;
+                (self.planner.problem(geometry).solve(period), self.warm.get(i).copied().flatten())
+            }
+            (None, _) => {
                 self.fluid_solves += 1;
                 (self.planner.problem(geometry).solve(period), None)
             }
@@ -336,7 +489,7 @@ impl Solver {
         // period's tables are cached for this inset and grid, so the scene's
         // S is the curve's; else the direct path.
         let tables = match idx {
-            Some(i) if curve_grid && self.prepared_inset == Some(dynamics.inset) && self.prepared.len() == self.fluid.len() => self.prepared.get(i),
+            Some(i) if self.fit.is_none() && curve_grid && self.prepared_inset == Some(dynamics.inset) && self.prepared.len() == self.fluid.len() => self.prepared.get(i),
             _ => None,
         };
         let p = match tables {
@@ -344,6 +497,19 @@ impl Solver {
             None => respond(&fluid, &setup, grid, start),
         };
         Ok(crate::field::evaluate(&fluid, &setup, &p, x, z))
+    }
+
+    /// The cached solution at index `i` when it is exact (not interpolated).
+    fn exact_cached(&self, i: usize) -> Option<FluidSolution> {
+        match &self.fit {
+            None => self.fluid.get(i).cloned(),
+            Some(_) => None,
+        }
+    }
+
+    /// The frequency fit of the cached sweep (None: every period exact).
+    pub fn frequency_fit(&self) -> Option<&FrequencyFit> {
+        self.fit.as_ref()
     }
 
     /// Number of period-independent fluid problems (Galerkin gap sums and

@@ -28,6 +28,7 @@
 
 pub mod full;
 pub mod galerkin;
+pub mod interp;
 pub mod split;
 
 use crate::params::{FluidMethod, Geometry};
