@@ -205,6 +205,73 @@ fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTet
     PreparedTethers { flows: [[mix(&|t| &t.flows[0][0]), rad], [mix(&|t| &t.flows[1][0]), rad2]] }
 }
 
+/// Σ_i c_i tables[i] with complex c_i (zero terms skipped).
+fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedFlow {
+    use crate::tether::prepared::TAIL_TERMS;
+    let first = &tables[0];
+    let zero = num_complex::Complex64::new(0.0, 0.0);
+    let mut out = PreparedFlow {
+        low: vec![zero; first.low.len()],
+        nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
+        tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
+        tail_bottom: [zero; TAIL_TERMS],
+        tail_top: [zero; TAIL_TERMS],
+        first_tail_lambda2: first.first_tail_lambda2,
+    };
+    for (f, &w) in tables.iter().zip(c) {
+        if w == zero {
+            continue;
+        }
+        for (o, v) in out.low.iter_mut().zip(&f.low) {
+            *o += v * w;
+        }
+        for (src, dst) in [(&f.nodes, &mut out.nodes), (&f.tail_nodes, &mut out.tail_nodes)] {
+            let [dr, di] = dst;
+            for (((r, i), x), y) in dr.iter_mut().zip(di.iter_mut()).zip(&src[0]).zip(&src[1]) {
+                *r += w.re * x - w.im * y;
+                *i += w.re * y + w.im * x;
+            }
+        }
+        for p in 0..TAIL_TERMS {
+            out.tail_bottom[p] += f.tail_bottom[p] * w;
+            out.tail_top[p] += f.tail_top[p] * w;
+        }
+    }
+    out
+}
+
+/// Tether tables of each basis flow of a Galerkin geometry
+/// ([`crate::fluid::GapSource::basis_flows`]) at both tethers; per period
+/// the tables are Σ (-g/σ) s_i (table i), radiation likewise with r_i.
+struct BasisTables {
+    /// [tether][basis function].
+    tables: [Vec<PreparedFlow>; 2],
+    /// Whether the radiation tables agree bitwise at both tethers.
+    radiation_shared: bool,
+}
+
+impl BasisTables {
+    fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
+        let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
+        let (b, l) = (f.geometry.half_width, f.geometry.gap());
+        let at = |x: f64| -> Vec<PreparedFlow> { basis.iter().map(|g| PreparedFlow::new(grid, &g.dpsi_dx(x, b, l))).collect() };
+        let tables = [at(-b + inset), at(b - inset)];
+        let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
+        let radiation_shared = tables[0].iter().zip(&tables[1]).zip(&r).all(|((p, q), c)| c.norm() == 0.0 || (p.nodes == q.nodes && p.tail_nodes == q.tail_nodes && p.low == q.low));
+        Some(BasisTables { tables, radiation_shared })
+    }
+
+    fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
+        let (s, r) = f.gap_source.as_ref()?.basis_coefficients()?;
+        let scale = -f.geometry.gravity / f.omega;
+        let s: Vec<_> = s.iter().map(|c| c * scale).collect();
+        let r: Vec<_> = r.iter().map(|c| c * scale).collect();
+        let rad1 = mix_flows(&self.tables[0], &r);
+        let rad2 = if self.radiation_shared { rad1.clone() } else { mix_flows(&self.tables[1], &r) };
+        Some(PreparedTethers { flows: [[mix_flows(&self.tables[0], &s), rad1], [mix_flows(&self.tables[1], &s), rad2]] })
+    }
+}
+
 fn table_len(t: &PreparedTethers) -> usize {
     t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
 }
@@ -343,7 +410,14 @@ impl Solver {
                 self.prepared = self.weights.iter().map(|w| combine_tables(&self.node_prepared, w)).collect();
             }
         } else if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
-            self.prepared = self.fluid.iter().map(|f| PreparedTethers::new(f, dynamics.inset, grid)).collect();
+            // Galerkin: tables of the basis flows once, combined per period
+            // (the same tables to rounding: they are linear in the flow).
+            let basis = BasisTables::new(&self.fluid[0], dynamics.inset, grid);
+            self.prepared = self
+                .fluid
+                .iter()
+                .map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))
+                .collect();
             self.prepared_inset = Some(dynamics.inset);
         }
         let mut out = Vec::with_capacity(periods.len());

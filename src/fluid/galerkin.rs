@@ -1351,6 +1351,54 @@ impl GapSource for GalerkinGapFlow {
         wanted_gap_modes(self.gap_length, inset)
     }
 
+    /// Basis i < M+1: the even function i (antisymmetric flow); i ≥ M+1:
+    /// the odd function i - (M+1) (symmetric flow): the same terms as
+    /// [`Self::flows`], one function at a time.
+    fn basis_flows(&self, modes: usize) -> Option<Vec<GapFlow>> {
+        let modes = modes.max(1);
+        let (b, l) = (self.half_width, self.gap_length);
+        let nf = self.projections.nfuncs();
+        let mo = self.odd_scatter.len();
+        let zero = C64::new(0.0, 0.0);
+        let mut out = vec![GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] }; nf + mo];
+        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut p = vec![0.0; nf];
+        for m in 0..modes {
+            self.projections.row(m, &mut buf, &mut p);
+            let lm = waves::gap_norm(m, l);
+            if m == 0 {
+                for i in 0..mo {
+                    out[nf + i].uniform = C64::new(p[i] / lm, 0.0);
+                }
+                continue;
+            }
+            let lam = waves::gap_wavenumber(m, l);
+            let e = (-2.0 * lam * b).exp();
+            let om = -(-2.0 * lam * b).exp_m1();
+            let co = 1.0 / (1.0 + e);
+            let si = 1.0 / om;
+            for i in 0..nf {
+                let v = p[i] / lm * si;
+                out[i].left[m] = C64::new(-v, 0.0);
+                out[i].right[m] = C64::new(v, 0.0);
+            }
+            for i in 0..mo {
+                let v = C64::new(p[i] / lm * co, 0.0);
+                out[nf + i].left[m] = v;
+                out[nf + i].right[m] = v;
+            }
+        }
+        Some(out)
+    }
+
+    fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
+        let nf = self.even_scatter.len();
+        let zero = C64::new(0.0, 0.0);
+        let sc = self.even_scatter.iter().chain(&self.odd_scatter).copied().collect();
+        let ra = std::iter::repeat_n(zero, nf).chain(self.odd_radiation.iter().copied()).collect();
+        Some((sc, ra))
+    }
+
     /// Outer amplitudes as exact projections of the solved u (docs/model.md
     /// §10.4): `e_n = -D_n F_n·α^e`, `o_n = -D_n F_n·α^o`,
     /// `o_n^r = -D_n (F_n·α^r + iν W_n)`; `a_n = e_n - o_n`, `c_n = e_n + o_n`,

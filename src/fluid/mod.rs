@@ -82,6 +82,20 @@ pub trait GapSource: Send + Sync + std::fmt::Debug {
     fn outer(&self, _modes: usize) -> Option<OuterAmplitudes> {
         None
     }
+    /// Period-independent basis flows `g_i` (`modes` modes each, depending
+    /// on the geometry and basis only) such that the gap flows of
+    /// [`Self::flows`] are `Σ_i s_i g_i` (scattering) and `Σ_i r_i g_i`
+    /// (radiation), with (s, r) from [`Self::basis_coefficients`]; None
+    /// when the solver has no such basis. Everything linear in the gap flow
+    /// (the tether tables of [`crate::platform::PreparedTethers`]) can then be
+    /// built once per geometry for each g_i and combined per period.
+    fn basis_flows(&self, _modes: usize) -> Option<Vec<GapFlow>> {
+        None
+    }
+    /// This period's coefficients (s_i, r_i) of [`Self::basis_flows`].
+    fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
+        None
+    }
 }
 
 /// Modal amplitudes of the outer regions, both problems (scattering per unit
