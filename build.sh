@@ -205,19 +205,35 @@ cmd_bench() {
     cargo bench 2>&1 | tee test-output/bench-native.txt
     # native_ratio = browser geometry_ms_median / native median of the same
     # work (criterion's curve_200_periods/full_recompute_N15), null without it.
-    local est=target/criterion/curve_200_periods/full_recompute_N15/new/estimates.json
-    json="$(EST="$est" node -e '
+    # ratios: the targets of the converged default against the paper's plain
+    # N = 15 truncation, every figure from this one run (null when missing).
+    local crit="${CARGO_TARGET_DIR:-target}/criterion/curve_200_periods"
+    json="$(CRIT="$crit" node -e '
         const fs = require("fs");
         const j = JSON.parse(fs.readFileSync(0, "utf8"));
-        try {
-          const ns = JSON.parse(fs.readFileSync(process.env.EST, "utf8")).median.point_estimate;
-          j.native_ms_median = Math.round(ns / 1e3) / 1e3;
-          j.native_ratio = Math.round(j.geometry_ms_median / (ns / 1e6) * 100) / 100;
-        } catch { j.native_ratio = null; }
+        const median = (name) => {
+          try { return JSON.parse(fs.readFileSync(`${process.env.CRIT}/${name}/new/estimates.json`, "utf8")).median.point_estimate / 1e6; }
+          catch { return null; }
+        };
+        const n15 = median("full_recompute_N15");
+        const m9 = median("galerkin_full_recompute_M9");
+        j.native_ms_median = n15 === null ? null : Math.round(n15 * 1e3) / 1e3;
+        j.native_ratio = n15 === null ? null : Math.round(j.geometry_ms_median / n15 * 100) / 100;
+        j.native_galerkin_ms_median = m9 === null ? null : Math.round(m9 * 1e3) / 1e3;
+        const ratio = (num, den, target) => {
+          const value = (typeof num === "number" && typeof den === "number" && den > 0) ? Math.round(num / den * 1000) / 1000 : null;
+          return { value, target, met: value === null ? null : value <= target };
+        };
+        j.ratios = {
+          "pool_galerkin_geometry/pool_geometry": ratio(j.pool_galerkin_geometry_ms_median, j.pool_geometry_ms_median, 2),
+          "pool_galerkin_dynamics/pool_geometry": ratio(j.pool_galerkin_dynamics_ms_median, j.pool_geometry_ms_median, 0.5),
+          "native galerkin_full_recompute_M9/full_recompute_N15": ratio(m9, n15, 2),
+          "pool_dynamics/native full_recompute_N15": ratio(j.pool_dynamics_ms_median, n15, 0.125),
+        };
         console.log(JSON.stringify(j, null, 2));
     ' <<<"$json")"
     printf '%s\n' "$json" > test-output/bench.json
-    echo "browser bench (test-output/bench.json; native_ratio from cargo bench full_recompute_N15):"
+    echo "browser bench (test-output/bench.json; native_ratio and ratios from cargo bench curve_200_periods):"
     printf '%s\n' "$json"
 }
 

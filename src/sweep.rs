@@ -401,7 +401,12 @@ impl Solver {
         let mut on_the_fly = false;
         if let Some(fit) = &self.fit {
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
-                self.node_prepared = fit.nodes.iter().map(|f| PreparedTethers::new(f, dynamics.inset, grid)).collect();
+                let basis = BasisTables::new(&fit.nodes[0], dynamics.inset, grid);
+                self.node_prepared = fit
+                    .nodes
+                    .iter()
+                    .map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))
+                    .collect();
                 self.prepared.clear();
                 self.prepared_inset = Some(dynamics.inset);
             }
