@@ -1,4 +1,4 @@
-//! The Galerkin fluid solver (src/fluid/galerkin.rs, docs/model.md §10): structural
+//! The Galerkin fluid solver (src/fluid/galerkin/, docs/model.md §10): structural
 //! identities for every basis size, agreement with plain matching
 //! extrapolated in N, the converged docs/model.md §13 table, convergence in M,
 //! and the gap flow at the tether. Tolerances are stated per test.
