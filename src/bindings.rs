@@ -217,6 +217,70 @@ impl TlpSolver {
         Ok(out)
     }
 
+    /// The platform in a JONSWAP sea (`tlp sea`): `inputs` as for `curve`
+    /// (its amplitude and periods are not used), `sea` = `{hs, tp, gamma,
+    /// duration?}` (m, s, -, s; gamma and duration default to 3.3 and
+    /// 10800), `periods` = number[] (may be empty or undefined) for the
+    /// sea's linearised transfer. Returns the JSON of `tlp sea` plus
+    /// `fluid_solves`; changing only the sea solves no fluid problem.
+    pub fn sea(&mut self, inputs_js: JsValue, sea_js: JsValue, periods_js: JsValue) -> Result<JsValue, JsValue> {
+        let i = inputs(inputs_js)?;
+        let g = i.geometry()?;
+        let d = i.dynamics(&g)?;
+        let mut sea = crate::sea::SeaState::default();
+        if !sea_js.is_object() || js_sys::Array::is_array(&sea_js) {
+            return Err(js_error("sea", &format!("sea: expected an object {{hs, tp, gamma, duration?}}, got {}", js_type(&sea_js))));
+        }
+        for key in js_sys::Object::keys(&js_sys::Object::from(sea_js.clone())).iter() {
+            let key = key.as_string().unwrap_or_default();
+            let value = js_sys::Reflect::get(&sea_js, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
+            let slot = match key.as_str() {
+                "hs" => &mut sea.hs,
+                "tp" => &mut sea.tp,
+                "gamma" => &mut sea.gamma,
+                "duration" => &mut sea.duration,
+                _ => return Err(js_error("sea", &format!("sea: unknown field `{key}`, expected hs, tp, gamma, duration"))),
+            };
+            if value.is_undefined() && key == "duration" {
+                continue;
+            }
+            match value.as_f64() {
+                Some(v) => *slot = v,
+                None => {
+                    let name: &'static str = match key.as_str() {
+                        "hs" => "hs",
+                        "tp" => "tp",
+                        "gamma" => "gamma",
+                        _ => "duration",
+                    };
+                    return Err(js_error(name, &format!("{name}: expected a number, got {}", js_type(&value))));
+                }
+            }
+        }
+        let periods: Vec<f64> = if periods_js.is_undefined() || periods_js.is_null() {
+            Vec::new()
+        } else if js_sys::Array::is_array(&periods_js) {
+            let list = js_sys::Array::from(&periods_js);
+            if list.length() > 100_000 {
+                return Err(js_error("periods", &format!("periods: {} periods exceed the cap of 100000 periods; valid range is 0 to 100000 periods", list.length())));
+            }
+            let mut out = Vec::with_capacity(list.length() as usize);
+            for t in list.iter() {
+                match t.as_f64() {
+                    Some(v) => out.push(v),
+                    None => return Err(js_error("periods", &format!("periods: expected numbers, valid range (0, 1e4] s each, got {}", js_type(&t)))),
+                }
+            }
+            out
+        } else {
+            return Err(js_error("periods", &format!("periods: expected an array of numbers (s), got {}", js_type(&periods_js))));
+        };
+        let r = self.inner.sea(&g, &d, &sea, &periods)?;
+        let out = to_js(&r)?;
+        js_sys::Reflect::set(&out, &JsValue::from_str("fluid_solves"), &JsValue::from_f64(self.inner.fluid_solves as f64))?;
+        Ok(out)
+    }
+
     /// Single-period fluid problems solved so far.
     #[wasm_bindgen(getter)]
     pub fn fluid_solves(&self) -> f64 {

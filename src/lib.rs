@@ -2,7 +2,7 @@
 //! waves (eigenfunction matching, taut elastic tethers, Lorentz drag).
 //!
 //! Modules flow one way: [`waves`] → [`fluid`] → [`tether`] → [`platform`]
-//! → [`field`] → [`sweep`] → bindings / CLI. [`monolithic`] is the paper's (4N+1) system,
+//! → [`field`] → [`sweep`] → [`sea`] → bindings / CLI. [`monolithic`] is the paper's (4N+1) system,
 //! kept as a reference path. Conventions are stated in each module; the
 //! model is docs/model.md.
 
@@ -13,6 +13,7 @@ pub mod inputs;
 pub mod monolithic;
 pub mod params;
 pub mod platform;
+pub mod sea;
 pub mod sweep;
 pub mod tether;
 pub mod waves;

@@ -755,3 +755,18 @@ pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &Point
     let h = setup.geometry.depth;
     Ok(z.iter().map(|&zz| c.strings[tether].deflection_at(&c.deflections[tether], zz + h)).collect())
 }
+
+/// The safeguarded fixed-point iteration of the regular-wave drag ([`iterate`]:
+/// Anderson, relaxation, Newton fallback, the same tolerances and budget)
+/// for another map of two non-negative unknowns, such as the sea state's
+/// equivalent drag velocities β_j = σ Rd_j (`crate::sea`). Returns the
+/// reported point, the map evaluations used and the outcome; a map error at
+/// the first evaluation from 0 is nudged once as in [`iterate`].
+pub fn iterate_drag_map(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<[f64; 2], TetherError>) -> Result<([f64; 2], usize, DragOutcome), TetherError> {
+    let zero = C64::new(0.0, 0.0);
+    let it = iterate(setup, start, |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
+    match it {
+        Some(it) => Ok((it.rd, it.evaluations, it.outcome)),
+        None => Err(TetherError::StringResonance { omega: 0.0 }),
+    }
+}

@@ -158,6 +158,9 @@ pub struct Solver {
     pub fluid_solves: u64,
     /// Number of curve evaluations that reused the cached fluid solutions.
     pub cache_hits: u64,
+    /// The sea-state solver's own fluid cache (crate::sea): solutions keyed
+    /// by period for one geometry, independent of the sea state.
+    sea_cache: crate::sea::SeaCache,
 }
 
 impl Solver {
@@ -355,6 +358,34 @@ impl Solver {
     /// The full responses of the last [`Solver::curve`] call.
     pub fn last_responses(&self) -> &[PointResponse] {
         &self.last
+    }
+}
+
+impl Solver {
+    /// The platform in the irregular sea `sea` (JONSWAP), tether drag
+    /// linearised stochastically for the whole spectrum ([`crate::sea`]);
+    /// `dynamics.amplitude` is ignored. Non-empty `periods` add the sea's
+    /// linearised transfer at those periods. Changing only the sea state
+    /// solves no fluid problem (the sea cache's nodes depend on the geometry
+    /// and the inset only).
+    pub fn sea(&mut self, geometry: &Geometry, dynamics: &Dynamics, sea: &crate::sea::SeaState, periods: &[f64]) -> Result<crate::sea::SeaResponse, ParamError> {
+        sea.validate()?;
+        let spectrum = crate::sea::WaveSpectrum::Jonswap(crate::sea::Jonswap::new(sea, geometry.gravity));
+        let echo = crate::sea::SeaEcho { hs: sea.hs, tp: sea.tp, gamma: sea.gamma, m0: spectrum.m0(), duration: sea.duration };
+        self.sea_spectrum(geometry, dynamics, &spectrum, echo, periods)
+    }
+
+    /// [`Solver::sea`] for any [`crate::sea::WaveSpectrum`] (tests use a
+    /// narrow Gaussian band); `echo` is reported as the sea.
+    pub fn sea_spectrum(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &crate::sea::WaveSpectrum, echo: crate::sea::SeaEcho, periods: &[f64]) -> Result<crate::sea::SeaResponse, ParamError> {
+        geometry.validate()?;
+        let mut d = *dynamics;
+        d.amplitude = 1.0;
+        d.validate(geometry)?;
+        if !periods.is_empty() {
+            validate_periods(periods)?;
+        }
+        crate::sea::solve(&mut self.sea_cache, &mut self.planner, &mut self.fluid_solves, geometry, &d, spectrum, echo, periods)
     }
 }
 

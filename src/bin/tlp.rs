@@ -17,6 +17,7 @@ USAGE:
   tlp curve [FLAGS] (--periods T1,T2,... | --period-min S --period-max S --points N) [--format json|csv]
   tlp hydro [GEOMETRY FLAGS] [--modes N] [--water-density KG_M3] (periods as above) [--format json|csv]
   tlp field --period T [every curve flag] [--x LIST] [--z LIST]
+  tlp sea --hs M --tp S [--gamma X] [--duration S] [every curve flag except --amplitude and the periods] [--format json|csv]
   tlp fields   (the input fields as JSON: name, flag, unit, range, default, help)
   tlp --help
 ";
@@ -44,6 +45,16 @@ FIELD (the page's animated scene at one period; JSON only):
     tether1/2 = deflections at x = -b+eps, b-eps (zero at the anchor, S at the top), surge = S, all m;
     no_drag: S without tether loads, tethers as strings at Rd = 0 moved by that S; null where a
     tether string resonance leaves no bounded answer (status says so).
+
+SEA (the platform in a JONSWAP sea; stochastic linearisation of the tether drag, docs/model.md §15):
+  --hs M               significant wave height Hs = 4 sqrt(m0), m (0 < Hs <= 100)          [0.2]
+  --tp S               peak period Tp, s (0 < Tp <= 60)                                      [9.6]
+  --gamma X            peak enhancement, 1 (Pierson-Moskowitz) to 20                       [3.3]
+  --duration S         storm duration D for the most probable maximum, s (D >= Tz)          [10800]
+  sea JSON: {\"method\",\"sea\":{\"hs\",\"tp\",\"gamma\",\"m0\",\"duration\"},\"surge\":{\"m0\",\"m2\",\"significant_amplitude\",\"tz\",\"mpm\"},
+    \"surge_no_drag\":{same},\"beta\":[b1,b2],\"iterations\",\"converged\",\"status\",\"residual\",\"accuracy\",
+    \"spectrum\":[{\"omega\",\"s_eta\",\"s_surge\",\"s_surge_no_drag\"}]}  (m^2 s, m, s, m/s); csv prints the spectrum.
+    beta_j = sigma Rd_j: equivalent drag velocity of tether j, the same at every frequency (Rd_j = beta_j/omega).
 
 Invalid input: exit code 2 and one line on stderr naming the parameter and its valid range.
 Example: tlp curve --material gfrp --periods 6,8,10
@@ -99,14 +110,16 @@ enum Command {
     Curve,
     Hydro,
     Field,
+    Sea,
 }
 
-/// The flags of `tlp field` only.
+/// The flags of `tlp field` and `tlp sea` only.
 #[derive(Default)]
 struct FieldArgs {
     period: Option<f64>,
     x: Option<Vec<f64>>,
     z: Option<Vec<f64>>,
+    sea: tlp_surge::sea::SeaState,
 }
 
 fn list(flag: &'static str, v: &str) -> Result<Vec<f64>, ParamError> {
@@ -142,6 +155,10 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             (None, "--period") => "period",
             (None, "--x") => "x",
             (None, "--z") => "z",
+            (None, "--hs") => "hs",
+            (None, "--tp") => "tp",
+            (None, "--gamma") => "gamma",
+            (None, "--duration") => "duration",
             _ => return Err(bad("arguments", format!("unknown flag '{flag}'; see tlp --help"))),
         };
         if spec.is_some_and(|f| f.section == Section::Dynamics) && matches!(cmd, Command::Hydro) {
@@ -149,6 +166,12 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
         }
         if matches!(key, "period" | "x" | "z") && !matches!(cmd, Command::Field) {
             return Err(bad(key, format!("'{name}' applies to 'tlp field' only; see tlp --help")));
+        }
+        if matches!(key, "hs" | "tp" | "gamma" | "duration") && !matches!(cmd, Command::Sea) {
+            return Err(bad(key, format!("'{name}' applies to 'tlp sea' only; see tlp --help")));
+        }
+        if matches!(cmd, Command::Sea) && (key == "amplitude" || spec.is_some_and(|f| f.section == Section::Periods)) {
+            return Err(bad(key, format!("'{name}' does not apply to 'tlp sea' (the sea state sets the wave; the frequencies are chosen by the solver); see tlp --help")));
         }
         let value = match inline {
             Some(v) => v,
@@ -168,6 +191,10 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             "period" => field.period = Some(number(key, &value)?),
             "x" => field.x = Some(list(key, &value)?),
             "z" => field.z = Some(list(key, &value)?),
+            "hs" => field.sea.hs = number(key, &value)?,
+            "tp" => field.sea.tp = number(key, &value)?,
+            "gamma" => field.sea.gamma = number(key, &value)?,
+            "duration" => field.sea.duration = number(key, &value)?,
             _ => inp.set_text(key, &value)?,
         }
         i += 1;
@@ -209,8 +236,9 @@ fn run(args: &[String]) -> Result<String, ParamError> {
         Some("curve") => Command::Curve,
         Some("hydro") => Command::Hydro,
         Some("field") => Command::Field,
-        Some(other) => return Err(bad("command", format!("'{other}' is unknown; valid commands are curve, hydro, field, fields (see tlp --help)"))),
-        None => return Err(bad("command", "missing; valid commands are curve, hydro, field, fields (see tlp --help)".into())),
+        Some("sea") => Command::Sea,
+        Some(other) => return Err(bad("command", format!("'{other}' is unknown; valid commands are curve, hydro, field, sea, fields (see tlp --help)"))),
+        None => return Err(bad("command", "missing; valid commands are curve, hydro, field, sea, fields (see tlp --help)".into())),
     };
     let (inp, csv, field) = parse(&cmd, &args[1..])?;
     let mut solver = Solver::new();
@@ -231,6 +259,13 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let request = tlp_surge::field::FieldRequest { x: field.x, z: field.z };
             let f = solver.field(&g, &d, &p, period, &request)?;
             Ok(serde_json::to_string(&f).expect("plain records serialise") + "\n")
+        }
+        Command::Sea => {
+            field.sea.validate()?;
+            let g = inp.geometry()?;
+            let d = inp.dynamics(&g)?;
+            let r = solver.sea(&g, &d, &field.sea, &[])?;
+            Ok(if csv { to_csv(&r.spectrum) } else { serde_json::to_string(&r).expect("plain records serialise") + "\n" })
         }
     }
 }

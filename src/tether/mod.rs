@@ -298,6 +298,29 @@ impl StringResponse {
         sums.rd(cd, self.omega)
     }
 
+    /// The relative velocity `V = U + iσZ` (m/s) at every node of `grid`:
+    /// calls `f(q, V_q)` in node order (the integrand of
+    /// [`StringResponse::lorentz_rd`], evaluated the same way). Used by the
+    /// sea-state linearisation, which sums |V|² over frequencies per node.
+    pub fn relative_velocity_nodes(&self, grid: &TetherGrid, u: &[C64], defl: &Deflection, mut f: impl FnMut(usize, C64)) {
+        let nm = u.len().min(grid.modes);
+        let iw = C64::new(0.0, self.omega);
+        let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
+        let inv_d = 1.0 / self.denom;
+        let top = iw * (defl.top - defl.zp_top) * inv_d;
+        let bottom = iw * defl.zp_bottom * inv_d;
+        let e_l = (-self.a * grid.length).exp();
+        grid.for_each_node(self.a, |q, xq, yq| {
+            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
+            let (mut vr, mut vi) = (0.0, 0.0);
+            for (vm, c) in v_modal.iter().zip(row) {
+                vr += vm.re * c;
+                vi += vm.im * c;
+            }
+            f(q, C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
+        });
+    }
+
     /// Reference path of [`StringResponse::lorentz_rd`]: every node evaluated
     /// directly with [`StringResponse::sinh_ratio`].
     pub fn lorentz_rd_direct(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
