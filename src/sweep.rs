@@ -372,12 +372,13 @@ impl Solver {
         sea.validate()?;
         let spectrum = crate::sea::WaveSpectrum::Jonswap(crate::sea::Jonswap::new(sea, geometry.gravity));
         let echo = crate::sea::SeaEcho { hs: sea.hs, tp: sea.tp, gamma: sea.gamma, m0: spectrum.m0(), duration: sea.duration };
-        self.sea_spectrum(geometry, dynamics, &spectrum, echo, periods)
+        self.sea_spectrum(geometry, dynamics, &spectrum, echo, periods, crate::sea::QUADRATURE_TOLERANCE)
     }
 
     /// [`Solver::sea`] for any [`crate::sea::WaveSpectrum`] (tests use a
-    /// narrow Gaussian band); `echo` is reported as the sea.
-    pub fn sea_spectrum(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &crate::sea::WaveSpectrum, echo: crate::sea::SeaEcho, periods: &[f64]) -> Result<crate::sea::SeaResponse, ParamError> {
+    /// narrow Gaussian band); `echo` is reported as the sea, `tolerance` is
+    /// the relative quadrature tolerance on m0 and m2.
+    pub fn sea_spectrum(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &crate::sea::WaveSpectrum, echo: crate::sea::SeaEcho, periods: &[f64], tolerance: f64) -> Result<crate::sea::SeaResponse, ParamError> {
         geometry.validate()?;
         let mut d = *dynamics;
         d.amplitude = 1.0;
@@ -385,7 +386,7 @@ impl Solver {
         if !periods.is_empty() {
             validate_periods(periods)?;
         }
-        crate::sea::solve(&mut self.sea_cache, &mut self.planner, &mut self.fluid_solves, geometry, &d, spectrum, echo, periods)
+        crate::sea::solve(&mut self.sea_cache, &mut self.planner, &mut self.fluid_solves, geometry, &d, spectrum, echo, periods, tolerance)
     }
 }
 

@@ -206,3 +206,71 @@ fn fields_prints_the_table_the_flags_come_from() {
     assert_eq!(code, 2);
     assert!(err.starts_with("error: half-width: ") && err.contains("valid range"), "{err}");
 }
+
+#[test]
+fn sea_json_has_the_documented_fields_and_equals_the_solver() {
+    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8", "--gamma", "2", "--duration", "3600", "--method", "plain", "--cd", "1.5"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["method"], "plain");
+    for f in ["hs", "tp", "gamma", "m0", "duration"] {
+        assert!(v["sea"][f].is_number(), "sea.{f}");
+    }
+    for s in ["surge", "surge_no_drag"] {
+        for f in ["m0", "m2", "significant_amplitude", "tz", "mpm"] {
+            assert!(v[s][f].as_f64().is_some_and(|x| x.is_finite() && x > 0.0), "{s}.{f}");
+        }
+    }
+    for f in ["iterations", "residual", "accuracy"] {
+        assert!(v[f].is_number(), "{f}");
+    }
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["beta"].as_array().unwrap().len(), 2);
+    assert!(v.get("transfer").is_none(), "no periods, no transfer");
+    let spec = v["spectrum"].as_array().unwrap();
+    assert!(spec.len() > 100);
+    for f in ["omega", "s_eta", "s_surge", "s_surge_no_drag"] {
+        assert!(spec[0][f].is_number(), "spectrum.{f}");
+    }
+    // 4√m0 of the sea is Hs; the CLI equals the library.
+    assert!((4.0 * v["sea"]["m0"].as_f64().unwrap().sqrt() - 2.0).abs() < 1e-12);
+    let g = tlp_surge::params::Geometry { method: tlp_surge::params::FluidMethod::Plain, ..Default::default() };
+    let d = tlp_surge::params::Dynamics { cd: 1.5, ..Default::default() };
+    let sea = tlp_surge::sea::SeaState { hs: 2.0, tp: 8.0, gamma: 2.0, duration: 3600.0 };
+    let r = tlp_surge::sweep::Solver::new().sea(&g, &d, &sea, &[]).unwrap();
+    assert_same(&serde_json::to_value(&r).unwrap(), &v, "");
+    // csv: the spectrum table.
+    let (code, out, _) = tlp(&["sea", "--hs", "2", "--tp", "8", "--method", "plain", "--format", "csv"]);
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "omega,weight,s_eta,s_surge,s_surge_no_drag");
+    assert!(lines.len() > 100);
+}
+
+#[test]
+fn sea_bad_input_exits_2_with_one_line_naming_the_flag() {
+    for (args, name) in [
+        (vec!["sea", "--hs", "0"], "hs"),
+        (vec!["sea", "--hs", "-2"], "hs"),
+        (vec!["sea", "--hs", "x"], "hs"),
+        (vec!["sea", "--tp", "0"], "tp"),
+        (vec!["sea", "--tp", "-8"], "tp"),
+        (vec!["sea", "--gamma", "0.5"], "gamma"),
+        (vec!["sea", "--gamma", "21"], "gamma"),
+        (vec!["sea", "--duration", "5", "--method", "plain"], "duration"),
+        (vec!["sea", "--amplitude", "1"], "amplitude"),
+        (vec!["sea", "--periods", "4,5"], "periods"),
+        (vec!["sea", "--points", "5"], "points"),
+        (vec!["sea", "--mass", "20000"], "mass"),
+        (vec!["sea", "--half-width", "0"], "half-width"),
+        (vec!["curve", "--hs", "2"], "hs"),
+    ] {
+        let (code, out, err) = tlp(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(out.is_empty());
+        let lines: Vec<&str> = err.lines().collect();
+        assert_eq!(lines.len(), 1, "{args:?}: {err}");
+        assert!(lines[0].starts_with(&format!("error: {name}: ")), "{args:?}: {err}");
+    }
+}

@@ -422,3 +422,95 @@ fn fields_and_defaults_come_from_the_table() {
     let v = tlp_surge::bindings::validate_inputs(d, 1000.0).unwrap();
     assert_eq!(get(&v, "periods").dyn_into::<Array>().unwrap().length(), 50);
 }
+
+#[wasm_bindgen_test]
+fn sea_returns_the_contract_fields_and_reuses_the_fluid_cache() {
+    let mut s = TlpSolver::new();
+    let inputs = obj(r#"{"method":"plain"}"#);
+    let periods: JsValue = Array::of3(&JsValue::from_f64(6.0), &JsValue::from_f64(9.0), &JsValue::from_f64(12.0)).into();
+    let r = s.sea(inputs.clone(), obj(r#"{"hs":0.2,"tp":9.6,"gamma":3.3}"#), periods.clone()).expect("sea solves");
+    let solves = num(&r, "fluid_solves");
+    assert!(solves > 0.0);
+    assert_eq!(get(&r, "status").as_string().as_deref(), Some("converged"));
+    let surge = get(&r, "surge");
+    let m0 = num(&surge, "m0");
+    assert!((num(&surge, "significant_amplitude") - 2.0 * m0.sqrt()).abs() < 1e-15);
+    assert!((4.0 * num(&get(&r, "sea"), "m0").sqrt() - 0.2).abs() < 1e-12, "4√m0 = Hs");
+    assert_eq!(num(&get(&r, "sea"), "duration"), 10800.0, "duration defaults to 3 h");
+    // m0 is the quadrature of the returned spectrum.
+    let spec = get(&r, "spectrum").dyn_into::<Array>().expect("spectrum");
+    let sum: f64 = spec.iter().map(|p| num(&p, "weight") * num(&p, "s_surge")).sum();
+    assert!((sum - m0).abs() < 1e-12 * m0, "{sum} vs {m0}");
+    let transfer = get(&r, "transfer").dyn_into::<Array>().expect("transfer");
+    assert_eq!(transfer.length(), 3);
+    // The no-drag transfer equals the regular-wave curve's (same model, no drag).
+    let c = points(&s.curve(obj(r#"{"method":"plain","periods":[6,9,12]}"#)).expect("curve"));
+    for i in 0..3 {
+        let (a, b) = (num(&transfer.get(i), "surge_over_a_no_drag"), num(&c.get(i), "response_no_drag"));
+        assert!((a - b).abs() < 1e-8 * b, "T index {i}: {a} vs {b}");
+    }
+    let after_curve = s.fluid_solves();
+    // A new sea state: no fluid solve.
+    let r2 = s.sea(inputs, obj(r#"{"hs":0.5,"tp":7,"gamma":1,"duration":3600}"#), JsValue::UNDEFINED).expect("sea solves");
+    assert_eq!(num(&r2, "fluid_solves"), after_curve, "a sea-state change solved the fluid problem");
+    assert!(get(&r2, "transfer").is_undefined(), "no periods, no transfer");
+}
+
+#[wasm_bindgen_test]
+fn sea_hostile_values_never_panic() {
+    let mut r = Rng(31);
+    let mut s = TlpSolver::new();
+    let mut valid = 0;
+    for _ in 0..1500 {
+        // Inputs: hostile ones (called only when refused: a valid random
+        // geometry would build a fluid table per case), or the cheap base case.
+        let base = r.below(3) == 0;
+        let inputs = if base { obj(r#"{"method":"plain"}"#) } else { random_inputs(&mut r, 0) };
+        if !base && inputs.is_object() {
+            // The sea ignores the period fields: check the rest.
+            let rest = js_sys::Object::assign(&js_sys::Object::new(), &js_sys::Object::from(inputs.clone()));
+            for key in ["periods", "period_min", "period_max", "points"] {
+                let _ = Reflect::delete_property(&rest, &JsValue::from_str(key));
+            }
+            if validate_inputs(rest.into(), 8.0).is_ok() {
+                continue;
+            }
+        }
+        let sea = match r.below(4) {
+            0 => hostile(&mut r, 0),
+            _ => {
+                let o = js_sys::Object::new();
+                for key in ["hs", "tp", "gamma", "duration", "height", "__proto__"] {
+                    if r.below(2) == 0 && key != "__proto__" {
+                        let v = match (key, r.below(3)) {
+                            ("hs", 0) => JsValue::from_f64(0.05 + r.unit()),
+                            ("tp", 0) => JsValue::from_f64(4.0 + 10.0 * r.unit()),
+                            ("gamma", 0) => JsValue::from_f64(1.0 + 10.0 * r.unit()),
+                            ("duration", 0) => JsValue::from_f64(100.0 + 1e4 * r.unit()),
+                            _ => hostile(&mut r, 1),
+                        };
+                        Reflect::set(&o, &JsValue::from_str(key), &v).unwrap();
+                    }
+                }
+                o.into()
+            }
+        };
+        let periods = match r.below(4) {
+            0 => JsValue::UNDEFINED,
+            1 => hostile(&mut r, 0),
+            _ => {
+                let list = Array::new();
+                for _ in 0..r.below(4) {
+                    list.push(&[JsValue::from_f64(1.0 + 15.0 * r.unit()), JsValue::from_f64(f64::NAN), JsValue::from_str("8"), hostile(&mut r, 1)][r.below(4)]);
+                }
+                list.into()
+            }
+        };
+        let res = s.sea(inputs.clone(), sea.clone(), periods);
+        if res.is_ok() {
+            valid += 1;
+        }
+        check("sea", &sea, res);
+    }
+    assert!(valid > 3, "some sea states solve: {valid}");
+}
