@@ -84,12 +84,14 @@ fn without_drag_the_statistics_equal_a_quadrature_of_the_curve() {
     for (name, sea_m, q) in [("with tether loads", [r.surge.m0, r.surge.m2], md), ("no drag", [r.surge_no_drag.m0, r.surge_no_drag.m2], mnd)] {
         for i in 0..2 {
             let rel = (sea_m[i] - q[i]).abs() / q[i];
-            assert!(rel < 2e-6, "{name} m{}: sea {} vs curve quadrature {} (rel {rel:e})", 2 * i, sea_m[i], q[i]);
+            eprintln!("{name} m{}: rel {rel:e}", 2 * i);
+            assert!(rel < 1e-6, "{name} m{}: sea {} vs curve quadrature {} (rel {rel:e})", 2 * i, sea_m[i], q[i]);
         }
     }
     // Cd = 0 leaves only the tethers' inertia (Cm) loads: the statistics are
     // the no-drag ones to the size of those loads.
     let rel = (r.surge.significant_amplitude - r.surge_no_drag.significant_amplitude).abs() / r.surge_no_drag.significant_amplitude;
+    eprintln!("Cd = 0: significant amplitude with tether inertia loads vs no drag: rel {rel:e}");
     assert!(rel < 2e-2, "Cd = 0: {} vs no drag {}", r.surge.significant_amplitude, r.surge_no_drag.significant_amplitude);
     // Statistics from the moments.
     assert!((r.surge.significant_amplitude - 2.0 * r.surge.m0.sqrt()).abs() < 1e-15);
@@ -143,9 +145,10 @@ fn beta_is_a_fixed_point_of_its_definition() {
     let b = beta_from_definition(&g, &d, &r);
     for j in 0..2 {
         let rel = (b[j] - r.beta[j]).abs() / r.beta[j];
+        eprintln!("β{}: {} definition {} rel {rel:e}", j + 1, r.beta[j], b[j]);
         // The independent path differs by the fluid table's interpolation
-        // (≤ 1e-9 relative) and the tether quadrature.
-        assert!(rel < 1e-8, "β{} = {} vs its definition {} (rel {rel:e})", j + 1, r.beta[j], b[j]);
+        // and the tether quadrature (measured 3.5e-12 for plain matching).
+        assert!(rel < 1e-10, "β{} = {} vs its definition {} (rel {rel:e})", j + 1, r.beta[j], b[j]);
     }
     assert!(r.beta[0] > 0.0 && r.beta[1] > 0.0);
 }
@@ -185,6 +188,7 @@ fn narrow_band_limit_is_the_regular_wave_lorentz_solution() {
         let e = (0..2).map(|j| (r.beta[j] - regular[j]).abs() / regular[j]).fold(0.0, f64::max);
         errors.push(e);
     }
+    eprintln!("narrow band: β vs regular-wave σRd, relative errors at widths 0.04, 0.02, 0.01 ω₀: {errors:?}");
     assert!(errors[2] < 1e-3, "β vs σ Rd of the regular wave: {errors:?}");
     assert!(errors[1] < 0.5 * errors[0] && errors[2] < 0.5 * errors[1], "the error shrinks as the band narrows: {errors:?}");
 }
@@ -202,6 +206,7 @@ fn refining_the_frequency_grid_changes_the_significant_amplitude_by_less_than_1e
     assert!(fine.spectrum.len() > coarse.spectrum.len(), "the finer tolerance refines");
     for (a, b) in [(coarse.surge, fine.surge), (coarse.surge_no_drag, fine.surge_no_drag)] {
         let rel = (a.significant_amplitude - b.significant_amplitude).abs() / b.significant_amplitude;
+        eprintln!("refinement: {} → {} nodes, significant amplitude rel change {rel:e}, reported accuracy {:e}", coarse.spectrum.len(), fine.spectrum.len(), coarse.accuracy);
         assert!(rel < 1e-6, "significant amplitude {} vs refined {} (rel {rel:e})", a.significant_amplitude, b.significant_amplitude);
         assert!(rel <= coarse.accuracy.max(1e-12) * 10.0, "the reported accuracy {} bounds the change {rel:e}", coarse.accuracy);
     }
