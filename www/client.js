@@ -7,7 +7,7 @@
 // being solved only the newest waiting one is kept, so intermediate slider
 // positions may be skipped but the final one never is. Queued
 // (non-coalesced) requests, e.g. the curves of a preset, all run in order.
-import init, { TlpSolver, validate_inputs, defaults } from './pkg/tlp_surge.js';
+import init, { TlpSolver, validate_inputs, defaults, fields } from './pkg/tlp_surge.js';
 import { compute, checkInputs, nearestIndex } from './engine.js';
 import { MAX_PERIODS } from './state.js';
 
@@ -83,8 +83,13 @@ export class SolverClient {
     this.nextId = 1;
     this.fluid_solves = 0;
     this.skipped = 0;
-    // The solver's default inputs (wasm `defaults()`), e.g. its basis size.
+    // The solver's default inputs (wasm `defaults()`), e.g. its basis size,
+    // and its table of input fields (wasm `fields()`: name, unit, range,
+    // bounds, default, help), from which the page builds its defaults and
+    // units (state.js setSolverFields). In worker mode the workers send
+    // both with 'ready' (the main thread loads no wasm).
     this.defaults = null;
+    this.fields = null;
   }
 
   /**
@@ -100,10 +105,11 @@ export class SolverClient {
     const c = new SolverClient(mode);
     if (mode === 'direct') {
       await init(DIST ? { module_or_path: DIST.wasm() } : undefined);
-      c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), validate: validate_inputs };
+      c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), validate: validate_inputs, fields: fields() };
       c.defaults = defaults();
+      c.fields = c.solvers.fields;
       c.send = (req) => {
-        const chk = req.inputs ? checkInputs(req.inputs, validate_inputs, MAX_PERIODS) : { ok: true };
+        const chk = req.inputs ? checkInputs(req.inputs, validate_inputs, MAX_PERIODS, c.solvers.fields) : { ok: true };
         if (!chk.ok) return c.refuse(req, chk.error);
         return setTimeout(() => c.receive(compute(c.solvers, req)), 0);
       };
@@ -118,6 +124,7 @@ export class SolverClient {
           w.onmessage = (ev) => {
             if (ev.data.type === 'ready') {
               c.defaults = ev.data.defaults;
+              c.fields = ev.data.fields;
               resolve();
             }
             else if (ev.data.type === 'failed') reject(new Error(ev.data.message));

@@ -13,6 +13,8 @@ import { nearestIndex } from './engine.js';
 const PROFILE_POINTS = 101;
 const PIN_COLORS = ['#8e44ad', '#16a085', '#c0392b', '#2c3e50', '#d35400', '#7f8c8d', '#27ae60', '#b7950b', '#1f618d', '#a04000'];
 
+const attr = (s) => String(s).replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
+
 function fmtNum(v) {
   return Number.isFinite(v) ? String(v) : '';
 }
@@ -26,7 +28,7 @@ export function buildControls() {
     row.dataset.key = p.key;
     const id = `in-${p.key}`;
     row.innerHTML = `
-      <label for="${id}">${p.label}${p.unit ? ` <span class="unit">(${p.unit})</span>` : ''}</label>
+      <label for="${id}" title="${attr(p.help)}">${p.label}${p.unit ? ` <span class="unit">(${p.unit})</span>` : ''}</label>
       <div class="inputs">
         <input type="range" id="${id}" min="${p.min}" max="${p.max}" step="${p.step}" aria-label="${p.label}">
         <input type="number" id="${id}-num" step="any" aria-label="${p.label} exact value${p.unit ? ' in ' + p.unit : ''}">
@@ -47,6 +49,7 @@ export function buildControls() {
       setParam(p.key, num.valueAsNumber);
     });
   }
+  $('#reset').title = `Back to the base case: ${Object.entries(DEFAULTS).map(([k, v]) => `${k} = ${v}`).join(', ')}`;
   const mat = $('#in-material');
   mat.addEventListener('change', () => setParam('material', mat.value));
   for (const key of ['youngs_gpa', 'tether_density']) {

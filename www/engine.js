@@ -24,7 +24,7 @@ export function nearestPoint(points, t) {
  * cache (the preview one serves the quick plain-N drafts shown while a
  * converged curve is computed, the convergence one the N = 1..60 sweeps of
  * the convergence view, so none evicts another's cache), and `validate`
- * (the wasm `validate_inputs`).
+ * (the wasm `validate_inputs`) and `fields` (the wasm `fields()` table).
  * req: {id, kind, ...}: dispatched on `kind` through HANDLERS.
  * -> {id, ok, ..., fluid_solves, ms} or {id, ok: false, error, fluid_solves}
  * fluid_solves always counts the main solver's fluid solves.
@@ -92,38 +92,37 @@ export function describe(v) {
 // solve) before the client splits or sends it; it also returns the period
 // list, at most `max` long (the page's cap), so no list is ever built from
 // an unchecked `points`. Values of the wrong type (text or objects from a
-// pin) are refused with the parameter's name and the solver's valid range,
-// not with serde's "invalid type".
-const NUMBER_FIELDS = ['depth', 'draft', 'half_width', 'mass', 'amplitude', 'youngs', 'tether_density', 'diameter', 'cd', 'cm',
-  'damping', 'inset', 'modes', 'basis', 'water_density', 'gravity', 'period_min', 'period_max', 'points'];
-const TEXT_FIELDS = ['material', 'method'];
+// pin) are refused with the parameter's name and the valid range from the
+// solver's table of fields (wasm `fields()`: each field's JSON `kind` and
+// its `range` in words), not with serde's "invalid type".
 
-/** "valid range is …" for `key`, from the solver's own message. */
-function rangeOf(validate, inputs, key, max) {
-  try {
-    validate({ ...inputs, [key]: TEXT_FIELDS.includes(key) ? '?' : NaN }, max);
-  } catch (e) {
-    const m = /valid (range|values?) .*$/.exec((e && e.message) || '');
-    if (m && errorOf(e).parameter === key) return `; ${m[0]}`;
-  }
-  return '';
+/** "; valid range is …" (or "; valid values are …") of the field `key`, from the solver's table. */
+function rangeOf(spec) {
+  if (!spec || !spec.range) return '';
+  return spec.kind === 'text' ? `; valid values are ${spec.range}` : `; valid range is ${spec.range}`;
 }
 
 const refused = (parameter, message) => ({ ok: false, error: { parameter, message } });
 
-/** {ok: true, periods} or {ok: false, error: {parameter, message}}; `validate` is the wasm validate_inputs. */
-export function checkInputs(inputs, validate, max) {
+/**
+ * {ok: true, periods} or {ok: false, error: {parameter, message}};
+ * `validate` is the wasm validate_inputs, `fields` the wasm fields() table.
+ */
+export function checkInputs(inputs, validate, max, fields) {
   if (!inputs || typeof inputs !== 'object' || Array.isArray(inputs)) return refused('inputs', 'inputs: expected an object of named parameters');
   if (has(inputs, 'pin')) return refused('pin', `pin: ${describe(inputs.pin)} is not a pin; expected {"label": "…", "<parameter>": <number>, …}`);
   for (const [k, v] of Object.entries(inputs)) {
-    if (k === 'youngs' && v === undefined) continue;
-    if (NUMBER_FIELDS.includes(k) && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(validate, inputs, k, max)}`);
-    if (TEXT_FIELDS.includes(k) && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(validate, inputs, k, max)}`);
+    const spec = fields.find((f) => f.name === k);
+    if (!spec) continue; // the solver names an unknown field itself
+    // An optional number (youngs, tether_density) may be absent.
+    if (spec.kind === 'optional_number' && v === undefined) continue;
+    if ((spec.kind === 'number' || spec.kind === 'optional_number') && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(spec)}`);
+    if (spec.kind === 'text' && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(spec)}`);
     if (k === 'periods') {
       if (!Array.isArray(v)) return refused(k, `periods: ${describe(v)} is not a list of periods; valid range is 1 to ${max} periods`);
       if (v.length > max) return refused(k, `periods: ${v.length} periods exceed the page's cap of ${max} per request; valid range is 1 to ${max} periods`);
       const bad = v.find((t) => typeof t !== 'number');
-      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number; valid range is (0, 1e4] s each`);
+      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number${rangeOf(spec)}`);
     }
   }
   try {
@@ -180,7 +179,7 @@ function convergence(solvers, req) {
 
 /** 'validate': {inputs, max} -> {periods} (contracts.md §2 and checkInputs), or the named error. */
 function validate(solvers, req) {
-  const chk = checkInputs(req.inputs, solvers.validate, req.max);
+  const chk = checkInputs(req.inputs, solvers.validate, req.max, solvers.fields);
   if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
   return { periods: chk.periods };
 }

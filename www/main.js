@@ -1,7 +1,7 @@
 // tlp-surge page entry: wiring only (the solver client, the controls, the
 // plots, the views, export, the URL hash).
 import { SolverClient } from './client.js';
-import { app, debug, $, begin, end, on, emit } from './state.js';
+import { app, debug, $, begin, end, on, emit, setSolverFields } from './state.js';
 import { redraw, resizePlots } from './plots.js';
 import { mountScene, togglePlay } from './scene.js';
 import { mountViews } from './views.js';
@@ -27,7 +27,6 @@ async function main() {
   const mode = params.has('direct') || localStorage.getItem('tlpDirect') === '1' ? 'direct' : 'worker';
   debug.mode = mode;
   $('#mode').textContent = mode === 'direct' ? 'main thread (?direct)' : 'Web Workers';
-  buildControls();
   mountButtons();
   mountExport();
   mountScene();
@@ -54,6 +53,10 @@ async function main() {
       $('#mode').textContent = `${n} Web Worker${n > 1 ? 's' : ''}, each solving part of the periods`;
     }
     debug.client = app.client;
+    // The defaults, units and help of the parameters are the solver's own
+    // (its table of fields), so the controls are built once it has loaded.
+    setSolverFields(app.client.fields);
+    buildControls();
     debug.ready = true;
     await loadHash();
   } catch (e) {

@@ -131,12 +131,13 @@ function exaggerationOf(f, ph, sz) {
   return niceFloor((0.22 * ph) / (eta * sz));
 }
 
-function layout(canvas, f) {
+// `captionLines`: the caption's lines above the picture (it wraps on a narrow canvas).
+function layout(canvas, f, captionLines = 1) {
   const dpr = window.devicePixelRatio || 1;
   const W = canvas.width;
   const H = canvas.height;
   const big = app.projector ? 1.5 : 1;
-  const top = Math.round(30 * big * dpr);
+  const top = Math.round(30 * big * dpr + (captionLines - 1) * lineHeight());
   const bottom = Math.round(20 * big * dpr);
   const left = Math.round(8 * dpr);
   const right = Math.round(8 * dpr);
@@ -263,7 +264,13 @@ function drawFrame(now) {
     text(ctx, scene.error ? `No scene: ${scene.error.message}` : 'Scene: waiting for the solution…', 10, 24, canvas);
     return;
   }
-  const L = layout(canvas, f);
+  // The caption's lines are counted before the layout (the picture starts
+  // below them), with its widest values (E = 1000, t = T), so the picture
+  // does not jump from frame to frame as t runs.
+  const shown = scene.show === 'no_drag' ? f.no_drag : f.drag;
+  const status = shown && shown.status !== 'converged' ? ` · ${shown.status.replace(/_/g, ' ')}${shown.surge ? '' : ': no bounded response'}` : '';
+  const lines = captionLines(ctx, canvas, captionText(f, 1000, layout(canvas, f), status, f.period));
+  const L = layout(canvas, f, lines.length);
   const E = exaggerationOf(f, L.ph, L.sz);
   const phase = f.omega * scene.t;
   const c = Math.cos(phase);
@@ -308,12 +315,10 @@ function drawFrame(now) {
     // The no-drag solution as dashed outlines on top.
     drawn.no_drag = drawSolution(ctx, L, f, f.no_drag, E, c, s, { surface: C_NODRAG, tether: C_NODRAG, platform: C_NODRAG, width: w * 0.8, dash: [6, 4] });
   }
-  // Labels: the scales, the exaggeration, the period.
-  const V = L.sz / L.sx;
-  const status = sol && sol.status !== 'converged' ? ` · ${sol.status.replace(/_/g, ' ')}${sol.surge ? '' : ': no bounded response'}` : '';
-  const label = `T = ${(+f.period.toPrecision(4))} s · λ = ${(+f.wavelength.toPrecision(3))} m · motions ×${E}`
-    + `${V > 1.05 ? ` · depth drawn ×${(+V.toPrecision(2))} the x scale` : ''} · t = ${(scene.t % f.period).toFixed(2)} s${status}`;
-  text(ctx, label, L.left, 20 * dpr * big, canvas);
+  // Labels: the scales, the exaggeration, the period (wrapped on a narrow canvas).
+  const label = captionText(f, E, L, status, scene.t % f.period);
+  captionLines(ctx, canvas, label).forEach((line, i) => text(ctx, line, L.left, 20 * dpr * big + i * lineHeight(), canvas));
+  scene.caption = label;
   scaleBar(ctx, L, f);
   scene.drawn = {
     ...drawn, t: scene.t, exaggeration: E, sx: L.sx, sz: L.sz, dpr,
@@ -324,10 +329,37 @@ function drawFrame(now) {
   void now;
 }
 
+/** The scene's caption: period, wavelength, exaggeration, vertical scale, time, status. */
+function captionText(f, E, L, status, t) {
+  const V = L.sz / L.sx;
+  return `T = ${(+f.period.toPrecision(4))} s · λ = ${(+f.wavelength.toPrecision(3))} m · motions ×${E}`
+    + `${V > 1.05 ? ` · depth drawn ×${(+V.toPrecision(2))} the x scale` : ''} · t = ${t.toFixed(2)} s${status}`;
+}
+
+const fontPx = () => (app.projector ? 19 : 13) * (window.devicePixelRatio || 1);
+const lineHeight = () => Math.round(fontPx() * 1.3);
+function setFont(ctx) {
+  ctx.font = `${app.projector ? 'bold ' : ''}${fontPx()}px system-ui, sans-serif`;
+}
+
+/**
+ * The caption split into lines that fit the canvas, broken at its ' · '
+ * separators (a single part wider than the canvas is cut with '…' by text()).
+ */
+function captionLines(ctx, canvas, str) {
+  setFont(ctx);
+  const room = canvas.width - Math.round(8 * (window.devicePixelRatio || 1)) - 4;
+  const lines = [];
+  for (const part of str.split(' · ')) {
+    const last = lines.length ? `${lines[lines.length - 1]} · ${part}` : null;
+    if (last !== null && ctx.measureText(last).width <= room) lines[lines.length - 1] = last;
+    else lines.push(part);
+  }
+  return lines;
+}
+
 function text(ctx, str, x, y, canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const px = (app.projector ? 19 : 13) * dpr;
-  ctx.font = `${app.projector ? 'bold ' : ''}${px}px system-ui, sans-serif`;
+  setFont(ctx);
   ctx.fillStyle = '#000';
   let s = str;
   while (s.length > 10 && ctx.measureText(s).width > canvas.width - x - 4) s = s.slice(0, -2);

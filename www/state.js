@@ -22,24 +22,27 @@ export const MAX_PERIODS = 10000;
 export const MAX_URL_PINS = 20;
 
 // Numeric parameters. `main` ones get a slider in the first panel, the rest
-// sit under "more". min/max/step are the slider's; the number box takes any
-// value and the solver validates it.
+// sit under "more". min/max/step are the slider's (a teaching range, inside
+// the solver's valid range); the number box takes any value and the solver
+// validates it. The unit (and the help shown as a tooltip) come from the
+// solver's table of fields (`fields()`, src/inputs.rs) once it has loaded
+// (`setSolverFields`).
 export const PARAMS = [
-  { key: 'draft', label: 'Draft d', unit: 'm', min: 0.1, max: 15, step: 0.01, main: true, geometry: true },
-  { key: 'half_width', label: 'Half-width b', unit: 'm', min: 0.5, max: 20, step: 0.05, main: true, geometry: true },
-  { key: 'mass', label: 'Mass M', unit: 'kg/m', min: 10, max: 20000, step: 10, main: true },
-  { key: 'depth', label: 'Water depth h', unit: 'm', min: 3, max: 60, step: 0.1, main: true, geometry: true },
-  { key: 'amplitude', label: 'Wave amplitude A', unit: 'm', min: 0.01, max: 2, step: 0.01, main: true },
-  { key: 'diameter', label: 'Tether diameter D', unit: 'm', min: 0.005, max: 0.3, step: 0.0001 },
-  { key: 'cd', label: 'Drag coefficient Cd', unit: '', min: 0, max: 3, step: 0.05 },
-  { key: 'cm', label: 'Inertia coefficient Cm', unit: '', min: 0, max: 3, step: 0.05 },
-  { key: 'damping', label: 'Tether damping C', unit: 'N s/m²', min: 0, max: 5000, step: 10 },
-  { key: 'inset', label: 'Tether inset ε', unit: 'm', min: 0.01, max: 5, step: 0.01 },
-  { key: 'modes', label: 'Modes N', unit: '', min: 1, max: 60, step: 1, geometry: true },
-  { key: 'period_min', label: 'Period from', unit: 's', min: 0.5, max: 30, step: 0.1, geometry: true },
-  { key: 'period_max', label: 'Period to', unit: 's', min: 1, max: 60, step: 0.1, geometry: true },
-  { key: 'points', label: 'Points (at most 10 000)', unit: '', min: 2, max: 1000, step: 1, geometry: true },
-];
+  { key: 'draft', label: 'Draft d', min: 0.1, max: 15, step: 0.01, main: true, geometry: true },
+  { key: 'half_width', label: 'Half-width b', min: 0.5, max: 20, step: 0.05, main: true, geometry: true },
+  { key: 'mass', label: 'Mass M', min: 10, max: 20000, step: 10, main: true },
+  { key: 'depth', label: 'Water depth h', min: 3, max: 60, step: 0.1, main: true, geometry: true },
+  { key: 'amplitude', label: 'Wave amplitude A', min: 0.01, max: 2, step: 0.01, main: true },
+  { key: 'diameter', label: 'Tether diameter D', min: 0.005, max: 0.3, step: 0.0001 },
+  { key: 'cd', label: 'Drag coefficient Cd', min: 0, max: 3, step: 0.05 },
+  { key: 'cm', label: 'Inertia coefficient Cm', min: 0, max: 3, step: 0.05 },
+  { key: 'damping', label: 'Tether damping C', min: 0, max: 5000, step: 10 },
+  { key: 'inset', label: 'Tether inset ε', min: 0.01, max: 5, step: 0.01 },
+  { key: 'modes', label: 'Modes N', min: 1, max: 60, step: 1, geometry: true },
+  { key: 'period_min', label: 'Period from', min: 0.5, max: 30, step: 0.1, geometry: true },
+  { key: 'period_max', label: 'Period to', min: 1, max: 60, step: 0.1, geometry: true },
+  { key: 'points', label: 'Points (at most 10 000)', min: 2, max: 1000, step: 1, geometry: true },
+].map((p) => ({ unit: '', help: '', ...p }));
 
 export const XAXES = table({
   T: { label: 'Period T (s)', of: (p) => p.period },
@@ -48,22 +51,61 @@ export const XAXES = table({
   nondim: { label: 'ω²h/g', of: (p, s) => (p.omega * p.omega * s.depth) / s.gravity },
 });
 
-// The paper's base case (the page's default sweep has 200 points).
-export const DEFAULTS = Object.freeze({
-  depth: 20, draft: 2, half_width: 4, mass: 1000, amplitude: 0.1,
-  material: 'nylon', youngs_gpa: 2.0, tether_density: 1140,
-  diameter: 0.0508, cd: 1, cm: 2, damping: 0, inset: 0.1, modes: 15,
-  period_min: 2, period_max: 20, points: 200,
-  water_density: 1025, gravity: 9.81,
-  // 'galerkin': converged (docs/model.md §10, the solver's default basis); 'plain': the paper's
-  // eigenfunction matching with N = `modes`.
-  method: 'galerkin',
-});
+// The page's own choices where it departs from the solver's defaults: a
+// 200-point default sweep (the solver's is 50). Everything else is the
+// solver's (`fields()`), see setSolverFields.
+const PAGE_DEFAULTS = { points: 200 };
+
+// The page state's keys, in the order of its URL keys and labels: solver
+// fields of the same name, except `youngs_gpa` (E in GPa) and
+// `tether_density`, which follow the material preset.
+const PAGE_KEYS = ['depth', 'draft', 'half_width', 'mass', 'amplitude', 'material', 'youngs_gpa', 'tether_density', 'diameter', 'cd', 'cm',
+  'damping', 'inset', 'modes', 'period_min', 'period_max', 'points', 'water_density', 'gravity', 'method'];
+const FOLLOW_MATERIAL = ['youngs_gpa', 'tether_density'];
+
+// The paper's base case, from the solver's table of fields (`fields()`,
+// src/inputs.rs) plus PAGE_DEFAULTS: set once by setSolverFields when the
+// solver has loaded (before any state is decoded), frozen from then on.
+// `method` 'galerkin': converged (docs/model.md §10, the solver's default
+// basis); 'plain': the paper's eigenfunction matching with N = `modes`.
+// These are filled in place, never reassigned: the single-file dist
+// (tools/inline.mjs) binds imports once, not live.
+export const DEFAULTS = {};
+export const STATE_KEYS = [];
+/** The solver's table of fields by name (empty until it has loaded). */
+export const FIELDS = Object.create(null);
+
+/**
+ * Takes the defaults, units and help of the page's parameters from the
+ * solver's table of fields (`[{name, unit, default, help, range, bounds, ...}]`,
+ * wasm `fields()`), before any state is built from them. Throws if the
+ * table lacks one of the page's fields (a solver the page does not match).
+ */
+export function setSolverFields(fields) {
+  if (Object.isFrozen(DEFAULTS)) throw new Error('the solver\'s fields were set already');
+  for (const f of fields) FIELDS[f.name] = Object.freeze({ ...f });
+  Object.freeze(FIELDS);
+  const d = {};
+  for (const k of PAGE_KEYS.filter((key) => !FOLLOW_MATERIAL.includes(key))) {
+    if (!has(FIELDS, k)) throw new Error(`the solver has no input field "${k}"`);
+    d[k] = has(PAGE_DEFAULTS, k) ? PAGE_DEFAULTS[k] : FIELDS[k].default;
+  }
+  const mat = MATERIALS[d.material];
+  d.youngs_gpa = mat.youngs / 1e9;
+  d.tether_density = mat.density;
+  for (const k of PAGE_KEYS) DEFAULTS[k] = d[k];
+  Object.freeze(DEFAULTS);
+  STATE_KEYS.push(...PAGE_KEYS);
+  Object.freeze(STATE_KEYS);
+  for (const p of PARAMS) {
+    p.unit = FIELDS[p.key].unit;
+    p.help = FIELDS[p.key].help.replace(/\n/g, ' ');
+  }
+  app.state = { ...DEFAULTS };
+}
 
 // View settings kept in the hash beside the parameters.
 export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8 });
-
-export const STATE_KEYS = Object.keys(DEFAULTS);
 
 /** The solver's `inputs` object for a page state. */
 export function toInputs(s) {

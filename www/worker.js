@@ -1,7 +1,7 @@
 // Web Worker owning the TlpSolvers (each with its own fluid cache): main,
 // preview, and convergence (the convergence view's N = 1..60 sweeps, kept
 // apart so that they never evict the curve's cached fluid solutions).
-import init, { TlpSolver, validate_inputs, defaults } from './pkg/tlp_surge.js';
+import init, { TlpSolver, validate_inputs, defaults, fields } from './pkg/tlp_surge.js';
 import { compute } from './engine.js';
 
 let solvers = null;
@@ -11,8 +11,8 @@ self.onmessage = async (ev) => {
   if (msg.type === 'init') {
     try {
       await init(msg.wasm ? { module_or_path: msg.wasm } : undefined);
-      solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), validate: validate_inputs };
-      self.postMessage({ type: 'ready', defaults: defaults() });
+      solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), validate: validate_inputs, fields: fields() };
+      self.postMessage({ type: 'ready', defaults: defaults(), fields: fields() });
     } catch (e) {
       self.postMessage({ type: 'failed', message: String((e && e.message) || e) });
     }
