@@ -105,7 +105,7 @@ export class SolverClient {
     const c = new SolverClient(mode);
     if (mode === 'direct') {
       await init(DIST ? { module_or_path: DIST.wasm() } : undefined);
-      c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), validate: validate_inputs, fields: fields() };
+      c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), sea: new TlpSolver(), seaPins: new TlpSolver(), validate: validate_inputs, fields: fields() };
       c.defaults = defaults();
       c.fields = c.solvers.fields;
       c.send = (req) => {

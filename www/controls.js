@@ -5,7 +5,7 @@
 import {
   app, debug, $, begin, end, writeHash, emit,
   MATERIALS, PARAMS, DEFAULTS, VIEW_DEFAULTS, toInputs, decodeHash, PRESETS, presetStates,
-  geometryKey, previewInputs,
+  geometryKey, previewInputs, seaOf,
 } from './state.js';
 import { redraw } from './plots.js';
 import { nearestIndex } from './engine.js';
@@ -95,6 +95,7 @@ export function syncControls() {
   if (paper) paper.checked = s.method === 'plain';
   const modesRow = document.querySelector('.param[data-key="modes"]');
   if (modesRow) modesRow.classList.toggle('inactive', s.method !== 'plain');
+  emit('state');
 }
 
 function setParam(key, value) {
@@ -224,12 +225,15 @@ function addPin(label, state, points) {
 
 function pinCurrent() {
   if (!app.current) return;
-  const s = app.current.state;
+  // The curve's state with the sea state as it is now (moving Hs, Tp or γ
+  // changes no curve, so the last curve's state may hold older ones).
+  const s = { ...app.current.state, ...seaOf(app.state) };
   const label = $('#pin-label').value.trim() || autoLabel(s);
   $('#pin-label').value = '';
   addPin(label, s, app.current.points);
   redraw(true);
   writeHash();
+  emit('pins');
 }
 
 function autoLabel(s) {
@@ -254,6 +258,7 @@ async function runPreset(id) {
     app.state = { ...current };
     $('#preset-title').textContent = preset.title;
     syncControls();
+    emit('pins');
     $('#status').textContent = '';
     redraw(true);
     await solveCurrent();
@@ -291,6 +296,7 @@ export function mountButtons() {
     $('#preset-title').textContent = '';
     redraw(true);
     writeHash();
+    emit('pins');
   });
 }
 
@@ -314,6 +320,7 @@ export async function loadHash() {
         $('#status').textContent = msgs.join(' ');
       }
     }
+    emit('pins');
     await solveCurrent();
   } finally {
     end();

@@ -20,10 +20,11 @@ export function nearestPoint(points, t) {
 }
 
 /**
- * solvers: {main, preview, convergence} TlpSolvers, each with its own fluid
+ * solvers: {main, preview, convergence, sea} TlpSolvers, each with its own fluid
  * cache (the preview one serves the quick plain-N drafts shown while a
  * converged curve is computed, the convergence one the N = 1..60 sweeps of
- * the convergence view, so none evicts another's cache), and `validate`
+ * the convergence view, the sea one the sea-state view's, so none evicts
+ * another's cache or adds to the main one's fluid solves), and `validate`
  * (the wasm `validate_inputs`) and `fields` (the wasm `fields()` table).
  * req: {id, kind, ...}: dispatched on `kind` through HANDLERS.
  * -> {id, ok, ..., fluid_solves, ms} or {id, ok: false, error, fluid_solves}
@@ -184,7 +185,42 @@ function validate(solvers, req) {
   return { periods: chk.periods };
 }
 
-export const HANDLERS = { curve, field, hydro, convergence, validate };
+// ------------------------------------------------------------------ sea state (sea.js)
+const SEA_FIELDS = ['hs', 'tp', 'gamma', 'duration'];
+
+/**
+ * The sea object's own check before any work: an object of numbers named
+ * hs, tp, gamma (and duration); a value that is not a number is refused
+ * with its name and, when the solver's table of fields has it, its range.
+ * The solver judges the numbers (NaN included) itself.
+ */
+export function checkSea(sea, fields) {
+  if (!sea || typeof sea !== 'object' || Array.isArray(sea)) return refused('sea', `sea: ${describe(sea)} is not a sea state; expected {hs, tp, gamma}`);
+  for (const [k, v] of Object.entries(sea)) {
+    if (!SEA_FIELDS.includes(k)) return refused('sea', `sea: unknown field \`${k}\`, expected one of ${SEA_FIELDS.join(', ')}`);
+    if (k === 'duration' && v === undefined) continue;
+    if (typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf((fields || []).find((f) => f.name === k))}`);
+  }
+  return { ok: true };
+}
+
+/**
+ * 'sea': {inputs, sea: {hs, tp, gamma, duration?}, periods: number[]} ->
+ * {sea} (the solver's `sea`, contracts.md §1: statistics with and without
+ * drag, β, spectrum, transfer at `periods`, and that solver's own
+ * `fluid_solves`), from the workers' `sea` TlpSolver (its own caches, so
+ * the curve's main solver and its counter are untouched), or with
+ * `solver: 'pins'` from `seaPins` (the pins' geometries never evict the
+ * current one's fluid table).
+ */
+function seaState(solvers, req) {
+  const chk = checkSea(req.sea, solvers.fields);
+  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
+  const solver = (req.solver === 'pins' ? solvers.seaPins : solvers.sea) || solvers.main;
+  return { sea: solver.sea(req.inputs, req.sea, req.periods || []) };
+}
+
+export const HANDLERS = { curve, field, hydro, convergence, validate, sea: seaState };
 
 // The main solver's cache after a request: a main-solver curve (or hydro,
 // on a cache hit) leaves it holding that request's fluid problem.

@@ -5,6 +5,7 @@ import { app, debug, $, begin, end, on, emit, setSolverFields } from './state.js
 import { redraw, resizePlots } from './plots.js';
 import { mountScene, togglePlay } from './scene.js';
 import { mountViews } from './views.js';
+import { mountSea } from './sea.js';
 import { buildControls, mountButtons, mountKeys, loadHash, pickPeriod } from './controls.js';
 import { buildCsv, mountExport } from './export.js';
 
@@ -40,6 +41,8 @@ async function main() {
     request: (req) => app.client.request(req),
     projector: () => app.projector,
   });
+  // The sea-state view goes first among the views (it prepends itself).
+  mountSea();
   window.addEventListener('hashchange', () => {
     if (location.hash !== app.lastHash) loadHash();
   });

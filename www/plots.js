@@ -7,6 +7,8 @@ import { nearestPoint } from './engine.js';
 
 export const C_DRAG = '#1f4e9c';
 export const C_NODRAG = '#e67e22';
+export const C_SEA = '#2e8b57';
+export const SEA_LABEL = 'sea state, Rd = β/ω';
 
 function xOf(points, state) {
   const f = XAXES[app.view.x].of;
@@ -128,6 +130,8 @@ function makeSeries(cur, pins, kind) {
     s.push(marks('not converged', '#d62728', 'hollow'));
     s.push(marks('resonance', '#000', 'solid'));
     pins.forEach((p) => s.push(line(`${p.label}`, p.color + 'b0', { width: lw(1.6) })));
+    // The sea state's linearised transfer (sea.js), last so the pins keep their places.
+    s.push(line(SEA_LABEL, C_SEA, { dash: [2, 3], width: lw(2.2) }));
   } else {
     s.push(line('R', C_DRAG));
     s.push(line('T', '#2e8b57'));
@@ -148,6 +152,9 @@ function buildData(kind) {
   if (kind === 'response') {
     tables.push(table(cur.points, cur.state, [(p) => p.response, (p) => p.response_no_drag, markNotConverged, markResonance]));
     for (const p of app.pins) tables.push(table(p.points, p.state, [(q) => q.response]));
+    const sea = app.seaTransfer ? app.seaTransfer(cur.points, cur.inputs) : cur.points.map(() => null);
+    const seaAt = new Map(cur.points.map((p, i) => [p, sea[i]]));
+    tables.push(table(cur.points, cur.state, [(p) => seaAt.get(p)]));
   } else {
     tables.push(table(cur.points, cur.state, [(p) => p.reflection, (p) => p.transmission, RT, (p) => p.reflection_no_drag, (p) => p.transmission_no_drag]));
     for (const p of app.pins) tables.push(table(p.points, p.state, [(q) => q.reflection, (q) => q.transmission]));

@@ -44,6 +44,23 @@ export const PARAMS = [
   { key: 'points', label: 'Points (at most 10 000)', min: 2, max: 1000, step: 1, geometry: true },
 ].map((p) => ({ unit: '', help: '', ...p }));
 
+// The sea state (the "Sea state" view, sea.js): significant wave height,
+// peak period and peak enhancement of a JONSWAP spectrum (contracts.md §1).
+// Slider ranges are the page's; the solver validates every value. Defaults,
+// units and help come from the solver (setSolverFields), with `fallback`
+// only where the solver's table has no such field.
+export const SEA_PARAMS = [
+  { key: 'hs', label: 'Significant wave height Hs', min: 0.01, max: 3, step: 0.01, fallback: { unit: 'm', default: 0.2 } },
+  { key: 'tp', label: 'Peak period Tp', min: 2, max: 20, step: 0.05, fallback: { unit: 's', default: 9.6 } },
+  { key: 'gamma', label: 'Peak enhancement γ', min: 1, max: 10, step: 0.1, fallback: { unit: '', default: 3.3 } },
+].map((p) => ({ unit: p.fallback.unit, help: '', ...p }));
+export const SEA_KEYS = SEA_PARAMS.map((p) => p.key);
+
+/** The solver's `sea` object of a page state: {hs, tp, gamma} (the storm duration is the solver's default). */
+export function seaOf(s) {
+  return { hs: s.hs, tp: s.tp, gamma: s.gamma };
+}
+
 export const XAXES = table({
   T: { label: 'Period T (s)', of: (p) => p.period },
   omega: { label: 'ω (rad/s)', of: (p) => p.omega },
@@ -61,6 +78,8 @@ const PAGE_DEFAULTS = { points: 200 };
 // `tether_density`, which follow the material preset.
 const PAGE_KEYS = ['depth', 'draft', 'half_width', 'mass', 'amplitude', 'material', 'youngs_gpa', 'tether_density', 'diameter', 'cd', 'cm',
   'damping', 'inset', 'modes', 'period_min', 'period_max', 'points', 'water_density', 'gravity', 'method'];
+// The sea state's keys follow (hs, tp, gamma), with defaults from the
+// solver's sea fields when its table has them (see SEA_PARAMS).
 const FOLLOW_MATERIAL = ['youngs_gpa', 'tether_density'];
 
 // The paper's base case, from the solver's table of fields (`fields()`,
@@ -94,8 +113,14 @@ export function setSolverFields(fields) {
   d.youngs_gpa = mat.youngs / 1e9;
   d.tether_density = mat.density;
   for (const k of PAGE_KEYS) DEFAULTS[k] = d[k];
+  for (const p of SEA_PARAMS) {
+    const f = has(FIELDS, p.key) ? FIELDS[p.key] : p.fallback;
+    DEFAULTS[p.key] = f.default;
+    p.unit = f.unit;
+    p.help = (f.help || '').replace(/\n/g, ' ');
+  }
   Object.freeze(DEFAULTS);
-  STATE_KEYS.push(...PAGE_KEYS);
+  STATE_KEYS.push(...Object.keys(DEFAULTS));
   Object.freeze(STATE_KEYS);
   for (const p of PARAMS) {
     p.unit = FIELDS[p.key].unit;
@@ -276,10 +301,13 @@ export const app = {
   seq: 0, // solveCurrent calls; only the newest result is labelled final
   finalGeometry: null, // geometryKey of the last converged (main-solver) result
   projector: false,
-  listeners: { result: [], period: [], projector: [] },
+  listeners: { result: [], period: [], projector: [], state: [], pins: [] },
 };
 
-/** Subscribes to 'result' (final curve result {state, inputs, points}), 'period' (T), 'projector' (bool). */
+/**
+ * Subscribes to 'result' (final curve result {state, inputs, points}), 'period' (T), 'projector' (bool),
+ * 'state' (the whole state was replaced: link, reset, preset), 'pins' (the pins changed).
+ */
 export function on(name, cb) {
   app.listeners[name].push(cb);
 }

@@ -36,9 +36,9 @@ export function sizeOf(box) {
 }
 
 /** (Re)builds or updates the uPlot in `id` with series `series` and `data`. */
-export function draw(id, series, data, { xLabel, yLabel, yRange, hooks } = {}) {
+export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, hooks } = {}) {
   const box = document.getElementById(id);
-  const shape = JSON.stringify([series.map((s) => s.label + s.width), xLabel, yLabel]);
+  const shape = JSON.stringify([series.map((s) => s.label + s.width), xLabel, yLabel, yLog]);
   let u = V.plots[id];
   if (u && u._shape === shape) {
     u.setData(data);
@@ -53,7 +53,8 @@ export function draw(id, series, data, { xLabel, yLabel, yRange, hooks } = {}) {
   u = new uPlot({
     ...sizeOf(box),
     series,
-    scales: { x: { time: false }, y: yRange ? { range: yRange } : {} },
+    // yLog: a base-10 log y scale (the values must be positive or null).
+    scales: { x: { time: false }, y: { ...(yRange ? { range: yRange } : {}), ...(yLog ? { distr: 3, log: 10 } : {}) } },
     axes: [{ label: xLabel, ...ax }, { label: yLabel, ...ax, size: big ? 70 : 56 }],
     legend: { live: true },
     cursor: { drag: { x: false, y: false } },

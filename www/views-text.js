@@ -12,9 +12,26 @@ export const VIEW_NAMES = {
   'view-energy': 'Where the energy goes',
   'view-hydro': 'Hydrodynamic coefficients',
   'view-convergence': 'Convergence, live',
+  'view-sea': 'Sea state: irregular waves',
 };
 
+/** The sea-state view's caption (sea.js): what the stochastic linearisation does, for students. */
+export const SEA_CAPTION = 'An irregular sea is a sum of many regular waves of random phase. Its wave spectrum S_η(ω) '
+  + '(JONSWAP: significant wave height Hs = 4√m0, peak period Tp, peak enhancement γ; γ = 1 is Pierson–Moskowitz) says how the '
+  + 'variance of the surface elevation is spread over the frequencies ω. Without tether loads the platform answers every '
+  + 'component on its own: S_ζ(ω) = |S(ω)/A|² S_η(ω). The drag on the tethers, ½ρw D Cd |v|v, is not linear, so the components '
+  + 'interact. The stochastic (Gaussian) linearisation replaces it by a linear damping with one equivalent drag velocity β_j per '
+  + 'tether, the same at every frequency (Rd_j = β_j/ω), chosen so that the drag does the same mean work on a Gaussian relative '
+  + 'velocity of standard deviation σ_V(z): β_j = (Cd/2)·√(8/π)·∫σ_V³dz / ∫σ_V²dz, with σ_V² = ∫|V_j(z, ω)|² S_η(ω) dω. '
+  + 'σ_V comes from the response to the whole sea, which itself depends on β: a fixed point, solved by iteration (the status line '
+  + 'says whether it converged). So the linearisation depends on the sea: a higher Hs moves the tethers faster through the water, '
+  + 'raises β and lowers the resonance peak; the sea state\'s linearised |S|/A is drawn dotted green on the response plot beside the '
+  + 'regular-wave curve of amplitude A (whose Rd follows that one wave). From S_ζ, with m_n = ∫ωⁿ S_ζ dω: significant surge amplitude '
+  + '2√m0, mean zero-crossing period Tz = 2π√(m0/m2), and the most probable largest surge amplitude in a storm of duration D, '
+  + '√(2 m0 ln(D/Tz)). The y axis is logarithmic: without drag the peak at the surge resonance is narrow and tall.';
+
 export const CAPTIONS = {
+  'view-sea': SEA_CAPTION,
   'scene-box': 'The platform, the free surface and both tethers at the selected period, drawn to scale in metres (depth stretched by the stated vertical factor), every motion multiplied by the stated exaggeration: the surface η(x, t) (incident, reflected and transmitted waves with the evanescent modes near the body, eqs 4, 9, 11, 28, 30), the surge ζ = Re(S e^(−iσt)) (eq 26) and the tether deflections χ_j(z, t) (eq 50), all from the solver.',
   'plot-response': 'The platform\'s surge amplitude per unit wave amplitude, |S|/A (dimensionless), against the chosen x axis: S solves the platform equation (eqs 36, 51; eq 54 in matrix form) with the tether drag (solid) and without the tether loads F_d1, F_d2 (dashed, the paper\'s dotted curves).',
   'plot-rt': 'Reflection R = |a_1|/A and transmission T = |c_1|/A of the freely surging platform (the propagating amplitudes of eqs 9, 11, 28, 30 over A), with drag (solid) and without (dashed), and R² + T², which is 1 without drag; dimensionless.',
@@ -51,5 +68,9 @@ export const SYMBOLS = [
   ['Period from / to, points', 'T', 's', 'σ = 2π/T (eq 4); the page solves at most 10 000 periods per request'],
   ['x axis ω', 'σ', 'rad/s', 'angular frequency (the page writes ω)'],
   ['x axis kh, ω²h/g', 'k, kh', '1/m, –', 'wavenumber, σ² = gk tanh kh (eq 6 with K₁ = −ik)'],
+  ['Significant wave height Hs', 'H_s', 'm', 'sea state (not in the paper): Hs = 4√m0 of the JONSWAP spectrum S_η'],
+  ['Peak period Tp', 'T_p', 's', 'sea state: ω_p = 2π/Tp, the peak of S_η'],
+  ['Peak enhancement γ', 'γ', '–', 'sea state: JONSWAP peak factor (1 = Pierson–Moskowitz)'],
+  ['Equivalent drag velocity', 'β_j', 'm/s', 'stochastic linearisation of the drag of eq 40; Rd_j = β_j/σ in eq 41'],
   ['Links', '', '', 'values from a link are checked by the solver before any work; unknown keys are ignored; at most 20 pins are restored'],
 ];

@@ -71,7 +71,7 @@ test('every preset draws its figure\'s curves', async () => {
       data: tlpDebug.plots.response.data.map((a) => Array.from(a)),
     }));
     assert.equal(r.pins.length, n, id);
-    assert.equal(r.response, 5 + n, `${id}: x, drag, no drag, 2 markers + one curve per case`);
+    assert.equal(r.response, 6 + n, `${id}: x, drag, no drag, 2 markers + one curve per case + the sea state's`);
     assert.equal(r.rt, 6 + 2 * n, `${id}: R and T per case`);
     for (let i = 0; i < n; i++) {
       const ys = r.data[5 + i].filter((v) => v != null);
@@ -115,7 +115,7 @@ test('pins persist across slider moves; clear pins removes them', async () => {
   await page.click('#clear-pins');
   await idle(page);
   assert.equal(await page.evaluate(() => tlpDebug.pins().length), 0);
-  assert.equal(await page.evaluate(() => tlpDebug.plots.response.series.length), 5);
+  assert.equal(await page.evaluate(() => tlpDebug.plots.response.series.length), 6, 'x, drag, no drag, 2 markers, sea state');
   await context.close();
 });
 
