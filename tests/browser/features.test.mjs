@@ -2,7 +2,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { useBrowser, open, idle, setNumber, cli, close, ensureOut } from './helpers.mjs';
+import { execFileSync } from 'node:child_process';
+import { useBrowser, open, idle, setNumber, cli, close, ensureOut, TLP } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -211,5 +212,34 @@ test('clicking a curve picks the period of the tether profile', async () => {
   assert.equal(r.prof.z[0], -20);
   assert.ok(Math.abs(r.prof.tether1[0]) < 1e-12, 'fixed at the seabed');
   assert.ok(close(r.prof.tether1.at(-1), r.prof.surge, 1e-9), 'tether top moves with the platform');
+  await context.close();
+});
+
+test('defaults, units and slider ranges come from / lie inside the solver\'s table of fields', async () => {
+  const { page, context, problems } = await open(env.browser, `${env.server.url}#points=20`);
+  const fields = JSON.parse(execFileSync(TLP, ['fields'], { encoding: 'utf8' }));
+  const byName = Object.fromEntries(fields.map((f) => [f.name, f]));
+  const r = await page.evaluate(() => ({
+    sliders: [...document.querySelectorAll('.param input[type=range]')].map((el) => ({ key: el.closest('.param').dataset.key, min: Number(el.min), max: Number(el.max), unit: el.closest('.param').querySelector('.unit-box')?.textContent ?? '' })),
+    reset: (() => { document.getElementById('reset').click(); return null; })(),
+  }));
+  await idle(page);
+  const state = await page.evaluate(() => tlpDebug.state());
+  for (const s of r.sliders) {
+    const f = byName[s.key];
+    if (!f) continue; // a page-only control
+    assert.equal(s.unit, f.unit, `${s.key} unit`);
+    if (f.bounds) {
+      const [lo, hi, loIncluded] = f.bounds;
+      assert.ok(loIncluded ? s.min >= lo : s.min > lo, `${s.key}: slider min ${s.min} inside ${f.range}`);
+      assert.ok(s.max <= hi, `${s.key}: slider max ${s.max} inside ${f.range}`);
+    }
+  }
+  // Reset gives the solver's defaults (the page's own: 200 points).
+  for (const [k, v] of Object.entries(state)) {
+    if (k === 'points') assert.equal(v, 200);
+    else if (byName[k] && byName[k].default !== null) assert.equal(v, byName[k].default, `default ${k}`);
+  }
+  assert.deepEqual(problems, []);
   await context.close();
 });
