@@ -190,16 +190,22 @@ const SEA_FIELDS = ['hs', 'tp', 'gamma', 'duration'];
 
 /**
  * The sea object's own check before any work: an object of numbers named
- * hs, tp, gamma (and duration); a value that is not a number is refused
- * with its name and, when the solver's table of fields has it, its range.
- * The solver judges the numbers (NaN included) itself.
+ * hs, tp, gamma (and duration). A value that is not a number (text from a
+ * pin) is refused with its name and its valid range: from the solver's
+ * table of fields when it lists the sea fields, else the solver's own
+ * refusal of that field as NaN (`rangeError(key)`, its message quoted
+ * whole). The solver judges the numbers (NaN included) itself.
  */
-export function checkSea(sea, fields) {
+export function checkSea(sea, fields, rangeError) {
   if (!sea || typeof sea !== 'object' || Array.isArray(sea)) return refused('sea', `sea: ${describe(sea)} is not a sea state; expected {hs, tp, gamma}`);
   for (const [k, v] of Object.entries(sea)) {
     if (!SEA_FIELDS.includes(k)) return refused('sea', `sea: unknown field \`${k}\`, expected one of ${SEA_FIELDS.join(', ')}`);
     if (k === 'duration' && v === undefined) continue;
-    if (typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf((fields || []).find((f) => f.name === k))}`);
+    if (typeof v !== 'number') {
+      const spec = (fields || []).find((f) => f.name === k);
+      const e = !spec && rangeError ? rangeError(k) : null;
+      return refused(k, `${k}: ${describe(v)} is not a number${spec ? rangeOf(spec) : e ? ` (as a number: ${e.message})` : ''}`);
+    }
   }
   return { ok: true };
 }
@@ -214,9 +220,19 @@ export function checkSea(sea, fields) {
  * current one's fluid table).
  */
 function seaState(solvers, req) {
-  const chk = checkSea(req.sea, solvers.fields);
-  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
   const solver = (req.solver === 'pins' ? solvers.seaPins : solvers.sea) || solvers.main;
+  // The solver's refusal of `key` as NaN (its validation runs before any solve).
+  const rangeError = (key) => {
+    try {
+      solver.sea(req.inputs, { ...req.sea, [key]: NaN }, []);
+    } catch (e) {
+      const err = errorOf(e);
+      if (err.parameter === key) return err;
+    }
+    return null;
+  };
+  const chk = checkSea(req.sea, solvers.fields, rangeError);
+  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
   return { sea: solver.sea(req.inputs, req.sea, req.periods || []) };
 }
 

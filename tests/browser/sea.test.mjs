@@ -279,11 +279,15 @@ test('a bad Hs is refused naming hs and its range, the last valid numbers stay; 
     await settled(page);
     assert.equal((await shown()).error, null);
   }
-  const link = await open(env.browser, `${env.server.url}#points=20&hs=abc`);
+  // A link: hs=abc for the current state, a pin whose hs is text.
+  const pin = encodeURIComponent(JSON.stringify({ label: 'text', hs: 'deep', points: 20 }));
+  const link = await open(env.browser, `${env.server.url}#points=20&hs=abc&pin=${pin}`);
   await settled(link.page);
-  const e = await link.page.evaluate(() => ({ sea: tlpSea.error(), curve: tlpDebug.error, points: tlpDebug.lastPoints.length }));
+  const e = await link.page.evaluate(() => ({ sea: tlpSea.error(), curve: tlpDebug.error, points: tlpDebug.lastPoints.length, pin: tlpSea.pins()[0] }));
   assert.equal(e.sea?.parameter, 'hs');
-  assert.match(e.sea.message, /valid range/);
+  assert.match(e.sea.message, /^hs: .*valid range/);
+  assert.equal(e.pin?.error?.parameter, 'hs', JSON.stringify(e.pin));
+  assert.match(e.pin.error.message, /^hs: the text "deep" is not a number.*valid range/);
   assert.equal(e.curve, null, 'the curve does not depend on the sea state');
   assert.equal(e.points, 20);
   assert.deepEqual(link.problems, []);
