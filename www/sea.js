@@ -11,15 +11,26 @@
 // periods in s, β in m/s. Every number is the solver's; this module only
 // draws and formats.
 //
-// Work: a sea request goes to the workers' own `sea` TlpSolver (its fluid
-// table is per geometry and tether inset, so moving Hs, Tp or γ solves no
-// fluid problem; its `fluid_solves` is counted apart from the curve's). It
-// is sent after every final curve result (the transfer is asked at that
-// curve's periods) and on every Hs/Tp/γ move, coalesced here: while one is
-// being solved only the newest wanted one waits. The curve requests are
-// never superseded by it. The view's outstanding work is counted by
-// tlpSea.settled() (not by tlpDebug.idle(): the curve's work is unchanged).
+// Work: the sea has its own solver lane, a SolverClient with one Web Worker
+// of its own (also with ?direct), so a sea solve never holds up a curve:
+// the first sea solve of a geometry builds the solver's fluid table, which
+// takes seconds (thousands of fluid solves under Galerkin). In that worker
+// the current state's requests go to its `sea` TlpSolver, whose table
+// depends on the geometry, method and tether inset only: moving Hs, Tp or γ
+// solves no fluid problem. Requests are sent after every final curve result
+// (the transfer is asked at that curve's periods) and on every Hs/Tp/γ move,
+// coalesced here (one in flight, only the newest waits). A request that
+// needs another table than the one being built supersedes it: the lane's
+// worker is terminated and started again (the build cannot be interrupted
+// otherwise), and a new table is started only after the curve inputs have
+// rested for TABLE_DELAY_MS (not on every step of a drag). The lane's
+// fluid solves are its own, never added to the curve's counter. Pins of the
+// current table's geometry get their sea numbers at once; other pins on
+// request (a button: each needs its own table, on the `seaPins` solver).
+// The view's outstanding work is counted by tlpSea.settled(), not by
+// tlpDebug.idle() (the curve's work is unchanged).
 import { app, debug, on, writeHash, toInputs, SEA_KEYS, SEA_PARAMS, seaOf } from './state.js';
+import { SolverClient } from './client.js';
 import { redraw } from './plots.js';
 import { V, el, fmt, plotBox, lineSeries, draw } from './views-plot.js';
 import { SEA_CAPTION } from './views-text.js';
@@ -28,17 +39,49 @@ const C_ETA = '#2e8b57';
 const C_DRAG = '#1f4e9c';
 const C_NODRAG = '#e67e22';
 
+const TABLE_DELAY_MS = 250;
+// The spectra plot's lowest value, relative to its largest (six decades).
+export const SPECTRUM_DECADES_FLOOR = 1e-6;
+
 export const sea = {
   result: null, // the last sea result of the current state (contracts.md §1)
   shown: null, // the request {inputs, sea, periods} of `result`
   error: null, // the last refusal {parameter, message}, null after a success
   wanted: null, // the newest current-state request waiting while one is in flight
-  inflight: false,
+  inflight: null, // the request in flight
   requests: 0,
+  restarts: 0, // lane workers terminated to supersede a table build
   curve: null, // the last final curve result {state, inputs, points}
   waiters: [],
-  pinResults: new Map(), // pin object -> sea result, or {error}
+  pinResults: new Map(), // pin object -> sea result, or {error}, or {pending}
+  pinWanted: new Set(), // pins of other geometries asked for by the button
+  tableKey: null, // the table the lane's `sea` solver holds (or is building)
+  timer: 0,
+  lane: null, // Promise of the lane's SolverClient
+  abort: null,
 };
+
+/** What the sea solver's fluid table depends on: the geometry, the method and the tether inset. */
+export function tableKey(inputs) {
+  return JSON.stringify([inputs.depth, inputs.draft, inputs.half_width, inputs.gravity, inputs.method,
+    inputs.method === 'plain' ? inputs.modes : inputs.basis ?? null, inputs.inset]);
+}
+
+function lane() {
+  sea.lane ??= SolverClient.create('worker', { workers: 1 }).catch(() => SolverClient.create('direct'));
+  return sea.lane;
+}
+
+/** Terminates the lane's worker (a table build in flight is abandoned) and resolves the waiting request. */
+async function restartLane() {
+  const old = sea.lane;
+  sea.lane = null;
+  sea.tableKey = null;
+  sea.restarts += 1;
+  if (sea.abort) sea.abort();
+  const c = await old;
+  (c.workers || []).forEach((w) => w.terminate());
+}
 
 // ------------------------------------------------------------------ requests
 /** The sea request for the page's current state at the last final curve's inputs and periods. */
@@ -52,18 +95,31 @@ function currentRequest() {
 export function wantSea() {
   const req = currentRequest();
   if (!req) return;
+  clearTimeout(sea.timer);
+  sea.timer = 0;
   sea.wanted = req;
-  pump();
+  const key = tableKey(req.inputs);
+  if (key === sea.tableKey) {
+    pump();
+    return;
+  }
+  // A new table: after the inputs have rested; a build of another table in flight is abandoned.
+  sea.timer = setTimeout(() => {
+    sea.timer = 0;
+    if (sea.inflight && tableKey(sea.inflight.inputs) !== key) restartLane();
+    pump();
+  }, TABLE_DELAY_MS);
 }
 
-/** The next pin without a sea result (after the first curve: pins wait for it). */
+/** The next pin to solve: one of the current table's geometry, or one asked for by the button. */
 function nextPin() {
   if (!sea.curve) return null;
-  return app.pins.find((p) => !sea.pinResults.has(p)) || null;
+  const key = tableKey(sea.curve.inputs);
+  return app.pins.find((p) => !sea.pinResults.has(p) && (sea.pinWanted.has(p) || tableKey(toInputs(p.state)) === key)) || null;
 }
 
 function idle() {
-  return !sea.inflight && !sea.wanted && !nextPin();
+  return !sea.inflight && !sea.wanted && !sea.timer && !nextPin();
 }
 
 function settle() {
@@ -76,7 +132,7 @@ function settle() {
 // One request at a time: the current state's first (the newest wanted one),
 // then the pins' (each with its own inputs, sea state and periods).
 async function pump() {
-  if (sea.inflight) return;
+  if (sea.inflight || sea.timer) return;
   const req = sea.wanted;
   const pin = req ? null : nextPin();
   if (!req && !pin) {
@@ -84,11 +140,23 @@ async function pump() {
     return;
   }
   sea.wanted = null;
-  sea.inflight = true;
+  const inputs = pin ? toInputs(pin.state) : req.inputs;
+  const sameTable = tableKey(inputs) === (sea.curve ? tableKey(sea.curve.inputs) : null);
+  const send = req || { kind: 'sea', solver: sameTable ? undefined : 'pins', inputs, sea: seaOf(pin.state), periods: pin.points.map((p) => p.period) };
+  sea.inflight = send;
   sea.requests += 1;
+  if (pin) sea.pinResults.set(pin, { pending: true });
+  const building = !send.solver && tableKey(inputs) !== sea.tableKey;
+  progress(req ? (building ? 'Solving the sea state: building the fluid table of this geometry (thousands of fluid solves, seconds)…' : 'Solving the sea state…') : `Solving the sea state of pin "${pin.label}"…`);
   try {
-    if (req) {
-      const res = await app.client.request(req);
+    const client = await lane();
+    if (!send.solver) sea.tableKey = tableKey(inputs);
+    const aborted = new Promise((r) => { sea.abort = () => r({ aborted: true }); });
+    const res = await Promise.race([client.request(send), aborted]);
+    sea.abort = null;
+    if (res.aborted) {
+      if (pin) sea.pinResults.delete(pin);
+    } else if (req) {
       if (res.ok) {
         sea.result = res.sea;
         sea.shown = req;
@@ -99,19 +167,29 @@ async function pump() {
       debug.seaError = sea.error;
       if (!sea.wanted) render();
     } else {
-      const res = await app.client.request({ kind: 'sea', solver: 'pins', inputs: toInputs(pin.state), sea: seaOf(pin.state), periods: pin.points.map((p) => p.period) });
       sea.pinResults.set(pin, res.ok ? res.sea : { error: res.error });
       renderTable();
     }
   } finally {
-    sea.inflight = false;
+    sea.inflight = null;
+    progress('');
   }
   pump();
+}
+
+function progress(text) {
+  const p = document.getElementById('sea-progress');
+  if (p) p.textContent = text;
+  // The numbers shown belong to another curve while the new ones are solved.
+  const cur = app.current;
+  const behind = !!(text && sea.shown && cur && sea.shown.inputs !== cur.inputs);
+  document.getElementById('view-sea')?.classList.toggle('behind', behind);
 }
 
 /** A new pin of the current state takes the current sea result (the same inputs and sea state). */
 function adoptPins() {
   for (const k of [...sea.pinResults.keys()]) if (!app.pins.includes(k)) sea.pinResults.delete(k);
+  for (const k of [...sea.pinWanted]) if (!app.pins.includes(k)) sea.pinWanted.delete(k);
   const r = sea.result;
   const shown = sea.shown;
   for (const p of app.pins) {
@@ -153,19 +231,23 @@ export function seaResultOf(which) {
 function drawSpectra() {
   const r = sea.result;
   if (!r || !document.getElementById('vp-sea')) return;
-  const pts = r.spectrum;
   let peak = 0;
-  for (const p of pts) peak = Math.max(peak, p.s_eta, p.s_surge, p.s_surge_no_drag);
-  // Log y: the six decades below the largest value (zeros and the far tail are left out).
-  const floor = peak * 1e-6;
+  for (const p of r.spectrum) peak = Math.max(peak, p.s_eta, p.s_surge, p.s_surge_no_drag);
+  // Log y: the six decades below the largest value; values below them are
+  // left out, and so are the frequencies where all three are.
+  const floor = peak * SPECTRUM_DECADES_FLOOR;
   const pos = (v) => (v > floor && Number.isFinite(v) ? v : null);
+  const pts = r.spectrum.filter((p) => pos(p.s_eta) !== null || pos(p.s_surge) !== null || pos(p.s_surge_no_drag) !== null);
   const data = [pts.map((p) => p.omega), pts.map((p) => pos(p.s_eta)), pts.map((p) => pos(p.s_surge)), pts.map((p) => pos(p.s_surge_no_drag))];
   draw('vp-sea', [
     { label: 'ω (rad/s)', value: (u, v) => fmt(v, 5) },
     lineSeries('S_η wave (m²·s)', C_ETA),
     lineSeries('S_ζ surge, with drag (m²·s)', C_DRAG),
     lineSeries('S_ζ surge, no drag (m²·s)', C_NODRAG, { dash: [6, 4] }),
-  ], data, { xLabel: 'ω (rad/s)', yLabel: 'spectral density (m²·s)', yLog: true, yRange: () => [floor, peak * 2] });
+  ], data, {
+    xLabel: 'ω (rad/s)', yLabel: 'spectral density (m²·s)', yLog: true, yRange: () => [floor, peak * 2],
+    yValues: (u, vals) => vals.map((v) => (v == null ? '' : v.toExponential(0).replace('e+0', '').replace('e+', 'e'))),
+  });
 }
 
 const STAT_ROWS = [
@@ -215,17 +297,30 @@ function renderTable() {
   const head = el('tr');
   for (const h of ['curve', 'Hs (m)', 'Tp (s)', 'γ', '2√m0 drag (m)', '2√m0 no drag (m)', 'max drag (m)', 'max no drag (m)', 'converged']) head.appendChild(el('th', {}, h));
   tbl.appendChild(head);
-  const rows = [['current', sea.result], ...app.pins.map((p) => [p.label, sea.pinResults.get(p)])];
-  for (const [label, r] of rows) {
+  const rows = [['current', null, seaResultOf('current')], ...app.pins.map((p) => [p.label, p, sea.pinResults.get(p)])];
+  for (const [label, pin, r] of rows) {
     const tr = el('tr');
     tr.appendChild(el('td', {}, label));
-    if (!r || r.pending) {
-      tr.appendChild(el('td', { colspan: '8' }, '…'));
-    } else if (r.error) {
-      tr.appendChild(el('td', { colspan: '8' }, r.error.message));
-    } else {
+    const wide = el('td', { colspan: '8' });
+    if (r && r.surge) {
       for (const v of [r.sea.hs, r.sea.tp, r.sea.gamma, r.surge.significant_amplitude, r.surge_no_drag.significant_amplitude, r.surge.mpm, r.surge_no_drag.mpm]) tr.appendChild(el('td', { class: 'num' }, fmt(v, 4)));
       tr.appendChild(el('td', {}, r.converged ? 'yes' : 'no'));
+    } else if (r && r.error) {
+      wide.textContent = r.error.message;
+      tr.appendChild(wide);
+    } else if (pin && !r && !sea.pinWanted.has(pin)) {
+      // Another geometry: its own fluid table (seconds of work) on request.
+      const b = el('button', { type: 'button', class: 'sea-pin-solve' }, 'compute (another geometry: its own fluid table)');
+      b.addEventListener('click', () => {
+        sea.pinWanted.add(pin);
+        renderTable();
+        pump();
+      });
+      wide.appendChild(b);
+      tr.appendChild(wide);
+    } else {
+      wide.textContent = '…';
+      tr.appendChild(wide);
     }
     tbl.appendChild(tr);
   }
@@ -304,6 +399,7 @@ function buildView(root) {
   }
   view.appendChild(ctl);
   view.appendChild(el('div', { class: 'sea-error', id: 'sea-error', role: 'alert', hidden: '' }));
+  view.appendChild(el('p', { class: 'caption live', id: 'sea-progress', 'aria-live': 'polite' }));
   const grid = el('div', { class: 'vgrid sea-grid' });
   grid.appendChild(plotBox('vp-sea', 'Wave and surge spectra (log scale)'));
   grid.appendChild(el('div', { id: 'sea-stats', 'aria-live': 'polite' }));
@@ -341,6 +437,7 @@ export function mountSea() {
     data: () => (V.plots['vp-sea'] ? V.plots['vp-sea'].data.map((a) => Array.from(a)) : null),
     pins: () => app.pins.map((p) => sea.pinResults.get(p) || null),
     // Resolves when no sea request is waiting or in flight.
+    restarts: () => sea.restarts,
     settled: () => (idle() ? Promise.resolve() : new Promise((r) => sea.waiters.push(r))),
   };
 }

@@ -36,7 +36,7 @@ export function sizeOf(box) {
 }
 
 /** (Re)builds or updates the uPlot in `id` with series `series` and `data`. */
-export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, hooks } = {}) {
+export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, yValues, hooks } = {}) {
   const box = document.getElementById(id);
   const shape = JSON.stringify([series.map((s) => s.label + s.width), xLabel, yLabel, yLog]);
   let u = V.plots[id];
@@ -55,7 +55,7 @@ export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, h
     series,
     // yLog: a base-10 log y scale (the values must be positive or null).
     scales: { x: { time: false }, y: { ...(yRange ? { range: yRange } : {}), ...(yLog ? { distr: 3, log: 10 } : {}) } },
-    axes: [{ label: xLabel, ...ax }, { label: yLabel, ...ax, size: big ? 70 : 56 }],
+    axes: [{ label: xLabel, ...ax }, { label: yLabel, ...ax, size: big ? 70 : 56, ...(yValues ? { values: yValues } : {}) }],
     legend: { live: true },
     cursor: { drag: { x: false, y: false } },
     plugins: hooks ? [{ hooks }] : [],

@@ -111,10 +111,13 @@ function assertMatchesCli(s) {
     assert.deepEqual(s.stats[k], [fmt(r.surge[k], 5), fmt(r.surge_no_drag[k], 5)], `table ${k}`);
   }
   assert.match(s.status, r.converged ? /converged/ : /NOT converged/);
-  // The spectra plot draws the result's arrays (log y: values far below the peak are left out).
-  assert.deepEqual(s.spectra[0], r.spectrum.map((q) => q.omega));
+  // The spectra plot draws the result's arrays (log y: values more than six
+  // decades below the peak are left out, and the frequencies where all are).
   const peak = Math.max(...r.spectrum.flatMap((q) => [q.s_eta, q.s_surge, q.s_surge_no_drag]));
-  r.spectrum.forEach((q, i) => {
+  const kept = r.spectrum.filter((q) => [q.s_eta, q.s_surge, q.s_surge_no_drag].some((v) => v > peak * 1e-6));
+  assert.ok(kept.length > 20, `${kept.length} plotted frequencies`);
+  assert.deepEqual(s.spectra[0], kept.map((q) => q.omega));
+  kept.forEach((q, i) => {
     for (const [col, v] of [[1, q.s_eta], [2, q.s_surge], [3, q.s_surge_no_drag]]) {
       assert.equal(s.spectra[col][i], v > peak * 1e-6 ? v : null, `plotted spectrum ${col} ${i}`);
     }
