@@ -303,7 +303,7 @@ test('screenshots: desktop, projector and phone; the view fits the phone without
   await page.locator('#view-sea').scrollIntoViewIfNeeded();
   await page.screenshot({ path: `${dir}/sea-desktop.png` });
   await copyFile(`${dir}/sea-desktop.png`, `${ROOT}/docs/sea.png`);
-  await page.keyboard.press('p');
+  await page.click('#projector');
   await settled(page);
   assert.ok(await page.evaluate(() => tlpDebug.projector));
   await page.locator('#view-sea').scrollIntoViewIfNeeded();
@@ -311,7 +311,6 @@ test('screenshots: desktop, projector and phone; the view fits the phone without
   assert.ok(proj.data && proj.data[0].length > 10, 'the spectra plot is drawn again in projector mode');
   assert.ok(proj.font >= 17, `projector table type ${proj.font} px`);
   await page.screenshot({ path: `${dir}/sea-projector.png` });
-  await page.keyboard.press('p');
   await context.close();
 
   const phone = await open(env.browser, `${env.server.url}#points=40`, { viewport: { width: 390, height: 844 } });
