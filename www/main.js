@@ -5,7 +5,7 @@ import { app, debug, $, begin, end, on, emit, setSolverFields } from './state.js
 import { redraw, resizePlots } from './plots.js';
 import { mountScene, togglePlay } from './scene.js';
 import { mountViews } from './views.js';
-import { mountSea } from './sea.js';
+import { mountSea, startSeaLane } from './sea.js';
 import { buildControls, mountButtons, mountKeys, loadHash, pickPeriod } from './controls.js';
 import { buildCsv, mountExport } from './export.js';
 
@@ -50,7 +50,9 @@ async function main() {
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(resizePlots, 100); });
   begin();
   try {
+    const seaLane = startSeaLane();
     app.client = await SolverClient.create(mode, { workers: Number(params.get('workers')) || undefined });
+    await seaLane.catch(() => null); // the sea view reports its own failure
     if (app.client.workers) {
       const n = app.client.workers.length;
       $('#mode').textContent = `${n} Web Worker${n > 1 ? 's' : ''}, each solving part of the periods`;

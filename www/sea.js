@@ -51,6 +51,7 @@ export const sea = {
   inflight: null, // the request in flight
   requests: 0,
   restarts: 0, // lane workers terminated to supersede a table build
+  times: [], // {ms, fluid_solves, built} of the current state's solves (in the worker)
   curve: null, // the last final curve result {state, inputs, points}
   waiters: [],
   pinResults: new Map(), // pin object -> sea result, or {error}, or {pending}
@@ -70,6 +71,15 @@ export function tableKey(inputs) {
 function lane() {
   sea.lane ??= SolverClient.create('worker', { workers: 1 }).catch(() => SolverClient.create('direct'));
   return sea.lane;
+}
+
+/**
+ * Starts the sea's lane (its worker loads the wasm) beside the curve's
+ * client at page start, so its first request finds it ready and no wasm
+ * fetch is left running when the page is first idle.
+ */
+export function startSeaLane() {
+  return lane();
 }
 
 /** Terminates the lane's worker (a table build in flight is abandoned) and resolves the waiting request. */
@@ -149,14 +159,16 @@ async function pump() {
   const building = !send.solver && tableKey(inputs) !== sea.tableKey;
   progress(req ? (building ? 'Solving the sea state: building the fluid table of this geometry (thousands of fluid solves, seconds)…' : 'Solving the sea state…') : `Solving the sea state of pin "${pin.label}"…`);
   try {
-    const client = await lane();
-    if (!send.solver) sea.tableKey = tableKey(inputs);
     const aborted = new Promise((r) => { sea.abort = () => r({ aborted: true }); });
-    const res = await Promise.race([client.request(send), aborted]);
+    const failed = (e) => ({ ok: false, error: { parameter: null, message: `The sea solver failed to start: ${(e && e.message) || e}` } });
+    const client = await Promise.race([lane(), aborted]).catch(failed);
+    if (!send.solver) sea.tableKey = tableKey(inputs);
+    const res = client.request ? await Promise.race([client.request(send), aborted]) : client;
     sea.abort = null;
     if (res.aborted) {
       if (pin) sea.pinResults.delete(pin);
     } else if (req) {
+      sea.times.push({ ms: res.ms, fluid_solves: res.sea ? res.sea.fluid_solves : null, built: building });
       if (res.ok) {
         sea.result = res.sea;
         sea.shown = req;
@@ -438,6 +450,7 @@ export function mountSea() {
     pins: () => app.pins.map((p) => sea.pinResults.get(p) || null),
     // Resolves when no sea request is waiting or in flight.
     restarts: () => sea.restarts,
+    times: () => sea.times.slice(),
     settled: () => (idle() ? Promise.resolve() : new Promise((r) => sea.waiters.push(r))),
   };
 }

@@ -28,9 +28,10 @@ const env = useBrowser(async (e) => {
   ({ page, context, problems } = await open(e.browser, `${e.server.url}#points=40`));
   await settled(page);
 });
+let times = null;
 after(async () => {
   const dir = await ensureOut();
-  await writeFile(`${dir}/sea-deviation.json`, JSON.stringify(worst, null, 2));
+  await writeFile(`${dir}/sea-deviation.json`, JSON.stringify({ worst, times }, null, 2));
 });
 
 async function settled(p) {
@@ -185,6 +186,8 @@ test('moving Hs, Tp and γ redraws from the sea solver without any fluid solve o
   assert.ok(ratioDrag < 4 - 1e-3, `with drag: m0 ratio ${ratioDrag} < 4`);
   assert.ok(last.result.beta[0] > half.result.beta[0], 'β grows with Hs');
   assertTransfer(half);
+  // The worker's times of these solves (reported, not asserted).
+  times = await page.evaluate(() => tlpSea.times());
   assert.deepEqual(problems, []);
 });
 
