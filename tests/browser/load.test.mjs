@@ -40,7 +40,8 @@ test('page loads from the local server with no console error and no failed reque
   const wasm = requests.filter((u) => u.endsWith('.wasm'));
   const workers = await page.evaluate(() => tlpDebug.client.workers.length);
   assert.ok(workers >= 1);
-  assert.equal(wasm.length, workers, 'only the workers load the wasm, once each (none on the main thread)');
+  // The curve's workers and the sea view's own worker (sea.js), once each.
+  assert.equal(wasm.length, workers + 1, 'only the workers load the wasm, once each (none on the main thread)');
   const dir = await ensureOut();
   await page.screenshot({ path: `${dir}/page.png` });
   await context.close();
