@@ -5,13 +5,15 @@
 import {
   app, debug, $, begin, end, writeHash, emit,
   MATERIALS, PARAMS, DEFAULTS, VIEW_DEFAULTS, toInputs, decodeHash, PRESETS, presetStates,
-  geometryKey, previewInputs,
+  geometryKey, previewInputs, seaOf,
 } from './state.js';
 import { redraw } from './plots.js';
 import { nearestIndex } from './engine.js';
 
 const PROFILE_POINTS = 101;
 const PIN_COLORS = ['#8e44ad', '#16a085', '#c0392b', '#2c3e50', '#d35400', '#7f8c8d', '#27ae60', '#b7950b', '#1f618d', '#a04000'];
+
+const attr = (s) => String(s).replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 
 function fmtNum(v) {
   return Number.isFinite(v) ? String(v) : '';
@@ -26,7 +28,7 @@ export function buildControls() {
     row.dataset.key = p.key;
     const id = `in-${p.key}`;
     row.innerHTML = `
-      <label for="${id}">${p.label}${p.unit ? ` <span class="unit">(${p.unit})</span>` : ''}</label>
+      <label for="${id}" title="${attr(p.help)}">${p.label}${p.unit ? ` <span class="unit">(${p.unit})</span>` : ''}</label>
       <div class="inputs">
         <input type="range" id="${id}" min="${p.min}" max="${p.max}" step="${p.step}" aria-label="${p.label}">
         <input type="number" id="${id}-num" step="any" aria-label="${p.label} exact value${p.unit ? ' in ' + p.unit : ''}">
@@ -47,6 +49,7 @@ export function buildControls() {
       setParam(p.key, num.valueAsNumber);
     });
   }
+  $('#reset').title = `Back to the base case: ${Object.entries(DEFAULTS).map(([k, v]) => `${k} = ${v}`).join(', ')}`;
   const mat = $('#in-material');
   mat.addEventListener('change', () => setParam('material', mat.value));
   for (const key of ['youngs_gpa', 'tether_density']) {
@@ -92,6 +95,7 @@ export function syncControls() {
   if (paper) paper.checked = s.method === 'plain';
   const modesRow = document.querySelector('.param[data-key="modes"]');
   if (modesRow) modesRow.classList.toggle('inactive', s.method !== 'plain');
+  emit('state');
 }
 
 function setParam(key, value) {
@@ -221,12 +225,15 @@ function addPin(label, state, points) {
 
 function pinCurrent() {
   if (!app.current) return;
-  const s = app.current.state;
+  // The curve's state with the sea state as it is now (moving Hs, Tp or γ
+  // changes no curve, so the last curve's state may hold older ones).
+  const s = { ...app.current.state, ...seaOf(app.state) };
   const label = $('#pin-label').value.trim() || autoLabel(s);
   $('#pin-label').value = '';
   addPin(label, s, app.current.points);
   redraw(true);
   writeHash();
+  emit('pins');
 }
 
 function autoLabel(s) {
@@ -251,6 +258,7 @@ async function runPreset(id) {
     app.state = { ...current };
     $('#preset-title').textContent = preset.title;
     syncControls();
+    emit('pins');
     $('#status').textContent = '';
     redraw(true);
     await solveCurrent();
@@ -288,6 +296,7 @@ export function mountButtons() {
     $('#preset-title').textContent = '';
     redraw(true);
     writeHash();
+    emit('pins');
   });
 }
 
@@ -311,6 +320,7 @@ export async function loadHash() {
         $('#status').textContent = msgs.join(' ');
       }
     }
+    emit('pins');
     await solveCurrent();
   } finally {
     end();

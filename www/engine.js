@@ -20,11 +20,12 @@ export function nearestPoint(points, t) {
 }
 
 /**
- * solvers: {main, preview, convergence} TlpSolvers, each with its own fluid
+ * solvers: {main, preview, convergence, sea} TlpSolvers, each with its own fluid
  * cache (the preview one serves the quick plain-N drafts shown while a
  * converged curve is computed, the convergence one the N = 1..60 sweeps of
- * the convergence view, so none evicts another's cache), and `validate`
- * (the wasm `validate_inputs`).
+ * the convergence view, the sea one the sea-state view's, so none evicts
+ * another's cache or adds to the main one's fluid solves), and `validate`
+ * (the wasm `validate_inputs`) and `fields` (the wasm `fields()` table).
  * req: {id, kind, ...}: dispatched on `kind` through HANDLERS.
  * -> {id, ok, ..., fluid_solves, ms} or {id, ok: false, error, fluid_solves}
  * fluid_solves always counts the main solver's fluid solves.
@@ -92,38 +93,37 @@ export function describe(v) {
 // solve) before the client splits or sends it; it also returns the period
 // list, at most `max` long (the page's cap), so no list is ever built from
 // an unchecked `points`. Values of the wrong type (text or objects from a
-// pin) are refused with the parameter's name and the solver's valid range,
-// not with serde's "invalid type".
-const NUMBER_FIELDS = ['depth', 'draft', 'half_width', 'mass', 'amplitude', 'youngs', 'tether_density', 'diameter', 'cd', 'cm',
-  'damping', 'inset', 'modes', 'basis', 'water_density', 'gravity', 'period_min', 'period_max', 'points'];
-const TEXT_FIELDS = ['material', 'method'];
+// pin) are refused with the parameter's name and the valid range from the
+// solver's table of fields (wasm `fields()`: each field's JSON `kind` and
+// its `range` in words), not with serde's "invalid type".
 
-/** "valid range is …" for `key`, from the solver's own message. */
-function rangeOf(validate, inputs, key, max) {
-  try {
-    validate({ ...inputs, [key]: TEXT_FIELDS.includes(key) ? '?' : NaN }, max);
-  } catch (e) {
-    const m = /valid (range|values?) .*$/.exec((e && e.message) || '');
-    if (m && errorOf(e).parameter === key) return `; ${m[0]}`;
-  }
-  return '';
+/** "; valid range is …" (or "; valid values are …") of the field `key`, from the solver's table. */
+function rangeOf(spec) {
+  if (!spec || !spec.range) return '';
+  return spec.kind === 'text' ? `; valid values are ${spec.range}` : `; valid range is ${spec.range}`;
 }
 
 const refused = (parameter, message) => ({ ok: false, error: { parameter, message } });
 
-/** {ok: true, periods} or {ok: false, error: {parameter, message}}; `validate` is the wasm validate_inputs. */
-export function checkInputs(inputs, validate, max) {
+/**
+ * {ok: true, periods} or {ok: false, error: {parameter, message}};
+ * `validate` is the wasm validate_inputs, `fields` the wasm fields() table.
+ */
+export function checkInputs(inputs, validate, max, fields) {
   if (!inputs || typeof inputs !== 'object' || Array.isArray(inputs)) return refused('inputs', 'inputs: expected an object of named parameters');
   if (has(inputs, 'pin')) return refused('pin', `pin: ${describe(inputs.pin)} is not a pin; expected {"label": "…", "<parameter>": <number>, …}`);
   for (const [k, v] of Object.entries(inputs)) {
-    if (k === 'youngs' && v === undefined) continue;
-    if (NUMBER_FIELDS.includes(k) && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(validate, inputs, k, max)}`);
-    if (TEXT_FIELDS.includes(k) && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(validate, inputs, k, max)}`);
+    const spec = fields.find((f) => f.name === k);
+    if (!spec) continue; // the solver names an unknown field itself
+    // An optional number (youngs, tether_density) may be absent.
+    if (spec.kind === 'optional_number' && v === undefined) continue;
+    if ((spec.kind === 'number' || spec.kind === 'optional_number') && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(spec)}`);
+    if (spec.kind === 'text' && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(spec)}`);
     if (k === 'periods') {
       if (!Array.isArray(v)) return refused(k, `periods: ${describe(v)} is not a list of periods; valid range is 1 to ${max} periods`);
       if (v.length > max) return refused(k, `periods: ${v.length} periods exceed the page's cap of ${max} per request; valid range is 1 to ${max} periods`);
       const bad = v.find((t) => typeof t !== 'number');
-      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number; valid range is (0, 1e4] s each`);
+      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number${rangeOf(spec)}`);
     }
   }
   try {
@@ -180,12 +180,63 @@ function convergence(solvers, req) {
 
 /** 'validate': {inputs, max} -> {periods} (contracts.md §2 and checkInputs), or the named error. */
 function validate(solvers, req) {
-  const chk = checkInputs(req.inputs, solvers.validate, req.max);
+  const chk = checkInputs(req.inputs, solvers.validate, req.max, solvers.fields);
   if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
   return { periods: chk.periods };
 }
 
-export const HANDLERS = { curve, field, hydro, convergence, validate };
+// ------------------------------------------------------------------ sea state (sea.js)
+const SEA_FIELDS = ['hs', 'tp', 'gamma', 'duration'];
+
+/**
+ * The sea object's own check before any work: an object of numbers named
+ * hs, tp, gamma (and duration). A value that is not a number (text from a
+ * pin) is refused with its name and its valid range: from the solver's
+ * table of fields when it lists the sea fields, else the solver's own
+ * refusal of that field as NaN (`rangeError(key)`, its message quoted
+ * whole). The solver judges the numbers (NaN included) itself.
+ */
+export function checkSea(sea, fields, rangeError) {
+  if (!sea || typeof sea !== 'object' || Array.isArray(sea)) return refused('sea', `sea: ${describe(sea)} is not a sea state; expected {hs, tp, gamma}`);
+  for (const [k, v] of Object.entries(sea)) {
+    if (!SEA_FIELDS.includes(k)) return refused('sea', `sea: unknown field \`${k}\`, expected one of ${SEA_FIELDS.join(', ')}`);
+    if (k === 'duration' && v === undefined) continue;
+    if (typeof v !== 'number') {
+      const spec = (fields || []).find((f) => f.name === k);
+      const e = !spec && rangeError ? rangeError(k) : null;
+      return refused(k, `${k}: ${describe(v)} is not a number${spec ? rangeOf(spec) : e ? ` (as a number: ${e.message})` : ''}`);
+    }
+  }
+  return { ok: true };
+}
+
+/**
+ * 'sea': {inputs, sea: {hs, tp, gamma, duration?}, periods: number[]} ->
+ * {sea} (the solver's `sea`, contracts.md §1: statistics with and without
+ * drag, β, spectrum, transfer at `periods`, and that solver's own
+ * `fluid_solves`), from the workers' `sea` TlpSolver (its own caches, so
+ * the curve's main solver and its counter are untouched), or with
+ * `solver: 'pins'` from `seaPins` (the pins' geometries never evict the
+ * current one's fluid table).
+ */
+function seaState(solvers, req) {
+  const solver = (req.solver === 'pins' ? solvers.seaPins : solvers.sea) || solvers.main;
+  // The solver's refusal of `key` as NaN (its validation runs before any solve).
+  const rangeError = (key) => {
+    try {
+      solver.sea(req.inputs, { ...req.sea, [key]: NaN }, []);
+    } catch (e) {
+      const err = errorOf(e);
+      if (err.parameter === key) return err;
+    }
+    return null;
+  };
+  const chk = checkSea(req.sea, solvers.fields, rangeError);
+  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
+  return { sea: solver.sea(req.inputs, req.sea, req.periods || []) };
+}
+
+export const HANDLERS = { curve, field, hydro, convergence, validate, sea: seaState };
 
 // The main solver's cache after a request: a main-solver curve (or hydro,
 // on a cache hit) leaves it holding that request's fluid problem.

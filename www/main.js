@@ -1,10 +1,11 @@
 // tlp-surge page entry: wiring only (the solver client, the controls, the
 // plots, the views, export, the URL hash).
 import { SolverClient } from './client.js';
-import { app, debug, $, begin, end, on, emit } from './state.js';
+import { app, debug, $, begin, end, on, emit, setSolverFields } from './state.js';
 import { redraw, resizePlots } from './plots.js';
 import { mountScene, togglePlay } from './scene.js';
 import { mountViews } from './views.js';
+import { mountSea, startSeaLane } from './sea.js';
 import { buildControls, mountButtons, mountKeys, loadHash, pickPeriod } from './controls.js';
 import { buildCsv, mountExport } from './export.js';
 
@@ -27,7 +28,6 @@ async function main() {
   const mode = params.has('direct') || localStorage.getItem('tlpDirect') === '1' ? 'direct' : 'worker';
   debug.mode = mode;
   $('#mode').textContent = mode === 'direct' ? 'main thread (?direct)' : 'Web Workers';
-  buildControls();
   mountButtons();
   mountExport();
   mountScene();
@@ -41,6 +41,8 @@ async function main() {
     request: (req) => app.client.request(req),
     projector: () => app.projector,
   });
+  // The sea-state view goes first among the views (it prepends itself).
+  mountSea();
   window.addEventListener('hashchange', () => {
     if (location.hash !== app.lastHash) loadHash();
   });
@@ -48,12 +50,18 @@ async function main() {
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(resizePlots, 100); });
   begin();
   try {
+    const seaLane = startSeaLane();
     app.client = await SolverClient.create(mode, { workers: Number(params.get('workers')) || undefined });
+    await seaLane.catch(() => null); // the sea view reports its own failure
     if (app.client.workers) {
       const n = app.client.workers.length;
       $('#mode').textContent = `${n} Web Worker${n > 1 ? 's' : ''}, each solving part of the periods`;
     }
     debug.client = app.client;
+    // The defaults, units and help of the parameters are the solver's own
+    // (its table of fields), so the controls are built once it has loaded.
+    setSolverFields(app.client.fields);
+    buildControls();
     debug.ready = true;
     await loadHash();
   } catch (e) {

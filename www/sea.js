@@ -1,0 +1,456 @@
+// The "Sea state" view: the platform in an irregular (JONSWAP) sea, from the
+// solver's `sea` (TlpSolver.sea, the same JSON as `tlp sea`; contracts.md §1):
+// Hs, Tp and γ sliders that redraw live, one log-y plot of the wave spectrum
+// S_η and the surge spectra S_ζ with and without tether drag, the statistics
+// as numbers (significant surge amplitude 2√m0, mean zero-crossing period Tz,
+// most probable maximum in the storm, with and without drag; β_j, converged
+// or not), and on the response plot the sea state's linearised transfer
+// |S|/A with Rd_j = β_j/ω beside the regular-wave curve.
+//
+// Units: ω in rad/s, spectra one-sided per rad/s (m²·s), amplitudes in m,
+// periods in s, β in m/s. Every number is the solver's; this module only
+// draws and formats.
+//
+// Work: the sea has its own solver lane, a SolverClient with one Web Worker
+// of its own (also with ?direct), so a sea solve never holds up a curve:
+// the first sea solve of a geometry builds the solver's fluid table, which
+// takes seconds (thousands of fluid solves under Galerkin). In that worker
+// the current state's requests go to its `sea` TlpSolver, whose table
+// depends on the geometry, method and tether inset only: moving Hs, Tp or γ
+// solves no fluid problem. Requests are sent after every final curve result
+// (the transfer is asked at that curve's periods) and on every Hs/Tp/γ move,
+// coalesced here (one in flight, only the newest waits). A request that
+// needs another table than the one being built supersedes it: the lane's
+// worker is terminated and started again (the build cannot be interrupted
+// otherwise), and a new table is started only after the curve inputs have
+// rested for TABLE_DELAY_MS (not on every step of a drag). The lane's
+// fluid solves are its own, never added to the curve's counter. Pins of the
+// current table's geometry get their sea numbers at once; other pins on
+// request (a button: each needs its own table, on the `seaPins` solver).
+// The view's outstanding work is counted by tlpSea.settled(), not by
+// tlpDebug.idle() (the curve's work is unchanged).
+import { app, debug, on, writeHash, toInputs, SEA_KEYS, SEA_PARAMS, seaOf } from './state.js';
+import { SolverClient } from './client.js';
+import { redraw } from './plots.js';
+import { V, el, fmt, plotBox, lineSeries, draw } from './views-plot.js';
+import { SEA_CAPTION } from './views-text.js';
+
+const C_ETA = '#2e8b57';
+const C_DRAG = '#1f4e9c';
+const C_NODRAG = '#e67e22';
+
+const TABLE_DELAY_MS = 250;
+// The spectra plot's lowest value, relative to its largest (six decades).
+export const SPECTRUM_DECADES_FLOOR = 1e-6;
+
+export const sea = {
+  result: null, // the last sea result of the current state (contracts.md §1)
+  shown: null, // the request {inputs, sea, periods} of `result`
+  error: null, // the last refusal {parameter, message}, null after a success
+  wanted: null, // the newest current-state request waiting while one is in flight
+  inflight: null, // the request in flight
+  requests: 0,
+  restarts: 0, // lane workers terminated to supersede a table build
+  times: [], // {ms, fluid_solves, built} of the current state's solves (in the worker)
+  curve: null, // the last final curve result {state, inputs, points}
+  waiters: [],
+  pinResults: new Map(), // pin object -> sea result, or {error}, or {pending}
+  pinWanted: new Set(), // pins of other geometries asked for by the button
+  tableKey: null, // the table the lane's `sea` solver holds (or is building)
+  timer: 0,
+  lane: null, // Promise of the lane's SolverClient
+  abort: null,
+};
+
+/** What the sea solver's fluid table depends on: the geometry, the method and the tether inset. */
+export function tableKey(inputs) {
+  return JSON.stringify([inputs.depth, inputs.draft, inputs.half_width, inputs.gravity, inputs.method,
+    inputs.method === 'plain' ? inputs.modes : inputs.basis ?? null, inputs.inset]);
+}
+
+function lane() {
+  sea.lane ??= SolverClient.create('worker', { workers: 1 }).catch(() => SolverClient.create('direct'));
+  return sea.lane;
+}
+
+/**
+ * Starts the sea's lane (its worker loads the wasm) beside the curve's
+ * client at page start, so its first request finds it ready and no wasm
+ * fetch is left running when the page is first idle.
+ */
+export function startSeaLane() {
+  return lane();
+}
+
+/** Terminates the lane's worker (a table build in flight is abandoned) and resolves the waiting request. */
+async function restartLane() {
+  const old = sea.lane;
+  sea.lane = null;
+  sea.tableKey = null;
+  sea.restarts += 1;
+  if (sea.abort) sea.abort();
+  const c = await old;
+  (c.workers || []).forEach((w) => w.terminate());
+}
+
+// ------------------------------------------------------------------ requests
+/** The sea request for the page's current state at the last final curve's inputs and periods. */
+function currentRequest() {
+  const cur = sea.curve;
+  if (!cur) return null;
+  return { kind: 'sea', inputs: cur.inputs, sea: seaOf(app.state), periods: cur.points.map((p) => p.period) };
+}
+
+/** Asks for the sea response of the current state (coalesced: only the newest waits). */
+export function wantSea() {
+  const req = currentRequest();
+  if (!req) return;
+  clearTimeout(sea.timer);
+  sea.timer = 0;
+  sea.wanted = req;
+  const key = tableKey(req.inputs);
+  if (key === sea.tableKey) {
+    pump();
+    return;
+  }
+  // A new table: after the inputs have rested; a build of another table in flight is abandoned.
+  sea.timer = setTimeout(() => {
+    sea.timer = 0;
+    if (sea.inflight && tableKey(sea.inflight.inputs) !== key) restartLane();
+    pump();
+  }, TABLE_DELAY_MS);
+}
+
+/** The next pin to solve: one of the current table's geometry, or one asked for by the button. */
+function nextPin() {
+  if (!sea.curve) return null;
+  const key = tableKey(sea.curve.inputs);
+  return app.pins.find((p) => !sea.pinResults.has(p) && (sea.pinWanted.has(p) || tableKey(toInputs(p.state)) === key)) || null;
+}
+
+function idle() {
+  return !sea.inflight && !sea.wanted && !sea.timer && !nextPin();
+}
+
+function settle() {
+  if (!idle()) return;
+  const w = sea.waiters;
+  sea.waiters = [];
+  w.forEach((r) => r());
+}
+
+// One request at a time: the current state's first (the newest wanted one),
+// then the pins' (each with its own inputs, sea state and periods).
+async function pump() {
+  if (sea.inflight || sea.timer) return;
+  const req = sea.wanted;
+  const pin = req ? null : nextPin();
+  if (!req && !pin) {
+    settle();
+    return;
+  }
+  sea.wanted = null;
+  const inputs = pin ? toInputs(pin.state) : req.inputs;
+  const sameTable = tableKey(inputs) === (sea.curve ? tableKey(sea.curve.inputs) : null);
+  const send = req || { kind: 'sea', solver: sameTable ? undefined : 'pins', inputs, sea: seaOf(pin.state), periods: pin.points.map((p) => p.period) };
+  sea.inflight = send;
+  sea.requests += 1;
+  if (pin) sea.pinResults.set(pin, { pending: true });
+  const building = !send.solver && tableKey(inputs) !== sea.tableKey;
+  progress(req ? (building ? 'Solving the sea state: building the fluid table of this geometry (thousands of fluid solves, seconds)…' : 'Solving the sea state…') : `Solving the sea state of pin "${pin.label}"…`);
+  try {
+    const aborted = new Promise((r) => { sea.abort = () => r({ aborted: true }); });
+    const failed = (e) => ({ ok: false, error: { parameter: null, message: `The sea solver failed to start: ${(e && e.message) || e}` } });
+    const client = await Promise.race([lane(), aborted]).catch(failed);
+    if (!send.solver) sea.tableKey = tableKey(inputs);
+    const res = client.request ? await Promise.race([client.request(send), aborted]) : client;
+    sea.abort = null;
+    if (res.aborted) {
+      if (pin) sea.pinResults.delete(pin);
+    } else if (req) {
+      sea.times.push({ ms: res.ms, fluid_solves: res.sea ? res.sea.fluid_solves : null, built: building });
+      if (res.ok) {
+        sea.result = res.sea;
+        sea.shown = req;
+        sea.error = null;
+      } else {
+        sea.error = res.error;
+      }
+      debug.seaError = sea.error;
+      if (!sea.wanted) render();
+    } else {
+      sea.pinResults.set(pin, res.ok ? res.sea : { error: res.error });
+      renderTable();
+    }
+  } finally {
+    sea.inflight = null;
+    progress('');
+  }
+  pump();
+}
+
+function progress(text) {
+  const p = document.getElementById('sea-progress');
+  if (p) p.textContent = text;
+  // The numbers shown belong to another curve while the new ones are solved.
+  const cur = app.current;
+  const behind = !!(text && sea.shown && cur && sea.shown.inputs !== cur.inputs);
+  document.getElementById('view-sea')?.classList.toggle('behind', behind);
+}
+
+/** A new pin of the current state takes the current sea result (the same inputs and sea state). */
+function adoptPins() {
+  for (const k of [...sea.pinResults.keys()]) if (!app.pins.includes(k)) sea.pinResults.delete(k);
+  for (const k of [...sea.pinWanted]) if (!app.pins.includes(k)) sea.pinWanted.delete(k);
+  const r = sea.result;
+  const shown = sea.shown;
+  for (const p of app.pins) {
+    if (sea.pinResults.has(p) || !r || !shown) continue;
+    const same = JSON.stringify(toInputs(p.state)) === JSON.stringify(shown.inputs)
+      && JSON.stringify(seaOf(p.state)) === JSON.stringify(shown.sea)
+      && JSON.stringify(p.points.map((q) => q.period)) === JSON.stringify(shown.periods);
+    if (same) sea.pinResults.set(p, r);
+  }
+}
+
+// ------------------------------------------------------------------ drawing
+/**
+ * The transfer |S|/A (Rd = β/ω) of the shown sea state at `points`, the
+ * curve solved for `inputs` (null where none: another curve, a resonance).
+ */
+export function seaTransferAt(points, inputs) {
+  const r = sea.result;
+  if (!r || !r.transfer || !sea.shown || sea.shown.inputs !== inputs || sea.error) return points.map(() => null);
+  const byPeriod = new Map(r.transfer.map((t) => [t.period, t.surge_over_a]));
+  return points.map((p) => (byPeriod.has(p.period) ? byPeriod.get(p.period) : null));
+}
+
+/**
+ * The sea result of 'current' (only while it belongs to the current curve
+ * and sea state) or of a pin, or null.
+ */
+export function seaResultOf(which) {
+  if (which === 'current') {
+    const cur = app.current;
+    const ok = sea.result && sea.shown && cur && sea.shown.inputs === cur.inputs && !sea.error
+      && JSON.stringify(sea.shown.sea) === JSON.stringify(seaOf(app.state));
+    return ok ? sea.result : null;
+  }
+  const r = sea.pinResults.get(which);
+  return r && r.surge ? r : null;
+}
+
+function drawSpectra() {
+  const r = sea.result;
+  if (!r || !document.getElementById('vp-sea')) return;
+  let peak = 0;
+  for (const p of r.spectrum) peak = Math.max(peak, p.s_eta, p.s_surge, p.s_surge_no_drag);
+  // Log y: the six decades below the largest value; values below them are
+  // left out, and so are the frequencies where all three are.
+  const floor = peak * SPECTRUM_DECADES_FLOOR;
+  const pos = (v) => (v > floor && Number.isFinite(v) ? v : null);
+  const pts = r.spectrum.filter((p) => pos(p.s_eta) !== null || pos(p.s_surge) !== null || pos(p.s_surge_no_drag) !== null);
+  const data = [pts.map((p) => p.omega), pts.map((p) => pos(p.s_eta)), pts.map((p) => pos(p.s_surge)), pts.map((p) => pos(p.s_surge_no_drag))];
+  draw('vp-sea', [
+    { label: 'ω (rad/s)', value: (u, v) => fmt(v, 5) },
+    lineSeries('S_η wave (m²·s)', C_ETA),
+    lineSeries('S_ζ surge, with drag (m²·s)', C_DRAG),
+    lineSeries('S_ζ surge, no drag (m²·s)', C_NODRAG, { dash: [6, 4] }),
+  ], data, {
+    xLabel: 'ω (rad/s)', yLabel: 'spectral density (m²·s)', yLog: true, yRange: () => [floor, peak * 2],
+    yValues: (u, vals) => vals.map((v) => (v == null ? '' : v.toExponential(0).replace('e+0', '').replace('e+', 'e'))),
+  });
+}
+
+const STAT_ROWS = [
+  ['significant surge amplitude 2√m0', 'significant_amplitude', 'm'],
+  ['mean zero-crossing period Tz', 'tz', 's'],
+  ['most probable maximum in the storm', 'mpm', 'm'],
+  ['m0 of the surge', 'm0', 'm²'],
+];
+
+function renderStats() {
+  const box = document.getElementById('sea-stats');
+  if (!box) return;
+  const r = sea.result;
+  box.innerHTML = '';
+  if (!r) {
+    box.appendChild(el('p', { class: 'caption' }, sea.error ? '' : 'Waiting for the sea-state solution…'));
+    return;
+  }
+  const hours = r.sea.duration / 3600;
+  const tbl = el('table', { class: 'sea-stats', id: 'sea-stats-table' });
+  const head = el('tr');
+  for (const h of ['', 'with drag', 'no drag', '']) head.appendChild(el('th', {}, h));
+  tbl.appendChild(head);
+  for (const [label, key, unit] of STAT_ROWS) {
+    const tr = el('tr', { 'data-stat': key });
+    const name = key === 'mpm' ? `${label} (${fmt(hours, 3)} h)` : label;
+    tr.append(el('td', {}, name), el('td', { class: 'num', 'data-col': 'drag' }, fmt(r.surge[key], 5)), el('td', { class: 'num', 'data-col': 'no_drag' }, fmt(r.surge_no_drag[key], 5)), el('td', { class: 'unit' }, unit));
+    tbl.appendChild(tr);
+  }
+  box.appendChild(tbl);
+  const ok = r.converged;
+  const line = el('p', { class: `caption live${ok ? '' : ' warn'}`, id: 'sea-status' });
+  line.textContent = `β₁ = ${fmt(r.beta[0], 5)} m/s, β₂ = ${fmt(r.beta[1], 5)} m/s (equivalent drag velocities); `
+    + `${ok ? 'converged' : `NOT converged (${r.status.replace(/_/g, ' ')}, residual ${fmt(r.residual, 2)})`} after ${r.iterations} iterations; `
+    + `wave Hs = 4√m0 = ${fmt(4 * Math.sqrt(r.sea.m0), 5)} m; quadrature accuracy ${fmt(r.accuracy, 2)} (relative); ${r.method}; `
+    + `${r.spectrum.length} frequencies.`;
+  box.appendChild(line);
+}
+
+/** The statistics of the current state and of every pin, one row each. */
+function renderTable() {
+  const box = document.getElementById('sea-pins');
+  if (!box) return;
+  box.innerHTML = '';
+  if (!app.pins.length) return;
+  const tbl = el('table', { class: 'sea-stats', id: 'sea-pins-table' });
+  const head = el('tr');
+  for (const h of ['curve', 'Hs (m)', 'Tp (s)', 'γ', '2√m0 drag (m)', '2√m0 no drag (m)', 'max drag (m)', 'max no drag (m)', 'converged']) head.appendChild(el('th', {}, h));
+  tbl.appendChild(head);
+  const rows = [['current', null, seaResultOf('current')], ...app.pins.map((p) => [p.label, p, sea.pinResults.get(p)])];
+  for (const [label, pin, r] of rows) {
+    const tr = el('tr');
+    tr.appendChild(el('td', {}, label));
+    const wide = el('td', { colspan: '8' });
+    if (r && r.surge) {
+      for (const v of [r.sea.hs, r.sea.tp, r.sea.gamma, r.surge.significant_amplitude, r.surge_no_drag.significant_amplitude, r.surge.mpm, r.surge_no_drag.mpm]) tr.appendChild(el('td', { class: 'num' }, fmt(v, 4)));
+      tr.appendChild(el('td', {}, r.converged ? 'yes' : 'no'));
+    } else if (r && r.error) {
+      wide.textContent = r.error.message;
+      tr.appendChild(wide);
+    } else if (pin && !r && !sea.pinWanted.has(pin)) {
+      // Another geometry: its own fluid table (seconds of work) on request.
+      const b = el('button', { type: 'button', class: 'sea-pin-solve' }, 'compute (another geometry: its own fluid table)');
+      b.addEventListener('click', () => {
+        sea.pinWanted.add(pin);
+        renderTable();
+        pump();
+      });
+      wide.appendChild(b);
+      tr.appendChild(wide);
+    } else {
+      wide.textContent = '…';
+      tr.appendChild(wide);
+    }
+    tbl.appendChild(tr);
+  }
+  box.appendChild(tbl);
+}
+
+function showError() {
+  for (const k of SEA_KEYS) {
+    const row = document.querySelector(`#view-sea .param[data-key="${k}"]`);
+    if (!row) continue;
+    const bad = sea.error && sea.error.parameter === k;
+    row.classList.toggle('invalid', !!bad);
+    row.querySelector('.msg').textContent = bad ? sea.error.message : '';
+  }
+  const msg = document.getElementById('sea-error');
+  if (msg) {
+    msg.hidden = !sea.error;
+    msg.textContent = sea.error ? `Sea state not solved: ${sea.result ? 'showing the last valid one, greyed. ' : ''}${sea.error.message}` : '';
+  }
+  document.getElementById('view-sea')?.classList.toggle('stale', !!sea.error);
+}
+
+function render() {
+  const t0 = performance.now();
+  showError();
+  drawSpectra();
+  renderStats();
+  renderTable();
+  // The response plot's sea curve (plots.js reads app.seaTransfer).
+  redraw(false);
+  debug.seaRedrawMs = performance.now() - t0;
+}
+
+// ------------------------------------------------------------------ controls
+function syncSliders() {
+  for (const p of SEA_PARAMS) {
+    const v = app.state[p.key];
+    const range = document.getElementById(`in-${p.key}`);
+    const num = document.getElementById(`in-${p.key}-num`);
+    if (!range) continue;
+    range.value = String(v);
+    num.value = Number.isFinite(v) ? String(v) : '';
+  }
+}
+
+function setSea(key, value) {
+  app.state[key] = value;
+  writeHash();
+  wantSea();
+}
+
+function buildView(root) {
+  const view = el('div', { class: 'view', id: 'view-sea' });
+  view.appendChild(el('h2', {}, 'Sea state: irregular waves'));
+  const ctl = el('div', { class: 'sea-controls', role: 'group', 'aria-label': 'Sea state' });
+  for (const p of SEA_PARAMS) {
+    const row = el('div', { class: 'param', 'data-key': p.key });
+    const id = `in-${p.key}`;
+    const label = el('label', { for: id, title: p.help }, p.label);
+    if (p.unit) label.appendChild(el('span', { class: 'unit' }, ` (${p.unit})`));
+    const inputs = el('div', { class: 'inputs' });
+    const range = el('input', { type: 'range', id, min: String(p.min), max: String(p.max), step: String(p.step), 'aria-label': p.label });
+    const num = el('input', { type: 'number', id: `${id}-num`, step: 'any', 'aria-label': `${p.label} exact value${p.unit ? ' in ' + p.unit : ''}` });
+    inputs.append(range, num, el('span', { class: 'unit-box' }, p.unit));
+    row.append(label, inputs, el('div', { class: 'msg', role: 'alert', 'aria-live': 'polite' }));
+    range.addEventListener('input', () => {
+      num.value = range.value;
+      setSea(p.key, Number(range.value));
+    });
+    num.addEventListener('input', () => {
+      if (num.value === '' || !Number.isFinite(num.valueAsNumber)) return;
+      range.value = num.value;
+      setSea(p.key, num.valueAsNumber);
+    });
+    ctl.appendChild(row);
+  }
+  view.appendChild(ctl);
+  view.appendChild(el('div', { class: 'sea-error', id: 'sea-error', role: 'alert', hidden: '' }));
+  view.appendChild(el('p', { class: 'caption live', id: 'sea-progress', 'aria-live': 'polite' }));
+  const grid = el('div', { class: 'vgrid sea-grid' });
+  grid.appendChild(plotBox('vp-sea', 'Wave and surge spectra (log scale)'));
+  grid.appendChild(el('div', { id: 'sea-stats', 'aria-live': 'polite' }));
+  view.appendChild(grid);
+  view.appendChild(el('div', { id: 'sea-pins' }));
+  view.appendChild(el('p', { class: 'caption', id: 'sea-caption' }, SEA_CAPTION));
+  root.prepend(view);
+}
+
+export function mountSea() {
+  const root = document.getElementById('views');
+  if (!root) return;
+  buildView(root);
+  app.seaTransfer = seaTransferAt;
+  on('result', (res) => {
+    sea.curve = res;
+    wantSea();
+  });
+  on('state', () => syncSliders());
+  on('pins', () => {
+    adoptPins();
+    renderTable();
+    pump();
+  });
+  on('projector', () => {
+    delete V.plots['vp-sea'];
+    drawSpectra();
+  });
+  window.tlpSea = {
+    result: () => sea.result,
+    shown: () => sea.shown,
+    error: () => sea.error,
+    requests: () => sea.requests,
+    transfer: () => (app.current ? seaTransferAt(app.current.points, app.current.inputs) : null),
+    data: () => (V.plots['vp-sea'] ? V.plots['vp-sea'].data.map((a) => Array.from(a)) : null),
+    pins: () => app.pins.map((p) => sea.pinResults.get(p) || null),
+    // Resolves when no sea request is waiting or in flight.
+    restarts: () => sea.restarts,
+    times: () => sea.times.slice(),
+    settled: () => (idle() ? Promise.resolve() : new Promise((r) => sea.waiters.push(r))),
+  };
+}
