@@ -222,13 +222,17 @@ cmd_bench() {
         j.native_galerkin_ms_median = m9 === null ? null : Math.round(m9 * 1e3) / 1e3;
         const ratio = (num, den, target) => {
           const value = (typeof num === "number" && typeof den === "number" && den > 0) ? Math.round(num / den * 1000) / 1000 : null;
-          return { value, target, met: value === null ? null : value <= target };
+          return { value, target, met: value === null || target === null ? null : value <= target };
         };
         j.ratios = {
           "pool_galerkin_geometry/pool_geometry": ratio(j.pool_galerkin_geometry_ms_median, j.pool_geometry_ms_median, 2),
           "pool_galerkin_dynamics/pool_geometry": ratio(j.pool_galerkin_dynamics_ms_median, j.pool_geometry_ms_median, 0.5),
           "native galerkin_full_recompute_M9/full_recompute_N15": ratio(m9, n15, 2),
           "pool_dynamics/native full_recompute_N15": ratio(j.pool_dynamics_ms_median, n15, 0.125),
+          // Sea-state change (hs, tp; fluid table cached) against the plain
+          // N = 15 geometry change, both on one thread; no target.
+          "sea/geometry": ratio(j.sea_ms_median, j.geometry_ms_median, null),
+          "sea_plain/geometry": ratio(j.sea_plain_ms_median, j.geometry_ms_median, null),
         };
         console.log(JSON.stringify(j, null, 2));
     ' <<<"$json")"
