@@ -3,21 +3,12 @@
 //! field, forces, the gap flow as a [`GapSource`]). Uses parts 1 and 2.
 
 use super::*;
-#[allow(unused_imports)]
 use crate::fluid::{FluidSolution, GapFlow, GapSource, OuterAmplitudes};
-#[allow(unused_imports)]
-use crate::bessel;
-#[allow(unused_imports)]
 use crate::params::Geometry;
-#[allow(unused_imports)]
 use crate::waves;
-#[allow(unused_imports)]
 use nalgebra::{DMatrix, SymmetricEigen};
-#[allow(unused_imports)]
 use num_complex::Complex64 as C64;
-#[allow(unused_imports)]
 use std::f64::consts::PI;
-#[allow(unused_imports)]
 use std::sync::Arc;
 
 /// The period-independent part of the Galerkin problem of one geometry and

@@ -5,22 +5,8 @@
 //! `galerkin` header).
 
 use super::*;
-#[allow(unused_imports)]
-use crate::fluid::{FluidSolution, GapFlow, GapSource, OuterAmplitudes};
-#[allow(unused_imports)]
-use crate::bessel;
-#[allow(unused_imports)]
-use crate::params::Geometry;
-#[allow(unused_imports)]
-use crate::waves;
-#[allow(unused_imports)]
-use nalgebra::{DMatrix, SymmetricEigen};
-#[allow(unused_imports)]
 use num_complex::Complex64 as C64;
-#[allow(unused_imports)]
 use std::f64::consts::PI;
-#[allow(unused_imports)]
-use std::sync::Arc;
 
 /// Hurwitz ζ(s, a) = Σ_{m≥0} (m+a)^{-s}, s > 1, a ≥ 1 (Euler–Maclaurin
 /// after ten explicit terms).
