@@ -281,36 +281,8 @@ impl StringResponse {
     /// [`TetherGrid::decays`] (one exponential per panel level and offset).
     /// Tested against [`StringResponse::lorentz_rd_direct`].
     pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, u: &[C64], defl: &Deflection) -> f64 {
-        let nm = u.len().min(grid.modes);
-        let iw = C64::new(0.0, self.omega);
-        let mut v_modal = [C64::new(0.0, 0.0); 64];
-        let mut v_heap = Vec::new();
-        let v_modal: &mut [C64] = if nm <= 64 {
-            &mut v_modal[..nm]
-        } else {
-            v_heap.resize(nm, C64::new(0.0, 0.0));
-            &mut v_heap
-        };
-        for m in 0..nm {
-            v_modal[m] = u[m] + iw * defl.alpha[m];
-        }
-        let inv_d = 1.0 / self.denom;
-        let top = iw * (defl.top - defl.zp_top) * inv_d;
-        let bottom = iw * defl.zp_bottom * inv_d;
-        let e_l = (-self.a * grid.length).exp();
         let mut sums = LorentzSums::default();
-        let v_modal = &*v_modal;
-        grid.for_each_node(self.a, |q, xq, yq| {
-            // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
-            let (mut vr, mut vi) = (0.0, 0.0);
-            for (vm, c) in v_modal.iter().zip(row) {
-                vr += vm.re * c;
-                vi += vm.im * c;
-            }
-            // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
-            sums.add(grid.weights[q], C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
-        });
+        self.relative_velocity_nodes(grid, u, defl, |q, v| sums.add(grid.weights[q], v));
         sums.rd(cd, self.omega)
     }
 
@@ -321,18 +293,32 @@ impl StringResponse {
     pub fn relative_velocity_nodes(&self, grid: &TetherGrid, u: &[C64], defl: &Deflection, mut f: impl FnMut(usize, C64)) {
         let nm = u.len().min(grid.modes);
         let iw = C64::new(0.0, self.omega);
-        let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
+        // The modal velocities on the stack for the usual few modes.
+        let mut v_stack = [C64::new(0.0, 0.0); 64];
+        let mut v_heap = Vec::new();
+        let v_modal: &mut [C64] = if nm <= 64 {
+            &mut v_stack[..nm]
+        } else {
+            v_heap.resize(nm, C64::new(0.0, 0.0));
+            &mut v_heap
+        };
+        for m in 0..nm {
+            v_modal[m] = u[m] + iw * defl.alpha[m];
+        }
+        let v_modal = &*v_modal;
         let inv_d = 1.0 / self.denom;
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
         let e_l = (-self.a * grid.length).exp();
         grid.for_each_node(self.a, |q, xq, yq| {
+            // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
             let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
             let (mut vr, mut vi) = (0.0, 0.0);
             for (vm, c) in v_modal.iter().zip(row) {
                 vr += vm.re * c;
                 vi += vm.im * c;
             }
+            // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
             f(q, C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
         });
     }
