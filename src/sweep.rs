@@ -272,6 +272,14 @@ impl BasisTables {
     }
 }
 
+/// Tether tables of every solution in `fluid`: from the Galerkin basis
+/// tables when the solutions have them (built once, combined per solution),
+/// else tabulated per solution.
+fn tether_tables(fluid: &[FluidSolution], inset: f64, grid: &TetherGrid) -> Vec<PreparedTethers> {
+    let basis = fluid.first().and_then(|f| BasisTables::new(f, inset, grid));
+    fluid.iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, inset, grid))).collect()
+}
+
 fn table_len(t: &PreparedTethers) -> usize {
     t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
 }
@@ -404,12 +412,7 @@ impl Solver {
         let mut on_the_fly = false;
         if let Some(fit) = &self.fit {
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
-                let basis = BasisTables::new(&fit.nodes[0], dynamics.inset, grid);
-                self.node_prepared = fit
-                    .nodes
-                    .iter()
-                    .map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))
-                    .collect();
+                self.node_prepared = tether_tables(&fit.nodes, dynamics.inset, grid);
                 self.prepared.clear();
                 self.prepared_inset = Some(dynamics.inset);
             }
@@ -420,12 +423,7 @@ impl Solver {
         } else if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
             // Galerkin: tables of the basis flows once, combined per period
             // (the same tables to rounding: they are linear in the flow).
-            let basis = BasisTables::new(&self.fluid[0], dynamics.inset, grid);
-            self.prepared = self
-                .fluid
-                .iter()
-                .map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))
-                .collect();
+            self.prepared = tether_tables(&self.fluid, dynamics.inset, grid);
             self.prepared_inset = Some(dynamics.inset);
         }
         let mut out = Vec::with_capacity(periods.len());
