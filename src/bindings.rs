@@ -9,20 +9,27 @@
 //! damping or inset re-runs only the dynamics (`fluid_solves` counts real
 //! fluid solves).
 
-use crate::inputs::{field_kind, FieldKind, Inputs, FIELDS};
+use crate::inputs::{all_fields, field_kind, range_of, FieldKind, Inputs, FIELDS};
 use crate::params::ParamError;
 use crate::sweep::Solver;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+/// An `Error` with `message`, `parameter` (the field name) and, when the
+/// table of fields has the parameter, `range` (its valid range in words,
+/// [`crate::inputs::range_of`]).
 fn js_error(parameter: &str, message: &str) -> JsValue {
     let e = js_sys::Error::new(message);
     let _ = js_sys::Reflect::set(&e, &JsValue::from_str("parameter"), &JsValue::from_str(parameter));
+    if let Some(range) = range_of(parameter) {
+        let _ = js_sys::Reflect::set(&e, &JsValue::from_str("range"), &JsValue::from_str(range));
+    }
     e.into()
 }
 
-/// An `Error` whose `message` is `field: message` and whose `parameter` is
-/// the field name (`half_width`): the page reads the field as data.
+/// An `Error` whose `message` is `field: message`, whose `parameter` is
+/// the field name (`half_width`) and whose `range` is the table's valid
+/// range of that field: the page reads the field and its range as data.
 impl From<ParamError> for JsValue {
     fn from(e: ParamError) -> JsValue {
         js_error(e.parameter, &e.to_string())
@@ -135,12 +142,22 @@ pub fn validate_inputs(inputs_js: JsValue, max_periods: f64) -> Result<JsValue, 
     to_js(&Validated { periods })
 }
 
-/// The table of input fields ([`FIELDS`]): `[{name, flag, value, unit,
-/// range, bounds, default, help, kind, section}]`, so the page takes the
-/// defaults, units and ranges from the solver instead of repeating them.
+/// The table of input fields ([`FIELDS`], then its sea group
+/// [`crate::inputs::SEA_FIELDS`] with `section: "sea"`): `[{name, flag,
+/// value, unit, range, bounds, default, help, kind, section}]`, so the page
+/// takes the defaults, units and ranges from the solver instead of
+/// repeating them.
 #[wasm_bindgen]
 pub fn fields() -> Result<JsValue, JsValue> {
-    to_js(&FIELDS)
+    to_js(&all_fields().collect::<Vec<_>>())
+}
+
+/// The tether material presets ([`crate::params::MATERIALS`]): `[{name,
+/// label, youngs, density}]` (Pa, kg/m³), so the page builds its material
+/// choice and values from the solver's one table.
+#[wasm_bindgen]
+pub fn materials() -> Result<JsValue, JsValue> {
+    to_js(&crate::params::MATERIALS)
 }
 
 /// The default inputs (`Inputs::default()` as an object of fields).
@@ -219,8 +236,8 @@ impl TlpSolver {
 
     /// The platform in a JONSWAP sea (`tlp sea`): `inputs` as for `curve`
     /// (its amplitude and periods are not used), `sea` = `{hs, tp, gamma,
-    /// duration?}` (m, s, -, s; gamma and duration default to 3.3 and
-    /// 10800), `periods` = number[] (may be empty or undefined) for the
+    /// duration?}` (m, s, -, s; a missing field takes its default from
+    /// [`crate::inputs::SEA_FIELDS`]), `periods` = number[] (may be empty or undefined) for the
     /// sea's linearised transfer. Returns the JSON of `tlp sea` plus
     /// `fluid_solves`; changing only the sea solves no fluid problem.
     pub fn sea(&mut self, inputs_js: JsValue, sea_js: JsValue, periods_js: JsValue) -> Result<JsValue, JsValue> {
@@ -234,27 +251,16 @@ impl TlpSolver {
         for key in js_sys::Object::keys(&js_sys::Object::from(sea_js.clone())).iter() {
             let key = key.as_string().unwrap_or_default();
             let value = js_sys::Reflect::get(&sea_js, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
-            let slot = match key.as_str() {
-                "hs" => &mut sea.hs,
-                "tp" => &mut sea.tp,
-                "gamma" => &mut sea.gamma,
-                "duration" => &mut sea.duration,
-                _ => return Err(js_error("sea", &format!("sea: unknown field `{key}`, expected hs, tp, gamma, duration"))),
+            let Some(spec) = crate::inputs::SEA_FIELDS.iter().find(|f| f.name == key) else {
+                let names = crate::inputs::SEA_FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ");
+                return Err(js_error("sea", &format!("sea: unknown field `{key}`, expected {names}")));
             };
             if value.is_undefined() && key == "duration" {
                 continue;
             }
             match value.as_f64() {
-                Some(v) => *slot = v,
-                None => {
-                    let name: &'static str = match key.as_str() {
-                        "hs" => "hs",
-                        "tp" => "tp",
-                        "gamma" => "gamma",
-                        _ => "duration",
-                    };
-                    return Err(js_error(name, &format!("{name}: expected a number, got {}", js_type(&value))));
-                }
+                Some(v) => sea.set(spec.name, v).expect("SEA_FIELDS are the SeaState's fields"),
+                None => return Err(js_error(spec.name, &format!("{}: expected a number, got {}", spec.name, js_type(&value)))),
             }
         }
         let periods: Vec<f64> = if periods_js.is_undefined() || periods_js.is_null() {

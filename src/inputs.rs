@@ -3,7 +3,11 @@
 //! [`Geometry`], [`Dynamics`] and a period list.
 //!
 //! [`FIELDS`] is the one table of the fields: name (`half_width`), CLI flag
-//! (`--half-width`), unit, valid range, default and help. A material preset sets E and ρt unless `youngs` /
+//! (`--half-width`), unit, valid range, default and help. [`SEA_FIELDS`] is
+//! its sea group (the sea state of `tlp sea` and the page's sea view: `hs`,
+//! `tp`, `gamma`, `duration`), rows of the same type with
+//! [`Section::Sea`]; [`crate::sea::SeaState`] takes its defaults and ranges
+//! from it. A material preset sets E and ρt unless `youngs` /
 //! `tether_density` are given. Periods come either as an explicit list or as
 //! `period_min..period_max` with `points` values (both ends included).
 
@@ -72,6 +76,8 @@ pub enum Section {
     Dynamics,
     /// The period list.
     Periods,
+    /// The sea state ([`SEA_FIELDS`], `tlp sea` only; not in [`Inputs`]).
+    Sea,
 }
 
 /// A field's default in [`Inputs::default`].
@@ -135,7 +141,7 @@ const fn spec(
 
 use FieldDefault::{Absent, Number as Num, Text as Txt};
 use FieldKind::{Number, OptionalNumber, OptionalNumbers, Text};
-use Section::{Dynamics as Dyn, Geometry as Geo, Periods as Per};
+use Section::{Dynamics as Dyn, Geometry as Geo, Periods as Per, Sea};
 
 /// Every field of [`Inputs`], in the struct's order (tested against it and
 /// against [`Inputs::default`] and the validation).
@@ -145,7 +151,7 @@ pub const FIELDS: &[FieldSpec] = &[
     spec("half_width", "--half-width", "M", "m", "(0, 1e4] m", Some((0.0, 1.0e4, false)), Num(4.0), "platform half-width b, m", Number, Geo),
     spec("mass", "--mass", "KG_M", "kg/m", "(0, 2 rho_w b d) kg/m: the tethers must stay in tension", None, Num(1000.0), "platform mass per metre M, kg/m", Number, Dyn),
     spec("amplitude", "--amplitude", "M", "m", "(0, 1e3] m", Some((0.0, 1.0e3, false)), Num(0.1), "incident wave amplitude A, m", Number, Dyn),
-    spec("material", "--material", "NAME", "", "polyethylene, nylon, gfrp", None, Txt("nylon"), "tether material: polyethylene (E 0.7 GPa, 950 kg/m^3),\nnylon (2.0 GPa, 1140 kg/m^3), gfrp (7.0 GPa, 2000 kg/m^3)", Text, Dyn),
+    spec("material", "--material", "NAME", "", "polyethylene, nylon, gfrp", None, Txt("nylon"), "tether material preset, sets E and the tether density", Text, Dyn),
     spec("youngs", "--youngs", "PA", "Pa", "(0, 1e13] Pa", Some((0.0, 1.0e13, false)), Absent, "tether Young's modulus E, Pa (overrides --material)", OptionalNumber, Dyn),
     spec("tether_density", "--tether-density", "KG_M3", "kg/m³", "(0, 1e5] kg/m³", Some((0.0, 1.0e5, false)), Absent, "tether density, kg/m^3 (overrides --material)", OptionalNumber, Dyn),
     spec("diameter", "--diameter", "M", "m", "(0, 100] m", Some((0.0, 100.0, false)), Num(0.0508), "tether diameter D, m", Number, Dyn),
@@ -164,14 +170,71 @@ pub const FIELDS: &[FieldSpec] = &[
     spec("points", "--points", "N", "", "whole numbers 1 to 100000", Some((1.0, 100_000.0, true)), Num(50.0), "number of periods, evenly spaced in period, both ends included", Number, Per),
 ];
 
-/// The field called `name`.
+/// Longest accepted peak period Tp (s): the top of the `tp` range; it also
+/// fixes the low end of the sea's fluid range (`crate::sea::TP_MAX`).
+pub const TP_MAX: f64 = 60.0;
+
+/// The sea group of the table: the sea state ([`crate::sea::SeaState`],
+/// same order as its fields). Not fields of [`Inputs`]: `tlp sea` takes
+/// their flags, the other commands refuse them, and the bindings' `sea`
+/// argument holds them. The `tp` bound is [`TP_MAX`] (tested).
+pub const SEA_FIELDS: &[FieldSpec] = &[
+    spec("hs", "--hs", "M", "m", "(0, 100] m", Some((0.0, 100.0, false)), Num(0.2), "significant wave height Hs = 4 sqrt(m0), m", Number, Sea),
+    spec("tp", "--tp", "S", "s", "(0, 60] s", Some((0.0, TP_MAX, false)), Num(9.6), "peak period Tp, s", Number, Sea),
+    spec("gamma", "--gamma", "X", "", "[1, 20]", Some((1.0, 20.0, true)), Num(3.3), "JONSWAP peak enhancement gamma (1 = Pierson-Moskowitz)", Number, Sea),
+    spec("duration", "--duration", "S", "s", "(0, 1e7] s, and at least the zero-crossing period Tz", Some((0.0, 1.0e7, false)), Num(10800.0), "storm duration D for the most probable maximum, s (D >= Tz)", Number, Sea),
+];
+
+/// Every row of the table: [`FIELDS`] then [`SEA_FIELDS`].
+pub fn all_fields() -> impl Iterator<Item = &'static FieldSpec> {
+    FIELDS.iter().chain(SEA_FIELDS)
+}
+
+/// The field of [`Inputs`] called `name` ([`FIELDS`] only).
 pub fn field(name: &str) -> Option<&'static FieldSpec> {
     FIELDS.iter().find(|f| f.name == name)
 }
 
-/// The field whose CLI flag is `flag` (`--half-width`).
+/// The row called `name` in either table ([`FIELDS`] or [`SEA_FIELDS`]).
+pub fn any_field(name: &str) -> Option<&'static FieldSpec> {
+    all_fields().find(|f| f.name == name)
+}
+
+/// The row (of either table) whose CLI flag is `flag` (`--half-width`, `--hs`).
 pub fn field_by_flag(flag: &str) -> Option<&'static FieldSpec> {
-    FIELDS.iter().find(|f| f.flag == flag)
+    all_fields().find(|f| f.flag == flag)
+}
+
+/// The valid range in words of the parameter `parameter` (a
+/// [`ParamError::parameter`]) from the table, `None` for a call's own
+/// argument (`period`, `x`): the range as data beside the error's message.
+pub fn range_of(parameter: &str) -> Option<&'static str> {
+    any_field(parameter).map(|f| f.range)
+}
+
+impl FieldSpec {
+    /// Checks `value` against the row's fixed [`FieldSpec::bounds`]
+    /// (finite, inside them); the error names the field and quotes its
+    /// `range`. A row without fixed bounds accepts any finite value here.
+    pub fn check(&self, value: f64) -> Result<(), ParamError> {
+        let inside = match self.bounds {
+            Some((lo, hi, lo_included)) => (if lo_included { value >= lo } else { value > lo }) && value <= hi,
+            None => true,
+        };
+        if value.is_finite() && inside {
+            return Ok(());
+        }
+        let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
+        Err(ParamError { parameter: self.name, message: format!("{value}{unit} is out of range; valid range is {}", self.range) })
+    }
+
+    /// The default as a number (`None` for a name or an absent default).
+    pub fn default_number(&self) -> Option<f64> {
+        match self.default {
+            FieldDefault::Number(v) => Some(v),
+            _ => None,
+        }
+    }
 }
 
 /// The JSON type each field of [`Inputs`] takes (for boundaries that must
@@ -320,11 +383,7 @@ impl Inputs {
     /// the period list.
     pub fn hydro(&self) -> Result<(Geometry, f64, Vec<f64>), ParamError> {
         let g = self.geometry()?;
-        let spec = field("water_density").expect("a field");
-        let (lo, hi, _) = spec.bounds.expect("fixed bounds");
-        if !(self.water_density.is_finite() && self.water_density > lo && self.water_density <= hi) {
-            return Err(ParamError { parameter: spec.name, message: format!("{} kg/m³ is out of range; valid range is {}", self.water_density, spec.range) });
-        }
+        field("water_density").expect("a field").check(self.water_density)?;
         Ok((g, self.water_density, self.period_list()?))
     }
 

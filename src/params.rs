@@ -154,10 +154,12 @@ impl Geometry {
 }
 
 /// A tether material preset (docs/model.md §1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Material {
     /// Name as used by `--material`.
     pub name: &'static str,
+    /// Display name (the page's label: "Nylon", "GFRP").
+    pub label: &'static str,
     /// Young's modulus E (Pa).
     pub youngs: f64,
     /// Density ρt (kg/m³).
@@ -166,9 +168,9 @@ pub struct Material {
 
 /// The paper's three tether materials (E from the paper, typical densities).
 pub const MATERIALS: [Material; 3] = [
-    Material { name: "polyethylene", youngs: 0.7e9, density: 950.0 },
-    Material { name: "nylon", youngs: 2.0e9, density: 1140.0 },
-    Material { name: "gfrp", youngs: 7.0e9, density: 2000.0 },
+    Material { name: "polyethylene", label: "Polyethylene", youngs: 0.7e9, density: 950.0 },
+    Material { name: "nylon", label: "Nylon", youngs: 2.0e9, density: 1140.0 },
+    Material { name: "gfrp", label: "GFRP", youngs: 7.0e9, density: 2000.0 },
 ];
 
 /// Looks a material preset up by name (case-insensitive).

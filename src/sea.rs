@@ -80,8 +80,9 @@ use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-/// Longest accepted peak period Tp (s); fixes the low end of the fluid range.
-pub const TP_MAX: f64 = 60.0;
+/// Longest accepted peak period Tp (s); fixes the low end of the fluid range
+/// (defined with the `tp` row of [`crate::inputs::SEA_FIELDS`]).
+pub use crate::inputs::TP_MAX;
 /// Relative level of S_η (to its peak) that bounds its support.
 pub const SUPPORT_LEVEL: f64 = 1e-12;
 /// Relative tolerance of the response quadrature on m0 and m2 ([`crate::sweep::Solver::sea`]).
@@ -96,7 +97,9 @@ const GALERKIN_FLOW_TOLERANCE: f64 = 1e-4;
 /// Heights per tether flow at which the Chebyshev criterion looks.
 const PROBES: usize = 9;
 
-/// A sea state (JONSWAP) and the storm duration.
+/// A sea state (JONSWAP) and the storm duration. Its defaults and valid
+/// ranges are the rows of [`crate::inputs::SEA_FIELDS`] (the one table of
+/// parameters; the fields here are in the table's order).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SeaState {
     /// Significant wave height Hs = 4√m0 (m).
@@ -110,32 +113,46 @@ pub struct SeaState {
 }
 
 impl Default for SeaState {
-    /// Hs = 0.2 m (the base case's A = 0.1 m as Hs/2), Tp = 9.6 s (near the
-    /// base case's surge resonance), γ = 3.3, D = 3 h.
+    /// The table's defaults: Hs = 0.2 m (the base case's A = 0.1 m as
+    /// Hs/2), Tp = 9.6 s (near the base case's surge resonance), γ = 3.3,
+    /// D = 3 h.
     fn default() -> Self {
-        SeaState { hs: 0.2, tp: 9.6, gamma: 3.3, duration: 10800.0 }
+        let mut sea = SeaState { hs: f64::NAN, tp: f64::NAN, gamma: f64::NAN, duration: f64::NAN };
+        for f in crate::inputs::SEA_FIELDS {
+            *sea.slot(f.name).expect("a sea field") = f.default_number().expect("a numeric default");
+        }
+        sea
     }
 }
 
-fn range_error(parameter: &'static str, value: f64, range: &str, unit: &str) -> ParamError {
-    ParamError { parameter, message: format!("{value}{unit} is out of range; valid range is {range}") }
-}
-
 impl SeaState {
-    /// Checks hs ∈ (0, 100] m, tp ∈ (0, [`TP_MAX`]] s, γ ∈ [1, 20],
-    /// duration ∈ (0, 1e7] s (D ≥ Tz is checked after the solve).
+    /// The field called `name` (`hs`, `tp`, `gamma`, `duration`).
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "hs" => &mut self.hs,
+            "tp" => &mut self.tp,
+            "gamma" => &mut self.gamma,
+            "duration" => &mut self.duration,
+            _ => return None,
+        })
+    }
+
+    /// Sets the field `name` of [`crate::inputs::SEA_FIELDS`] to `value`
+    /// (unchecked: [`SeaState::validate`] judges it); `None` if there is no
+    /// such field.
+    pub fn set(&mut self, name: &str, value: f64) -> Option<()> {
+        *self.slot(name)? = value;
+        Some(())
+    }
+
+    /// Checks every field against its row of [`crate::inputs::SEA_FIELDS`]:
+    /// hs ∈ (0, 100] m, tp ∈ (0, [`TP_MAX`]] s, γ ∈ [1, 20], duration ∈
+    /// (0, 1e7] s (D ≥ Tz is checked after the solve). The error names the
+    /// field and quotes the table's range.
     pub fn validate(&self) -> Result<(), ParamError> {
-        if !(self.hs.is_finite() && self.hs > 0.0 && self.hs <= 100.0) {
-            return Err(range_error("hs", self.hs, "(0, 100] m", " m"));
-        }
-        if !(self.tp.is_finite() && self.tp > 0.0 && self.tp <= TP_MAX) {
-            return Err(range_error("tp", self.tp, &format!("(0, {TP_MAX}] s"), " s"));
-        }
-        if !(self.gamma.is_finite() && (1.0..=20.0).contains(&self.gamma)) {
-            return Err(range_error("gamma", self.gamma, "[1, 20]", ""));
-        }
-        if !(self.duration.is_finite() && self.duration > 0.0 && self.duration <= 1e7) {
-            return Err(range_error("duration", self.duration, "(0, 1e7] s, and at least the zero-crossing period Tz", " s"));
+        let mut sea = *self;
+        for f in crate::inputs::SEA_FIELDS {
+            f.check(*sea.slot(f.name).expect("a sea field"))?;
         }
         Ok(())
     }

@@ -195,7 +195,7 @@ fn fields_prints_the_table_the_flags_come_from() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let (_, help, _) = tlp(&["--help"]);
     let rows = v.as_array().unwrap();
-    assert_eq!(rows.len(), tlp_surge::inputs::FIELDS.len());
+    assert_eq!(rows.len(), tlp_surge::inputs::all_fields().count());
     for f in rows {
         let flag = f["flag"].as_str().unwrap();
         assert!(help.contains(&format!("  {flag} ")), "help lacks {flag}");
@@ -272,5 +272,74 @@ fn sea_bad_input_exits_2_with_one_line_naming_the_flag() {
         let lines: Vec<&str> = err.lines().collect();
         assert_eq!(lines.len(), 1, "{args:?}: {err}");
         assert!(lines[0].starts_with(&format!("error: {name}: ")), "{args:?}: {err}");
+    }
+}
+
+/// `tlp --help` has one line per row of the table (the sea group included)
+/// with its flag, value, help and default, read from the table itself.
+#[test]
+fn help_lists_every_field_of_the_table_with_its_default() {
+    use tlp_surge::inputs::{all_fields, FieldDefault};
+    let (code, help, _) = tlp(&["--help"]);
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = help.lines().collect();
+    for f in all_fields() {
+        let start = format!("  {} {} ", f.flag, f.value);
+        let i = lines.iter().position(|l| l.starts_with(&start)).unwrap_or_else(|| panic!("help lacks {start:?}"));
+        let first = f.help.split('\n').next().unwrap();
+        assert!(lines[i].contains(first), "{}: {:?} lacks {first:?}", f.name, lines[i]);
+        // The default closes the field's last help line.
+        let last = i + f.help.split('\n').count() - 1;
+        let default = match f.default {
+            FieldDefault::Number(v) => Some(v.to_string()),
+            FieldDefault::Text(t) => Some(t.to_string()),
+            FieldDefault::Absent => None,
+        };
+        match default {
+            Some(d) => assert!(lines[last].ends_with(&format!("[{d}]")), "{}: {:?} should end with [{d}]", f.name, lines[last]),
+            None => assert!(!lines[last].ends_with(']'), "{}: no default shown: {:?}", f.name, lines[last]),
+        }
+    }
+    // The sea rows sit under the SEA heading, the material presets' values
+    // (from params::MATERIALS) under --material.
+    let sea = lines.iter().position(|l| l.starts_with("SEA (")).expect("a SEA section");
+    for f in tlp_surge::inputs::SEA_FIELDS {
+        assert!(lines[sea + 1..sea + 1 + tlp_surge::inputs::SEA_FIELDS.len()].iter().any(|l| l.starts_with(&format!("  {} ", f.flag))), "{} under SEA", f.flag);
+    }
+    for m in tlp_surge::params::MATERIALS {
+        let want = format!("{}: E {} GPa, {} kg/m^3", m.name, m.youngs / 1e9, m.density);
+        assert!(lines.iter().any(|l| l.trim() == want), "help lacks {want:?}");
+    }
+}
+
+/// A sea flag out of range names the flag and quotes the table's range;
+/// the sea flags are refused outside `tlp sea` and the sea refuses the
+/// amplitude and periods, as before.
+#[test]
+fn sea_flags_come_from_the_table_and_quote_its_range() {
+    for f in tlp_surge::inputs::SEA_FIELDS {
+        let (lo, _, lo_included) = f.bounds.unwrap();
+        let bad = if lo_included { lo - 0.5 } else { lo };
+        let (code, out, err) = tlp(&["sea", f.flag, &bad.to_string(), "--method", "plain"]);
+        assert_eq!(code, 2, "{}", f.flag);
+        assert!(out.is_empty());
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with(&format!("error: {}: ", f.flag.trim_start_matches("--"))), "{err}");
+        assert!(err.trim_end().ends_with(&format!("valid range is {}", f.range)), "{}: {err}", f.flag);
+        for cmd in ["curve", "hydro", "field"] {
+            let (code, _, err) = tlp(&[cmd, f.flag, "1"]);
+            assert_eq!(code, 2);
+            assert!(err.contains(&format!("'{}' applies to 'tlp sea' only", f.flag)), "{cmd}: {err}");
+        }
+    }
+    let (code, _, err) = tlp(&["sea", "--gamma", "0.5"]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim_end(), "error: gamma: 0.5 is out of range; valid range is [1, 20]");
+    // Every sea flag reaches the solver: the JSON echoes the values given.
+    let (code, out, err) = tlp(&["sea", "--hs=0.3", "--tp", "8.5", "--gamma", "2.5", "--duration", "7200", "--method", "plain"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for (k, want) in [("hs", 0.3), ("tp", 8.5), ("gamma", 2.5), ("duration", 7200.0)] {
+        assert_eq!(v["sea"][k].as_f64(), Some(want), "{k}");
     }
 }

@@ -3,10 +3,12 @@
 //! Invalid input exits with code 2 and one line on stderr naming the
 //! parameter (as its flag, `half-width`) and its valid range. The input
 //! flags, their help and the flag → field mapping come from
-//! [`tlp_surge::inputs::FIELDS`]; `tlp fields` prints that table as JSON.
+//! [`tlp_surge::inputs::FIELDS`] and its sea group
+//! [`tlp_surge::inputs::SEA_FIELDS`]; `tlp fields` prints both as JSON.
 
 use std::process::ExitCode;
-use tlp_surge::inputs::{field, field_by_flag, FieldDefault, Inputs, Section, FIELDS};
+use tlp_surge::inputs::{all_fields, any_field, field_by_flag, FieldDefault, Inputs, Section};
+use tlp_surge::params::MATERIALS;
 use tlp_surge::params::ParamError;
 use tlp_surge::sweep::Solver;
 
@@ -18,7 +20,7 @@ USAGE:
   tlp hydro [GEOMETRY FLAGS] [--modes N] [--water-density KG_M3] (periods as above) [--format json|csv]
   tlp field --period T [every curve flag] [--x LIST] [--z LIST]
   tlp sea --hs M --tp S [--gamma X] [--duration S] [every curve flag except --amplitude and the periods] [--format json|csv]
-  tlp fields   (the input fields as JSON: name, flag, unit, range, default, help)
+  tlp fields   (the input fields, the sea group included, as JSON: name, flag, unit, range, default, help)
   tlp --help
 ";
 
@@ -46,11 +48,7 @@ FIELD (the page's animated scene at one period; JSON only):
     no_drag: S without tether loads, tethers as strings at Rd = 0 moved by that S; null where a
     tether string resonance leaves no bounded answer (status says so).
 
-SEA (the platform in a JONSWAP sea; stochastic linearisation of the tether drag, docs/model.md §15):
-  --hs M               significant wave height Hs = 4 sqrt(m0), m (0 < Hs <= 100)          [0.2]
-  --tp S               peak period Tp, s (0 < Tp <= 60)                                      [9.6]
-  --gamma X            peak enhancement, 1 (Pierson-Moskowitz) to 20                       [3.3]
-  --duration S         storm duration D for the most probable maximum, s (D >= Tz)          [10800]
+SEA OUTPUT (tlp sea; the sea-state flags are under SEA above):
   sea JSON: {\"method\",\"sea\":{\"hs\",\"tp\",\"gamma\",\"m0\",\"duration\"},\"surge\":{\"m0\",\"m2\",\"significant_amplitude\",\"tz\",\"mpm\"},
     \"surge_no_drag\":{same},\"beta\":[b1,b2],\"iterations\",\"converged\",\"status\",\"residual\",\"accuracy\",
     \"spectrum\":[{\"omega\",\"s_eta\",\"s_surge\",\"s_surge_no_drag\"}]}  (m^2 s, m, s, m/s); csv prints the spectrum.
@@ -61,7 +59,8 @@ Example: tlp curve --material gfrp --periods 6,8,10
 ";
 
 /// `tlp --help`: the usage, one section per [`Section`] with a line per
-/// field of [`FIELDS`] (flag, value, help, default), then the output and
+/// row of the table (`all_fields`: flag, value, help, default; the material
+/// presets' values from `MATERIALS`), then the output and
 /// field-command notes.
 fn help() -> String {
     let mut out = String::from(USAGE);
@@ -69,11 +68,12 @@ fn help() -> String {
         (Section::Geometry, "GEOMETRY (all commands):"),
         (Section::Dynamics, "DYNAMICS (curve and field):"),
         (Section::Periods, "PERIODS:"),
+        (Section::Sea, "SEA (tlp sea only; a JONSWAP sea, stochastic linearisation of the tether drag, docs/model.md §15):"),
     ] {
         out.push('\n');
         out.push_str(title);
         out.push('\n');
-        for f in FIELDS.iter().filter(|f| f.section == section) {
+        for f in all_fields().filter(|f| f.section == section) {
             let mut line = format!("  {} {}", f.flag, f.value);
             let pad = |line: &mut String, col: usize| {
                 let n = col.saturating_sub(line.chars().count()).max(2);
@@ -99,6 +99,12 @@ fn help() -> String {
             }
             out.push_str(&line);
             out.push('\n');
+            if f.name == "material" {
+                // The presets' values from their one table (MATERIALS).
+                for m in MATERIALS {
+                    out.push_str(&format!("{:23}{}: E {} GPa, {} kg/m^3\n", "", m.name, m.youngs / 1e9, m.density));
+                }
+            }
         }
     }
     out.push('\n');
@@ -155,10 +161,6 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             (None, "--period") => "period",
             (None, "--x") => "x",
             (None, "--z") => "z",
-            (None, "--hs") => "hs",
-            (None, "--tp") => "tp",
-            (None, "--gamma") => "gamma",
-            (None, "--duration") => "duration",
             _ => return Err(bad("arguments", format!("unknown flag '{flag}'; see tlp --help"))),
         };
         if spec.is_some_and(|f| f.section == Section::Dynamics) && matches!(cmd, Command::Hydro) {
@@ -167,7 +169,8 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
         if matches!(key, "period" | "x" | "z") && !matches!(cmd, Command::Field) {
             return Err(bad(key, format!("'{name}' applies to 'tlp field' only; see tlp --help")));
         }
-        if matches!(key, "hs" | "tp" | "gamma" | "duration") && !matches!(cmd, Command::Sea) {
+        let sea_field = spec.is_some_and(|f| f.section == Section::Sea);
+        if sea_field && !matches!(cmd, Command::Sea) {
             return Err(bad(key, format!("'{name}' applies to 'tlp sea' only; see tlp --help")));
         }
         if matches!(cmd, Command::Sea) && (key == "amplitude" || spec.is_some_and(|f| f.section == Section::Periods)) {
@@ -191,10 +194,7 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             "period" => field.period = Some(number(key, &value)?),
             "x" => field.x = Some(list(key, &value)?),
             "z" => field.z = Some(list(key, &value)?),
-            "hs" => field.sea.hs = number(key, &value)?,
-            "tp" => field.sea.tp = number(key, &value)?,
-            "gamma" => field.sea.gamma = number(key, &value)?,
-            "duration" => field.sea.duration = number(key, &value)?,
+            _ if sea_field => field.sea.set(key, number(key, &value)?).expect("SEA_FIELDS are the SeaState's fields"),
             _ => inp.set_text(key, &value)?,
         }
         i += 1;
@@ -232,7 +232,7 @@ fn to_csv<T: serde::Serialize>(rows: &[T]) -> String {
 
 fn run(args: &[String]) -> Result<String, ParamError> {
     let cmd = match args.first().map(String::as_str) {
-        Some("fields") if args.len() == 1 => return Ok(serde_json::to_string_pretty(FIELDS).expect("plain records serialise") + "\n"),
+        Some("fields") if args.len() == 1 => return Ok(serde_json::to_string_pretty(&all_fields().collect::<Vec<_>>()).expect("plain records serialise") + "\n"),
         Some("curve") => Command::Curve,
         Some("hydro") => Command::Hydro,
         Some("field") => Command::Field,
@@ -284,7 +284,7 @@ fn main() -> ExitCode {
         Err(e) => {
             // The parameter as the user typed it: the flag of a field
             // (`half-width`), else the CLI's own name (`period`, `format`).
-            let shown = field(e.parameter).map_or(e.parameter, |f| f.flag.trim_start_matches("--"));
+            let shown = any_field(e.parameter).map_or(e.parameter, |f| f.flag.trim_start_matches("--"));
             eprintln!("error: {shown}: {}", e.message);
             ExitCode::from(2)
         }

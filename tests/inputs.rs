@@ -1,0 +1,104 @@
+//! The one table of parameters (src/inputs.rs): its sea group is the
+//! `SeaState`'s defaults and validation, and the table's range words are
+//! what the errors quote.
+use tlp_surge::inputs::{all_fields, any_field, range_of, FieldDefault, Section, FIELDS, SEA_FIELDS, TP_MAX};
+use tlp_surge::sea::SeaState;
+
+/// The sea rows are the SeaState's fields, in its order, and their defaults
+/// are `SeaState::default()`.
+#[test]
+fn sea_rows_are_the_sea_state_and_its_defaults() {
+    let d = serde_json::to_value(SeaState::default()).unwrap();
+    let keys: Vec<&str> = d.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(keys, SEA_FIELDS.iter().map(|f| f.name).collect::<Vec<_>>());
+    for f in SEA_FIELDS {
+        assert_eq!(f.section, Section::Sea, "{}", f.name);
+        assert_eq!(f.flag, format!("--{}", f.name), "{}", f.name);
+        let FieldDefault::Number(v) = f.default else { panic!("{}: a numeric default", f.name) };
+        assert_eq!(d[f.name].as_f64(), Some(v), "{}", f.name);
+        // A default sea state is valid, and setting a field by name sets it.
+        let mut s = SeaState::default();
+        s.set(f.name, 2.0 * v).unwrap();
+        assert_eq!(serde_json::to_value(s).unwrap()[f.name].as_f64(), Some(2.0 * v));
+    }
+    SeaState::default().validate().unwrap();
+    assert!(SeaState::default().set("height", 1.0).is_none());
+    // The sea group is not part of Inputs (its names never reach `curve`).
+    for f in SEA_FIELDS {
+        assert!(FIELDS.iter().all(|g| g.name != f.name && g.flag != f.flag), "{} is in both tables", f.name);
+    }
+    assert_eq!(all_fields().count(), FIELDS.len() + SEA_FIELDS.len());
+    assert_eq!(any_field("tp").unwrap().bounds.unwrap().1, TP_MAX);
+    assert_eq!(tlp_surge::sea::TP_MAX, TP_MAX);
+}
+
+/// Every fixed bound of a sea row is exactly where `SeaState::validate`
+/// starts refusing, the error names the row and quotes its range.
+#[test]
+fn sea_bounds_are_where_validation_refuses() {
+    for f in SEA_FIELDS {
+        let (lo, hi, lo_included) = f.bounds.expect("fixed bounds");
+        let with = |v: f64| {
+            let mut s = SeaState::default();
+            s.set(f.name, v).unwrap();
+            s.validate()
+        };
+        let below = if lo_included { lo - lo.abs().max(1.0) * 1e-9 } else { lo };
+        for bad in [below, hi * (1.0 + 1e-9), f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let e = with(bad).expect_err(f.name);
+            assert_eq!(e.parameter, f.name, "{e}");
+            assert!(e.message.ends_with(&format!("valid range is {}", f.range)), "{e}");
+            assert_eq!(range_of(e.parameter), Some(f.range));
+        }
+        with(hi).unwrap_or_else(|e| panic!("{} = {hi} is valid: {e}", f.name));
+        let inside = if lo_included { lo } else { lo + (hi - lo) * 1e-6 };
+        with(inside).unwrap_or_else(|e| panic!("{} = {inside} is valid: {e}", f.name));
+    }
+}
+
+/// The range words name the same numbers as the fixed bounds (the one place
+/// a range is written twice, as words and as numbers, is checked here).
+#[test]
+fn range_words_quote_the_bounds() {
+    let show = |v: f64| {
+        let s = format!("{v:e}").replace("e0", "");
+        let plain = format!("{v}");
+        if plain.len() <= s.len() { plain } else { s }
+    };
+    for f in all_fields() {
+        let Some((lo, hi, lo_included)) = f.bounds else { continue };
+        if f.range.starts_with("whole numbers") {
+            assert_eq!(f.range, format!("whole numbers {lo} to {hi}"), "{}", f.name);
+            continue;
+        }
+        let open = if lo_included { "[" } else { "(" };
+        let want = format!("{open}{}, {}]", show(lo), show(hi));
+        assert!(f.range.starts_with(&want), "{}: range {:?} should start with {want:?}", f.name, f.range);
+        if !f.unit.is_empty() {
+            assert!(f.range[want.len()..].starts_with(&format!(" {}", f.unit)), "{}: {:?} names the unit {}", f.name, f.range, f.unit);
+        }
+    }
+}
+
+/// `range_of` answers for the fields of both tables, nothing for a call's
+/// own argument.
+#[test]
+fn range_of_covers_the_table_only() {
+    for f in all_fields() {
+        assert_eq!(range_of(f.name), Some(f.range));
+    }
+    for arg in ["period", "x", "z", "inputs", "sea", "command"] {
+        assert_eq!(range_of(arg), None, "{arg}");
+    }
+}
+
+/// The material field's values in the table are the preset names.
+#[test]
+fn material_range_lists_the_presets() {
+    let names: Vec<&str> = tlp_surge::params::MATERIALS.iter().map(|m| m.name).collect();
+    assert_eq!(any_field("material").unwrap().range, names.join(", "));
+    for m in tlp_surge::params::MATERIALS {
+        assert_eq!(tlp_surge::params::material(m.name).unwrap(), m);
+        assert!(!m.label.is_empty() && m.label.eq_ignore_ascii_case(m.name), "{m:?}");
+    }
+}
