@@ -102,6 +102,8 @@ fn bad_inputs_are_errors_with_their_parameter() {
     ] {
         let e = s.curve(obj(json)).expect_err(json);
         assert_eq!(get(&e, "parameter").as_string().as_deref(), Some(param), "{json}");
+        let range = tlp_surge::inputs::field(param).unwrap().range;
+        assert_eq!(get(&e, "range").as_string().as_deref(), Some(range), "{json}: the table's range as data");
     }
     let e = s.curve(obj(r#"{"colour":"red"}"#)).expect_err("unknown field");
     assert_eq!(get(&e, "parameter").as_string().as_deref(), Some("inputs"));
@@ -345,6 +347,8 @@ fn check(what: &str, v: &JsValue, res: Result<JsValue, JsValue>) {
             assert!(p.as_deref().is_some_and(|p| !p.is_empty()), "{what}({}): no parameter", desc());
             let msg = get(&e, "message").as_string().unwrap_or_default();
             assert!(msg.starts_with(p.as_deref().unwrap()), "{what}({}): message `{msg}` does not name `{p:?}`", desc());
+            // The range as data: the table's words for a field, nothing for a call's own argument.
+            assert_eq!(get(&e, "range").as_string().as_deref(), tlp_surge::inputs::range_of(p.as_deref().unwrap()), "{what}({}): range of {p:?}", desc());
         }
     }
 }
@@ -410,14 +414,24 @@ fn ten_thousand_hostile_values_never_panic_any_entry_point() {
 #[wasm_bindgen_test]
 fn fields_and_defaults_come_from_the_table() {
     let f = tlp_surge::bindings::fields().unwrap().dyn_into::<Array>().unwrap();
-    assert_eq!(f.length() as usize, tlp_surge::inputs::FIELDS.len());
+    assert_eq!(f.length() as usize, tlp_surge::inputs::FIELDS.len() + tlp_surge::inputs::SEA_FIELDS.len());
     let d = tlp_surge::bindings::defaults().unwrap();
+    let sea = serde_json::to_value(tlp_surge::sea::SeaState::default()).unwrap();
+    let mut sea_rows = Vec::new();
     for row in f.iter() {
         let name = get(&row, "name").as_string().unwrap();
         let default = get(&row, "default");
+        if get(&row, "section").as_string().as_deref() == Some("sea") {
+            // The sea group: SeaState's defaults, not fields of the inputs.
+            assert_eq!(default.as_f64(), sea[&name].as_f64(), "{name}");
+            assert!(get(&d, &name).is_undefined(), "{name} is not an input field");
+            sea_rows.push(name);
+            continue;
+        }
         assert_eq!(get(&d, &name).as_f64(), default.as_f64(), "{name}");
         assert_eq!(get(&d, &name).as_string(), default.as_string(), "{name}");
     }
+    assert_eq!(sea_rows, ["hs", "tp", "gamma", "duration"]);
     // The defaults are valid inputs whose periods the solver lists.
     let v = tlp_surge::bindings::validate_inputs(d, 1000.0).unwrap();
     assert_eq!(get(&v, "periods").dyn_into::<Array>().unwrap().length(), 50);
@@ -513,4 +527,39 @@ fn sea_hostile_values_never_panic() {
         check("sea", &sea, res);
     }
     assert!(valid > 3, "some sea states solve: {valid}");
+}
+
+#[wasm_bindgen_test]
+fn materials_are_the_presets_of_params() {
+    let list = tlp_surge::bindings::materials().unwrap().dyn_into::<Array>().unwrap();
+    assert_eq!(list.length() as usize, tlp_surge::params::MATERIALS.len());
+    for row in list.iter() {
+        let name = get(&row, "name").as_string().unwrap();
+        let m = tlp_surge::params::material(&name).unwrap();
+        assert_eq!(num(&row, "youngs"), m.youngs, "{name}");
+        assert_eq!(num(&row, "density"), m.density, "{name}");
+        assert_eq!(get(&row, "label").as_string().as_deref(), Some(m.label), "{name}");
+        // And the solver uses exactly these values for the preset.
+        let mut s = TlpSolver::new();
+        let a = s.curve(obj(&format!(r#"{{"method":"plain","periods":[9],"material":"{name}"}}"#))).unwrap();
+        let b = s.curve(obj(&format!(r#"{{"method":"plain","periods":[9],"youngs":{},"tether_density":{}}}"#, num(&row, "youngs"), num(&row, "density")))).unwrap();
+        assert_eq!(num(&points(&a).get(0), "response"), num(&points(&b).get(0), "response"), "{name}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn sea_errors_carry_the_tables_range() {
+    let mut s = TlpSolver::new();
+    for f in tlp_surge::inputs::SEA_FIELDS {
+        let (lo, _, lo_included) = f.bounds.unwrap();
+        let bad = if lo_included { lo - 0.5 } else { lo };
+        let sea = js_sys::Object::new();
+        Reflect::set(&sea, &JsValue::from_str(f.name), &JsValue::from_f64(bad)).unwrap();
+        let e = s.sea(obj(r#"{"method":"plain"}"#), sea.into(), JsValue::UNDEFINED).expect_err(f.name);
+        assert_eq!(get(&e, "parameter").as_string().as_deref(), Some(f.name));
+        assert_eq!(get(&e, "range").as_string().as_deref(), Some(f.range));
+        let msg = get(&e, "message").as_string().unwrap();
+        assert!(msg.ends_with(&format!("valid range is {}", f.range)), "{msg}");
+    }
+    assert_eq!(s.fluid_solves(), 0.0, "refused before any solve");
 }
