@@ -7,7 +7,7 @@
 // being solved only the newest waiting one is kept, so intermediate slider
 // positions may be skipped but the final one never is. Queued
 // (non-coalesced) requests, e.g. the curves of a preset, all run in order.
-import init, { TlpSolver, validate_inputs, defaults, fields } from './pkg/tlp_surge.js';
+import init, { TlpSolver, validate_inputs, defaults, fields, materials } from './pkg/tlp_surge.js';
 import { compute, checkInputs, nearestIndex } from './engine.js';
 import { MAX_PERIODS } from './state.js';
 
@@ -86,10 +86,12 @@ export class SolverClient {
     // The solver's default inputs (wasm `defaults()`), e.g. its basis size,
     // and its table of input fields (wasm `fields()`: name, unit, range,
     // bounds, default, help), from which the page builds its defaults and
-    // units (state.js setSolverFields). In worker mode the workers send
-    // both with 'ready' (the main thread loads no wasm).
+    // units (state.js setSolverFields), and its material presets (wasm
+    // `materials()`: name, label, youngs, density). In worker mode the
+    // workers send them with 'ready' (the main thread loads no wasm).
     this.defaults = null;
     this.fields = null;
+    this.materials = null;
   }
 
   /**
@@ -108,6 +110,7 @@ export class SolverClient {
       c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), sea: new TlpSolver(), seaPins: new TlpSolver(), validate: validate_inputs, fields: fields() };
       c.defaults = defaults();
       c.fields = c.solvers.fields;
+      c.materials = materials();
       c.send = (req) => {
         const chk = req.inputs ? checkInputs(req.inputs, validate_inputs, MAX_PERIODS, c.solvers.fields) : { ok: true };
         if (!chk.ok) return c.refuse(req, chk.error);
@@ -125,6 +128,7 @@ export class SolverClient {
             if (ev.data.type === 'ready') {
               c.defaults = ev.data.defaults;
               c.fields = ev.data.fields;
+              c.materials = ev.data.materials;
               resolve();
             }
             else if (ev.data.type === 'failed') reject(new Error(ev.data.message));

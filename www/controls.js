@@ -8,7 +8,7 @@ import {
   geometryKey, previewInputs, seaOf,
 } from './state.js';
 import { redraw } from './plots.js';
-import { nearestIndex } from './engine.js';
+import { nearestIndex, rangeText } from './engine.js';
 
 const PROFILE_POINTS = 101;
 const PIN_COLORS = ['#8e44ad', '#16a085', '#c0392b', '#2c3e50', '#d35400', '#7f8c8d', '#27ae60', '#b7950b', '#1f618d', '#a04000'];
@@ -17,6 +17,11 @@ const attr = (s) => String(s).replace(/&/g, '&amp;').replace(/"/g, '&quot;').rep
 
 function fmtNum(v) {
   return Number.isFinite(v) ? String(v) : '';
+}
+
+/** "Nylon (2 GPa, 1140 kg/m³)" from a preset {label, youngs (Pa), density (kg/m³)}. */
+export function materialLabel(m) {
+  return `${m.label} (${+(m.youngs / 1e9).toPrecision(6)} GPa, ${m.density} kg/m³)`;
 }
 
 export function buildControls() {
@@ -51,6 +56,13 @@ export function buildControls() {
   }
   $('#reset').title = `Back to the base case: ${Object.entries(DEFAULTS).map(([k, v]) => `${k} = ${v}`).join(', ')}`;
   const mat = $('#in-material');
+  // The presets from the solver's table (materials()), before "custom".
+  for (const m of Object.values(MATERIALS)) {
+    const o = document.createElement('option');
+    o.value = m.name;
+    o.textContent = materialLabel(m);
+    mat.insertBefore(o, mat.querySelector('option[value="custom"]'));
+  }
   mat.addEventListener('change', () => setParam('material', mat.value));
   for (const key of ['youngs_gpa', 'tether_density']) {
     const el = $(`#in-${key}`);
@@ -118,15 +130,18 @@ function showError(err) {
   if (key === 'youngs') key = 'youngs_gpa';
   if (key === 'period_min' || key === 'period_max' || key === 'periods') key = key === 'periods' ? 'period_min' : key;
   const row = document.querySelector(`.param[data-key="${key}"]`);
+  // The solver's valid range of the field, as data (err.range).
+  const range = rangeText(err);
   if (row) {
     row.classList.add('invalid');
-    row.querySelector('.msg').textContent = err.message;
+    row.querySelector('.msg').textContent = err.message + range.note;
+    row.querySelector('.msg').title = range.title;
     if (row.closest('details')) row.closest('details').open = true;
   }
   banner.hidden = false;
   const where = row ? ` (see ${row.querySelector('label')?.textContent.replace(/\s*\(.*\)$/, '') || key})` : '';
-  banner.textContent = `Not solved${where}: showing the last valid curves, greyed. ${err.message}`;
-  banner.title = err.message;
+  banner.textContent = `Not solved${where}: showing the last valid curves, greyed. ${err.message}${range.note}`;
+  banner.title = range.title;
   $('#plots').classList.add('stale');
 }
 

@@ -1,9 +1,25 @@
 // The solver side shared by the worker and the direct (main-thread) path:
 // one request in, one plain result out, errors turned into data.
 
-/** An error as data: the solver's Errors carry the field name in `parameter`. */
+/**
+ * An error as data: the solver's Errors carry the field name in `parameter`
+ * and, for a field of its table, the valid range in words in `range`.
+ */
 export function errorOf(e) {
-  return { message: (e && e.message) || String(e), parameter: (e && e.parameter) || null };
+  return { message: (e && e.message) || String(e), parameter: (e && e.parameter) || null, range: (e && e.range) || null };
+}
+
+/**
+ * What the page shows of an error's `range` (the solver's table's valid
+ * range in words): `{note, title}`; `note` (" Valid range of x: …") only when
+ * the message does not state a valid range or values itself, `title` (the
+ * tooltip) always when the error has a range.
+ */
+export function rangeText(err) {
+  if (!err || !err.range) return { note: '', title: err ? err.message : '' };
+  const line = `Valid ${/^[a-z]/i.test(err.range) && !/^whole/.test(err.range) ? 'values' : 'range'} of ${err.parameter}: ${err.range}`;
+  const stated = /valid (range|values?)/i.test(err.message || '');
+  return { note: stated ? '' : ` ${line}.`, title: `${err.message}\n${line}` };
 }
 
 /** Index of the value of `values` nearest `t` (the first of equals), -1 if none. */
@@ -103,7 +119,7 @@ function rangeOf(spec) {
   return spec.kind === 'text' ? `; valid values are ${spec.range}` : `; valid range is ${spec.range}`;
 }
 
-const refused = (parameter, message) => ({ ok: false, error: { parameter, message } });
+const refused = (parameter, message, spec) => ({ ok: false, error: { parameter, message, range: (spec && spec.range) || null } });
 
 /**
  * {ok: true, periods} or {ok: false, error: {parameter, message}};
@@ -117,13 +133,13 @@ export function checkInputs(inputs, validate, max, fields) {
     if (!spec) continue; // the solver names an unknown field itself
     // An optional number (youngs, tether_density) may be absent.
     if (spec.kind === 'optional_number' && v === undefined) continue;
-    if ((spec.kind === 'number' || spec.kind === 'optional_number') && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(spec)}`);
-    if (spec.kind === 'text' && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(spec)}`);
+    if ((spec.kind === 'number' || spec.kind === 'optional_number') && typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(spec)}`, spec);
+    if (spec.kind === 'text' && typeof v !== 'string') return refused(k, `${k}: ${describe(v)} is not a name${rangeOf(spec)}`, spec);
     if (k === 'periods') {
-      if (!Array.isArray(v)) return refused(k, `periods: ${describe(v)} is not a list of periods; valid range is 1 to ${max} periods`);
-      if (v.length > max) return refused(k, `periods: ${v.length} periods exceed the page's cap of ${max} per request; valid range is 1 to ${max} periods`);
+      if (!Array.isArray(v)) return refused(k, `periods: ${describe(v)} is not a list of periods; valid range is 1 to ${max} periods`, spec);
+      if (v.length > max) return refused(k, `periods: ${v.length} periods exceed the page's cap of ${max} per request; valid range is 1 to ${max} periods`, spec);
       const bad = v.find((t) => typeof t !== 'number');
-      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number${rangeOf(spec)}`);
+      if (bad !== undefined) return refused(k, `periods: ${describe(bad)} is not a number${rangeOf(spec)}`, spec);
     }
   }
   try {
@@ -181,31 +197,30 @@ function convergence(solvers, req) {
 /** 'validate': {inputs, max} -> {periods} (contracts.md §2 and checkInputs), or the named error. */
 function validate(solvers, req) {
   const chk = checkInputs(req.inputs, solvers.validate, req.max, solvers.fields);
-  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
+  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter, range: chk.error.range });
   return { periods: chk.periods };
 }
 
 // ------------------------------------------------------------------ sea state (sea.js)
-const SEA_FIELDS = ['hs', 'tp', 'gamma', 'duration'];
+/** The sea group of the solver's table (`fields()` rows with section "sea"). */
+const seaSpecs = (fields) => (fields || []).filter((f) => f.section === 'sea');
 
 /**
  * The sea object's own check before any work: an object of numbers named
- * hs, tp, gamma (and duration). A value that is not a number (text from a
- * pin) is refused with its name and its valid range: from the solver's
- * table of fields when it lists the sea fields, else the solver's own
- * refusal of that field as NaN (`rangeError(key)`, its message quoted
- * whole). The solver judges the numbers (NaN included) itself.
+ * by the solver's sea group (hs, tp, gamma, duration). A value that is not
+ * a number (text from a pin) is refused with its name and its valid range
+ * from the solver's table. The solver judges the numbers (NaN included)
+ * itself.
  */
-export function checkSea(sea, fields, rangeError) {
-  if (!sea || typeof sea !== 'object' || Array.isArray(sea)) return refused('sea', `sea: ${describe(sea)} is not a sea state; expected {hs, tp, gamma}`);
+export function checkSea(sea, fields) {
+  const specs = seaSpecs(fields);
+  const names = specs.map((f) => f.name);
+  if (!sea || typeof sea !== 'object' || Array.isArray(sea)) return refused('sea', `sea: ${describe(sea)} is not a sea state; expected {${names.join(', ')}}`);
   for (const [k, v] of Object.entries(sea)) {
-    if (!SEA_FIELDS.includes(k)) return refused('sea', `sea: unknown field \`${k}\`, expected one of ${SEA_FIELDS.join(', ')}`);
+    const spec = specs.find((f) => f.name === k);
+    if (!spec) return refused('sea', `sea: unknown field \`${k}\`, expected one of ${names.join(', ')}`);
     if (k === 'duration' && v === undefined) continue;
-    if (typeof v !== 'number') {
-      const spec = (fields || []).find((f) => f.name === k);
-      const e = !spec && rangeError ? rangeError(k) : null;
-      return refused(k, `${k}: ${describe(v)} is not a number${spec ? rangeOf(spec) : e ? ` (as a number: ${e.message})` : ''}`);
-    }
+    if (typeof v !== 'number') return refused(k, `${k}: ${describe(v)} is not a number${rangeOf(spec)}`, spec);
   }
   return { ok: true };
 }
@@ -221,18 +236,8 @@ export function checkSea(sea, fields, rangeError) {
  */
 function seaState(solvers, req) {
   const solver = (req.solver === 'pins' ? solvers.seaPins : solvers.sea) || solvers.main;
-  // The solver's refusal of `key` as NaN (its validation runs before any solve).
-  const rangeError = (key) => {
-    try {
-      solver.sea(req.inputs, { ...req.sea, [key]: NaN }, []);
-    } catch (e) {
-      const err = errorOf(e);
-      if (err.parameter === key) return err;
-    }
-    return null;
-  };
-  const chk = checkSea(req.sea, solvers.fields, rangeError);
-  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter });
+  const chk = checkSea(req.sea, solvers.fields);
+  if (!chk.ok) throw Object.assign(new Error(chk.error.message), { parameter: chk.error.parameter, range: chk.error.range });
   return { sea: solver.sea(req.inputs, req.sea, req.periods || []) };
 }
 

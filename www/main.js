@@ -59,8 +59,9 @@ async function main() {
     }
     debug.client = app.client;
     // The defaults, units and help of the parameters are the solver's own
-    // (its table of fields), so the controls are built once it has loaded.
-    setSolverFields(app.client.fields);
+    // (its table of fields and its material presets), so the controls are
+    // built once it has loaded.
+    setSolverFields(app.client.fields, app.client.materials);
     buildControls();
     debug.ready = true;
     await loadHash();

@@ -31,6 +31,7 @@
 // tlpDebug.idle() (the curve's work is unchanged).
 import { app, debug, on, writeHash, toInputs, SEA_KEYS, SEA_PARAMS, seaOf } from './state.js';
 import { SolverClient } from './client.js';
+import { rangeText } from './engine.js';
 import { redraw } from './plots.js';
 import { V, el, fmt, plotBox, lineSeries, draw } from './views-plot.js';
 import { SEA_CAPTION } from './views-text.js';
@@ -345,12 +346,14 @@ function showError() {
     if (!row) continue;
     const bad = sea.error && sea.error.parameter === k;
     row.classList.toggle('invalid', !!bad);
-    row.querySelector('.msg').textContent = bad ? sea.error.message : '';
+    row.querySelector('.msg').textContent = bad ? sea.error.message + rangeText(sea.error).note : '';
+    row.querySelector('.msg').title = bad ? rangeText(sea.error).title : '';
   }
   const msg = document.getElementById('sea-error');
   if (msg) {
     msg.hidden = !sea.error;
-    msg.textContent = sea.error ? `Sea state not solved: ${sea.result ? 'showing the last valid one, greyed. ' : ''}${sea.error.message}` : '';
+    msg.textContent = sea.error ? `Sea state not solved: ${sea.result ? 'showing the last valid one, greyed. ' : ''}${sea.error.message}${rangeText(sea.error).note}` : '';
+    msg.title = sea.error ? rangeText(sea.error).title : '';
   }
   document.getElementById('view-sea')?.classList.toggle('stale', !!sea.error);
 }
@@ -375,7 +378,21 @@ function syncSliders() {
     if (!range) continue;
     range.value = String(v);
     num.value = Number.isFinite(v) ? String(v) : '';
+    labelRow(p);
   }
+}
+
+// A row's unit and help: the solver's sea group (state.js setSolverFields
+// fills SEA_PARAMS once the solver has loaded, after the view is built).
+function labelRow(p) {
+  const row = document.querySelector(`#view-sea .param[data-key="${p.key}"]`);
+  if (!row) return;
+  const label = row.querySelector('label');
+  label.title = p.help;
+  label.querySelector('.unit')?.remove();
+  if (p.unit) label.appendChild(el('span', { class: 'unit' }, ` (${p.unit})`));
+  row.querySelector('.unit-box').textContent = p.unit;
+  row.querySelector('input[type=number]').setAttribute('aria-label', `${p.label} exact value${p.unit ? ' in ' + p.unit : ''}`);
 }
 
 function setSea(key, value) {
@@ -391,12 +408,11 @@ function buildView(root) {
   for (const p of SEA_PARAMS) {
     const row = el('div', { class: 'param', 'data-key': p.key });
     const id = `in-${p.key}`;
-    const label = el('label', { for: id, title: p.help }, p.label);
-    if (p.unit) label.appendChild(el('span', { class: 'unit' }, ` (${p.unit})`));
+    const label = el('label', { for: id }, p.label);
     const inputs = el('div', { class: 'inputs' });
     const range = el('input', { type: 'range', id, min: String(p.min), max: String(p.max), step: String(p.step), 'aria-label': p.label });
-    const num = el('input', { type: 'number', id: `${id}-num`, step: 'any', 'aria-label': `${p.label} exact value${p.unit ? ' in ' + p.unit : ''}` });
-    inputs.append(range, num, el('span', { class: 'unit-box' }, p.unit));
+    const num = el('input', { type: 'number', id: `${id}-num`, step: 'any' });
+    inputs.append(range, num, el('span', { class: 'unit-box' }));
     row.append(label, inputs, el('div', { class: 'msg', role: 'alert', 'aria-live': 'polite' }));
     range.addEventListener('input', () => {
       num.value = range.value;
@@ -408,6 +424,7 @@ function buildView(root) {
       setSea(p.key, num.valueAsNumber);
     });
     ctl.appendChild(row);
+    labelRow(p);
   }
   view.appendChild(ctl);
   view.appendChild(el('div', { class: 'sea-error', id: 'sea-error', role: 'alert', hidden: '' }));

@@ -7,11 +7,10 @@
 const table = (o) => Object.freeze(Object.assign(Object.create(null), o));
 export const has = (o, k) => Object.prototype.hasOwnProperty.call(o, k);
 
-export const MATERIALS = table({
-  polyethylene: { label: 'Polyethylene', youngs: 0.7e9, density: 950 },
-  nylon: { label: 'Nylon', youngs: 2.0e9, density: 1140 },
-  gfrp: { label: 'GFRP', youngs: 7.0e9, density: 2000 },
-});
+// The tether material presets by name, {name, label, youngs (Pa), density
+// (kg/m³)}: the solver's table (wasm `materials()`, src/params.rs
+// MATERIALS), filled in place by setSolverFields, frozen from then on.
+export const MATERIALS = Object.create(null);
 
 // The page's cap on the work of one request: at most this many periods
 // (the solver itself accepts 100 000). A longer list is refused, before any
@@ -47,13 +46,13 @@ export const PARAMS = [
 // The sea state (the "Sea state" view, sea.js): significant wave height,
 // peak period and peak enhancement of a JONSWAP spectrum (contracts.md §1).
 // Slider ranges are the page's; the solver validates every value. Defaults,
-// units and help come from the solver (setSolverFields), with `fallback`
-// only where the solver's table has no such field.
+// units and help come from the solver's table (its sea group, section
+// "sea", setSolverFields).
 export const SEA_PARAMS = [
-  { key: 'hs', label: 'Significant wave height Hs', min: 0.01, max: 3, step: 0.01, fallback: { unit: 'm', default: 0.2 } },
-  { key: 'tp', label: 'Peak period Tp', min: 2, max: 20, step: 0.05, fallback: { unit: 's', default: 9.6 } },
-  { key: 'gamma', label: 'Peak enhancement γ', min: 1, max: 10, step: 0.1, fallback: { unit: '', default: 3.3 } },
-].map((p) => ({ unit: p.fallback.unit, help: '', ...p }));
+  { key: 'hs', label: 'Significant wave height Hs', min: 0.01, max: 3, step: 0.01 },
+  { key: 'tp', label: 'Peak period Tp', min: 2, max: 20, step: 0.05 },
+  { key: 'gamma', label: 'Peak enhancement γ', min: 1, max: 10, step: 0.1 },
+].map((p) => ({ unit: '', help: '', ...p }));
 export const SEA_KEYS = SEA_PARAMS.map((p) => p.key);
 
 /** The solver's `sea` object of a page state: {hs, tp, gamma} (the storm duration is the solver's default). */
@@ -79,7 +78,7 @@ const PAGE_DEFAULTS = { points: 200 };
 const PAGE_KEYS = ['depth', 'draft', 'half_width', 'mass', 'amplitude', 'material', 'youngs_gpa', 'tether_density', 'diameter', 'cd', 'cm',
   'damping', 'inset', 'modes', 'period_min', 'period_max', 'points', 'water_density', 'gravity', 'method'];
 // The sea state's keys follow (hs, tp, gamma), with defaults from the
-// solver's sea fields when its table has them (see SEA_PARAMS).
+// solver's sea group (see SEA_PARAMS).
 const FOLLOW_MATERIAL = ['youngs_gpa', 'tether_density'];
 
 // The paper's base case, from the solver's table of fields (`fields()`,
@@ -96,25 +95,31 @@ export const FIELDS = Object.create(null);
 
 /**
  * Takes the defaults, units and help of the page's parameters from the
- * solver's table of fields (`[{name, unit, default, help, range, bounds, ...}]`,
- * wasm `fields()`), before any state is built from them. Throws if the
- * table lacks one of the page's fields (a solver the page does not match).
+ * solver's table of fields (`[{name, unit, default, help, range, bounds, section, ...}]`,
+ * wasm `fields()`, the sea group included) and the material presets from
+ * its `materials()` (`[{name, label, youngs, density}]`), before any state
+ * is built from them. Throws if the table lacks one of the page's fields or
+ * the default material (a solver the page does not match).
  */
-export function setSolverFields(fields) {
+export function setSolverFields(fields, materials) {
   if (Object.isFrozen(DEFAULTS)) throw new Error('the solver\'s fields were set already');
   for (const f of fields) FIELDS[f.name] = Object.freeze({ ...f });
   Object.freeze(FIELDS);
+  for (const m of materials || []) MATERIALS[m.name] = Object.freeze({ ...m });
+  Object.freeze(MATERIALS);
   const d = {};
   for (const k of PAGE_KEYS.filter((key) => !FOLLOW_MATERIAL.includes(key))) {
     if (!has(FIELDS, k)) throw new Error(`the solver has no input field "${k}"`);
     d[k] = has(PAGE_DEFAULTS, k) ? PAGE_DEFAULTS[k] : FIELDS[k].default;
   }
   const mat = MATERIALS[d.material];
+  if (!mat) throw new Error(`the solver has no material preset "${d.material}"`);
   d.youngs_gpa = mat.youngs / 1e9;
   d.tether_density = mat.density;
   for (const k of PAGE_KEYS) DEFAULTS[k] = d[k];
   for (const p of SEA_PARAMS) {
-    const f = has(FIELDS, p.key) ? FIELDS[p.key] : p.fallback;
+    const f = FIELDS[p.key];
+    if (!f || f.section !== 'sea') throw new Error(`the solver has no sea field "${p.key}"`);
     DEFAULTS[p.key] = f.default;
     p.unit = f.unit;
     p.help = (f.help || '').replace(/\n/g, ' ');

@@ -243,3 +243,42 @@ test('defaults, units and slider ranges come from / lie inside the solver\'s tab
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test('the material choice and its values are the solver\'s presets (materials(), the CLI\'s help)', async () => {
+  const { page, context, problems } = await open(env.browser, `${env.server.url}#points=20`);
+  // The presets as the CLI prints them (src/params.rs MATERIALS through native code).
+  const help = execFileSync(TLP, ['--help'], { encoding: 'utf8' });
+  const cliPresets = [...help.matchAll(/^\s+([a-z]+): E ([0-9.e+]+) GPa, ([0-9.e+]+) kg\/m\^3$/gm)].map((m) => ({ name: m[1], youngs: Number(m[2]) * 1e9, density: Number(m[3]) }));
+  assert.ok(cliPresets.length >= 3, help);
+  const r = await page.evaluate(() => ({
+    materials: tlpDebug.client.materials,
+    options: [...document.querySelectorAll('#in-material option')].map((o) => ({ value: o.value, text: o.textContent })),
+  }));
+  assert.deepEqual(r.materials.map((m) => ({ name: m.name, youngs: m.youngs, density: m.density })), cliPresets);
+  // One option per preset, in the solver's order, then "custom"; each label shows the solver's numbers.
+  assert.deepEqual(r.options.map((o) => o.value), [...r.materials.map((m) => m.name), 'custom']);
+  r.materials.forEach((m, i) => {
+    assert.ok(r.options[i].text.startsWith(m.label), r.options[i].text);
+    assert.ok(r.options[i].text.includes(`${m.youngs / 1e9} GPa`) && r.options[i].text.includes(`${m.density} kg/m³`), r.options[i].text);
+  });
+  // Choosing a preset sets E and ρt to its values (shown in the custom boxes and sent to the solver by name).
+  for (const m of r.materials) {
+    await page.selectOption('#in-material', m.name);
+    await idle(page);
+    const s = await page.evaluate(() => ({ state: tlpDebug.state(), inputs: tlpDebug.lastInputs }));
+    assert.equal(s.state.youngs_gpa * 1e9, m.youngs, m.name);
+    assert.equal(s.state.tether_density, m.density, m.name);
+    assert.equal(s.inputs.material, m.name);
+  }
+  // "custom" starts from the last preset's values: the solver gets them as numbers and answers the same.
+  const last = r.materials.at(-1);
+  const before = await page.evaluate(() => tlpDebug.lastPoints.map((p) => p.response));
+  await page.selectOption('#in-material', 'custom');
+  await idle(page);
+  const c = await page.evaluate(() => ({ inputs: tlpDebug.lastInputs, resp: tlpDebug.lastPoints.map((p) => p.response) }));
+  assert.equal(c.inputs.youngs, last.youngs);
+  assert.equal(c.inputs.tether_density, last.density);
+  c.resp.forEach((v, i) => assert.ok(close(v, before[i], 1e-12), `point ${i}`));
+  assert.deepEqual(problems, []);
+  await context.close();
+});

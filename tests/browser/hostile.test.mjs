@@ -7,7 +7,8 @@
 // too: fluid solves are counted, not timed.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser, idle, setNumber } from './helpers.mjs';
+import { execFileSync } from 'node:child_process';
+import { useBrowser, idle, setNumber, TLP } from './helpers.mjs';
 
 const env = useBrowser();
 // A refused link does no solver work: idle within 2 s. A link whose current
@@ -33,6 +34,7 @@ async function hostile(hash, limit = SOLVING_LIMIT_MS) {
   const r = await page.evaluate(() => ({
     error: tlpDebug.error,
     banner: document.getElementById('error').hidden ? '' : document.getElementById('error').textContent,
+    bannerTitle: document.getElementById('error').title,
     status: document.getElementById('status').textContent,
     state: tlpDebug.state(),
     pins: tlpDebug.pins().length,
@@ -62,6 +64,10 @@ for (const [hash, parameter, re] of CASES) {
     assert.equal(r.error?.parameter, parameter, JSON.stringify(r.error));
     assert.match(r.error.message, re);
     assert.match(r.banner, new RegExp(parameter.replace('_', '.')));
+    // The range as data: the solver's table (`tlp fields`), shown in the banner's tooltip.
+    const range = JSON.parse(execFileSync(TLP, ['fields'], { encoding: 'utf8' })).find((f) => f.name === parameter).range;
+    assert.equal(r.error.range, range, JSON.stringify(r.error));
+    assert.ok(r.bannerTitle.includes(range), r.bannerTitle);
     assert.ok(r.invalidRows.includes(parameter) || parameter === 'material' || parameter === 'period_min', `row ${parameter} marked: ${r.invalidRows}`);
     assert.equal(r.points, 0, 'nothing solved');
     assert.equal(r.fluid, 0, 'no fluid solve started');

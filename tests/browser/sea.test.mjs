@@ -213,13 +213,13 @@ test('URL state: hs, tp and gamma round-trip (defaults are not written); pins an
   assert.deepEqual(other.problems, []);
   await other.context.close();
   // Back to the defaults: no sea key in the URL.
-  const d = await page.evaluate(() => tlpDebug.client.fields.filter((f) => ['hs', 'tp', 'gamma'].includes(f.name)).map((f) => [f.name, f.default]));
-  const defaults = Object.fromEntries(d.length ? d : [['hs', a.state.hs], ['tp', a.state.tp], ['gamma', a.state.gamma]]);
-  if (d.length) {
-    for (const [k, v] of Object.entries(defaults)) await setSlider(page, k, v);
-    await settled(page);
-    assert.doesNotMatch(page.url(), /[#&](hs|tp|gamma)=/);
-  }
+  // The defaults are the solver's sea group (`tlp fields`, section "sea"), not page constants.
+  const seaRows = JSON.parse(execFileSync(TLP, ['fields'], { encoding: 'utf8' })).filter((f) => f.section === 'sea');
+  assert.deepEqual(seaRows.map((f) => f.name), ['hs', 'tp', 'gamma', 'duration']);
+  const defaults = Object.fromEntries(seaRows.filter((f) => f.name !== 'duration').map((f) => [f.name, f.default]));
+  for (const [k, v] of Object.entries(defaults)) await setSlider(page, k, v);
+  await settled(page);
+  assert.doesNotMatch(page.url(), /[#&](hs|tp|gamma)=/);
 
   // A pin keeps its sea state and numbers; the link restores it; the CSV has them.
   await setSlider(page, 'hs', 0.3);
