@@ -147,13 +147,13 @@ export function toInputs(s) {
     period_min: s.period_min, period_max: s.period_max, points: s.points,
   };
   if (s.material === 'custom') {
-    inp.material = 'nylon';
+    inp.material = FIELDS.material.default; // any preset: youngs and tether_density override it
     inp.youngs = typeof s.youngs_gpa === "number" ? s.youngs_gpa * 1e9 : s.youngs_gpa;
     inp.tether_density = s.tether_density;
   } else {
     inp.material = s.material;
   }
-  inp.method = s.method || 'galerkin';
+  inp.method = s.method || FIELDS.method.default;
   // A pin from a link that was not a JSON object: refused by the check
   // before any work (client.js), naming `pin`.
   if (has(s, 'pin')) inp.pin = s.pin;
