@@ -144,7 +144,7 @@ use FieldKind::{Number, OptionalNumber, OptionalNumbers, Text};
 use Section::{Dynamics as Dyn, Geometry as Geo, Periods as Per, Sea};
 
 /// Every field of [`Inputs`], in the struct's order (tested against it and
-/// against [`Inputs::default`] and the validation).
+/// against the validation); [`Inputs::default`] is built from its defaults.
 pub const FIELDS: &[FieldSpec] = &[
     spec("depth", "--depth", "M", "m", "(0, 1e4] m", Some((0.0, 1.0e4, false)), Num(20.0), "water depth h, m", Number, Geo),
     spec("draft", "--draft", "M", "m", "(0, depth) m, leaving a gap under the platform of at least 1e-6 of the depth", None, Num(2.0), "draft after pretension d, m (0 < d < h)", Number, Geo),
@@ -257,33 +257,48 @@ pub fn field_kind(name: &str) -> Option<FieldKind> {
     field(name).map(|f| f.kind)
 }
 
+/// The numeric default of the row `name` of [`FIELDS`].
+fn default_number(name: &str) -> f64 {
+    field(name).and_then(FieldSpec::default_number).unwrap_or_else(|| panic!("FIELDS has a numeric default for `{name}`"))
+}
+
+/// The name default (`material`, `method`) of the row `name` of [`FIELDS`].
+fn default_text(name: &str) -> String {
+    match field(name).map(|f| f.default) {
+        Some(FieldDefault::Text(t)) => t.into(),
+        _ => panic!("FIELDS has a name default for `{name}`"),
+    }
+}
+
+/// The table's defaults ([`FieldSpec::default`]): the one place they are
+/// written. [`Geometry::default`] and [`Dynamics::default`] are these
+/// resolved.
 impl Default for Inputs {
     fn default() -> Self {
-        let g = Geometry::default();
-        let d = Dynamics::default();
+        let n = default_number;
         Inputs {
-            depth: g.depth,
-            draft: g.draft,
-            half_width: g.half_width,
-            mass: d.mass,
-            amplitude: d.amplitude,
-            material: "nylon".into(),
+            depth: n("depth"),
+            draft: n("draft"),
+            half_width: n("half_width"),
+            mass: n("mass"),
+            amplitude: n("amplitude"),
+            material: default_text("material"),
             youngs: None,
             tether_density: None,
-            diameter: d.diameter,
-            cd: d.cd,
-            cm: d.cm,
-            damping: d.damping,
-            inset: d.inset,
-            modes: g.modes as f64,
-            method: "galerkin".into(),
-            basis: crate::params::DEFAULT_BASIS as f64,
-            water_density: d.water_density,
-            gravity: g.gravity,
+            diameter: n("diameter"),
+            cd: n("cd"),
+            cm: n("cm"),
+            damping: n("damping"),
+            inset: n("inset"),
+            modes: n("modes"),
+            method: default_text("method"),
+            basis: n("basis"),
+            water_density: n("water_density"),
+            gravity: n("gravity"),
             periods: None,
-            period_min: 2.0,
-            period_max: 20.0,
-            points: 50.0,
+            period_min: n("period_min"),
+            period_max: n("period_max"),
+            points: n("points"),
         }
     }
 }

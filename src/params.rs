@@ -112,9 +112,11 @@ pub struct Geometry {
     pub method: FluidMethod,
 }
 
+/// The paper's base case: the defaults of the table of fields
+/// ([`crate::inputs::FIELDS`], their one source), resolved.
 impl Default for Geometry {
     fn default() -> Self {
-        Geometry { depth: 20.0, draft: 2.0, half_width: 4.0, gravity: 9.81, modes: 15, method: FluidMethod::default() }
+        crate::inputs::Inputs::default().geometry().expect("the table's defaults are a valid geometry")
     }
 }
 
@@ -207,20 +209,12 @@ pub struct Dynamics {
     pub water_density: f64,
 }
 
+/// The paper's base case (nylon tethers): the defaults of the table of
+/// fields ([`crate::inputs::FIELDS`], their one source), resolved.
 impl Default for Dynamics {
     fn default() -> Self {
-        Dynamics {
-            mass: 1000.0,
-            amplitude: 0.1,
-            youngs: 2.0e9,
-            tether_density: 1140.0,
-            diameter: 0.0508,
-            cd: 1.0,
-            cm: 2.0,
-            damping: 0.0,
-            inset: 0.1,
-            water_density: 1025.0,
-        }
+        let inputs = crate::inputs::Inputs::default();
+        inputs.dynamics(&Geometry::default()).expect("the table's defaults are valid dynamics")
     }
 }
 

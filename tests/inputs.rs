@@ -102,3 +102,27 @@ fn material_range_lists_the_presets() {
         assert!(!m.label.is_empty() && m.label.eq_ignore_ascii_case(m.name), "{m:?}");
     }
 }
+
+/// The table's defaults are the paper's base case as docs/model.md §1
+/// lists it (written out here, not read from the code), and
+/// `Geometry::default()` / `Dynamics::default()`, which are built from the
+/// table, resolve to it (nylon tethers: E and ρt from the preset).
+#[test]
+fn defaults_are_the_documented_base_case() {
+    use tlp_surge::inputs::Inputs;
+    use tlp_surge::params::{Dynamics, FluidMethod, Geometry};
+    let g = Geometry::default();
+    assert_eq!((g.depth, g.draft, g.half_width, g.gravity, g.modes), (20.0, 2.0, 4.0, 9.81, 15));
+    assert_eq!(g.method, FluidMethod::Galerkin { basis: 9 });
+    let d = Dynamics::default();
+    assert_eq!((d.mass, d.amplitude, d.diameter, d.cd, d.cm, d.damping, d.inset), (1000.0, 0.1, 0.0508, 1.0, 2.0, 0.0, 0.1));
+    assert_eq!((d.youngs, d.tether_density, d.water_density), (2.0e9, 1140.0, 1025.0));
+    let inp = Inputs::default();
+    assert_eq!((inp.material.as_str(), inp.method.as_str()), ("nylon", "galerkin"));
+    assert_eq!((inp.period_min, inp.period_max, inp.points), (2.0, 20.0, 50.0));
+    assert_eq!(inp.resolve().unwrap(), (g, d, inp.period_list().unwrap()));
+    // The sea group as README "Sea state" and docs/model.md §15 state it:
+    // Hs = 0.2 m (2A), Tp = 9.6 s, γ = 3.3, a 3-hour storm.
+    let sea: Vec<Option<f64>> = SEA_FIELDS.iter().map(|f| f.default_number()).collect();
+    assert_eq!(sea, [Some(0.2), Some(9.6), Some(3.3), Some(10800.0)]);
+}
