@@ -19,7 +19,15 @@ function checkPlotted(dbg) {
   for (const v of dbg.series[1]) assert.ok(Number.isFinite(v) && v > 0, `response ${v}`);
 }
 
-const snapshot = (page) => page.evaluate(() => ({
+// The response plot's last series is the sea view's linearised transfer,
+// whose work tlpSea.settled() counts (not tlpDebug.idle()): wait for both,
+// or the two pages may be compared while one of them has it still pending.
+const snapshot = async (page) => {
+  await page.evaluate(() => window.tlpSea?.settled());
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+  return shot(page);
+};
+const shot = (page) => page.evaluate(() => ({
   error: tlpDebug.error,
   mode: tlpDebug.mode,
   fluid: tlpDebug.fluid_solves,
