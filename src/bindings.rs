@@ -267,8 +267,9 @@ impl TlpSolver {
             Vec::new()
         } else if js_sys::Array::is_array(&periods_js) {
             let list = js_sys::Array::from(&periods_js);
-            if list.length() > 100_000 {
-                return Err(js_error("periods", &format!("periods: {} periods exceed the cap of 100000 periods; valid range is 0 to 100000 periods", list.length())));
+            if list.length() as usize > crate::params::MAX_POINTS {
+                let max = crate::params::MAX_POINTS;
+                return Err(js_error("periods", &format!("periods: {} periods exceed the cap of {max} periods; valid range is 0 to {max} periods", list.length())));
             }
             let mut out = Vec::with_capacity(list.length() as usize);
             for t in list.iter() {

@@ -167,7 +167,7 @@ pub const FIELDS: &[FieldSpec] = &[
     spec("periods", "--periods", "LIST", "s", "(0, 1e4] s each, at least one", None, Absent, "comma-separated wave periods, s (replaces the range)", OptionalNumbers, Per),
     spec("period_min", "--period-min", "S", "s", "(0, 1e4] s", Some((0.0, 1.0e4, false)), Num(2.0), "first period, s", Number, Per),
     spec("period_max", "--period-max", "S", "s", "[period_min, 1e4] s", None, Num(20.0), "last period, s", Number, Per),
-    spec("points", "--points", "N", "", "whole numbers 1 to 100000", Some((1.0, 100_000.0, true)), Num(50.0), "number of periods, evenly spaced in period, both ends included", Number, Per),
+    spec("points", "--points", "N", "", "whole numbers 1 to 100000", Some((1.0, crate::params::MAX_POINTS as f64, true)), Num(50.0), "number of periods, evenly spaced in period, both ends included", Number, Per),
 ];
 
 /// Longest accepted peak period Tp (s): the top of the `tp` range; it also
@@ -327,7 +327,7 @@ impl Inputs {
             method: match self.method.to_ascii_lowercase().as_str() {
                 "plain" => crate::params::FluidMethod::Plain,
                 "galerkin" => crate::params::FluidMethod::Galerkin { basis: whole("basis", self.basis, 1, crate::params::MAX_BASIS)? },
-                other => return Err(ParamError { parameter: "method", message: format!("'{other}' is unknown; valid values are galerkin, plain") }),
+                other => return Err(ParamError { parameter: "method", message: format!("'{other}' is unknown; valid values are {}", field("method").expect("a field").range) }),
             },
         };
         g.validate()?;
@@ -406,7 +406,7 @@ impl Inputs {
     pub fn period_list(&self) -> Result<Vec<f64>, ParamError> {
         let p = match &self.periods {
             Some(p) => p.clone(),
-            None => period_range(self.period_min, self.period_max, whole("points", self.points, 1, 100_000)?)?,
+            None => period_range(self.period_min, self.period_max, whole("points", self.points, 1, crate::params::MAX_POINTS)?)?,
         };
         crate::params::validate_periods(&p)?;
         Ok(p)
@@ -421,7 +421,7 @@ impl Inputs {
                 parameter: "periods",
                 message: format!("{} periods exceed the cap of {max} periods per request; valid range is 1 to {max} periods", p.len()),
             }),
-            None if self.points > max as f64 && max < 100_000 => Err(ParamError {
+            None if self.points > max as f64 && max < crate::params::MAX_POINTS => Err(ParamError {
                 parameter: "points",
                 message: format!("{} is out of range; valid range is whole numbers 1 to {max} (the cap on one request)", self.points),
             }),

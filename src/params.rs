@@ -60,6 +60,9 @@ fn check_range(
 /// Largest number of modes accepted for plain matching.
 pub const MAX_MODES: usize = 2000;
 
+/// Largest number of periods in a `period_min..period_max` range (`points`).
+pub const MAX_POINTS: usize = 100_000;
+
 /// Which fluid solver computes the per-period [`crate::fluid::FluidSolution`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FluidMethod {
@@ -181,7 +184,10 @@ pub fn material(name: &str) -> Result<Material, ParamError> {
         .iter()
         .find(|m| m.name.eq_ignore_ascii_case(name))
         .copied()
-        .ok_or_else(|| err("material", format!("'{name}' is unknown; valid values are polyethylene, nylon, gfrp")))
+        .ok_or_else(|| {
+            let names: Vec<&str> = MATERIALS.iter().map(|m| m.name).collect();
+            err("material", format!("'{name}' is unknown; valid values are {}", names.join(", ")))
+        })
 }
 
 /// Everything applied after the fluid problem is solved.
@@ -305,8 +311,8 @@ pub fn period_range(min: f64, max: f64, points: usize) -> Result<Vec<f64>, Param
     if max < min {
         return Err(err("period_max", format!("{max} s is below period-min = {min} s; valid range is [{min}, 1e4] s")));
     }
-    if !(1..=100_000).contains(&points) {
-        return Err(err("points", format!("{points} is out of range; valid range is 1 to 100000")));
+    if !(1..=MAX_POINTS).contains(&points) {
+        return Err(err("points", format!("{points} is out of range; valid range is 1 to {MAX_POINTS}")));
     }
     if points == 1 {
         return Ok(vec![min]);
