@@ -5,7 +5,7 @@
 import {
   app, debug, $, begin, end, writeHash, emit,
   MATERIALS, PARAMS, DEFAULTS, VIEW_DEFAULTS, toInputs, decodeHash, PRESETS, presetStates,
-  geometryKey, previewInputs, seaOf,
+  geometryKey, previewInputs, seaOf, PAPER_MODES,
 } from './state.js';
 import { redraw } from './plots.js';
 import { nearestIndex, rangeText } from './engine.js';
@@ -152,7 +152,7 @@ function profileReq() {
 
 function methodLabel(state, final) {
   if (state.method === 'plain') return `plain matching, N = ${state.modes} (the paper's truncation)`;
-  return final ? `converged (Galerkin, M = ${state.basis ?? app.client?.defaults?.basis})` : 'preview: plain matching N = 15, refining to the converged solution…';
+  return final ? `converged (Galerkin, M = ${state.basis ?? app.client?.defaults?.basis})` : `preview: plain matching N = ${PAPER_MODES}, refining to the converged solution…`;
 }
 
 function show(res, state, inputs, final) {

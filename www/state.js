@@ -16,6 +16,10 @@ export const MATERIALS = Object.create(null);
 // (the solver itself accepts 100 000). A longer list is refused, before any
 // list is built, with a message naming `points` (or `periods`) and the cap.
 export const MAX_PERIODS = 10000;
+// The paper's truncation: N = 15 modes per series in its plain matching
+// (the page's quick preview, the convergence view's marker). A fact about
+// the paper, not a default: the solver's `modes` default is in its table.
+export const PAPER_MODES = 15;
 // At most this many pins are restored from a link (the rest are dropped,
 // and the page says so).
 export const MAX_URL_PINS = 20;
@@ -265,7 +269,8 @@ export const PRESETS = [
   { id: 'fig8', title: 'Figs 8-9: mass M', extra: {}, vary: 'mass', values: [500, 1000, 3000, 5000], label: (v) => `M = ${fmt(v)} kg/m` },
   { id: 'fig10', title: 'Fig 10: depth h', extra: {}, vary: 'depth', values: [10, 15, 20, 25, 30], label: (v) => `h = ${fmt(v)} m` },
   { id: 'fig11', title: 'Figs 11-12: amplitude A', extra: {}, vary: 'amplitude', values: [0.1, 0.25, 0.5], label: (v) => `A = ${fmt(v)} m` },
-  { id: 'fig13', title: 'Figs 13-14: material (h = 30 m)', extra: { depth: 30 }, vary: 'material', values: ['polyethylene', 'nylon', 'gfrp'], label: (v) => MATERIALS[v].label },
+  // Every preset of the solver's table (materials()), in its order.
+  { id: 'fig13', title: 'Figs 13-14: material (h = 30 m)', extra: { depth: 30 }, vary: 'material', get values() { return Object.keys(MATERIALS); }, label: (v) => MATERIALS[v].label },
   { id: 'fig15', title: 'Fig 15: diameter (h = 30 m)', extra: { depth: 30 }, vary: 'diameter', values: [0.0254, 0.0508, 0.0762, 0.1016], label: (v) => `D = ${fmt(v * 100)} cm` },
 ];
 
@@ -283,9 +288,9 @@ export function geometryKey(s) {
   return JSON.stringify([s.depth, s.draft, s.half_width, s.gravity, s.period_min, s.period_max, s.points, s.method, s.method === 'plain' ? s.modes : 0]);
 }
 
-/** The quick preview of a converged (Galerkin) request: plain matching, N = 15. */
+/** The quick preview of a converged (Galerkin) request: plain matching, N = PAPER_MODES (15). */
 export function previewInputs(inputs) {
-  return { ...inputs, method: 'plain', modes: 15 };
+  return { ...inputs, method: 'plain', modes: PAPER_MODES };
 }
 
 // ------------------------------------------------------------------ app state

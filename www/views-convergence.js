@@ -4,6 +4,7 @@
 // TlpSolver (engine.js 'convergence'), in chunks of about equal cost, after
 // the inputs have been still for DEBOUNCE_MS; a newer result or period
 // abandons the running sweep after its current chunk.
+import { PAPER_MODES } from './state.js';
 import { nearestPoint } from './engine.js';
 import { V, draw, lineSeries, fmt, clean, busy } from './views-plot.js';
 
@@ -94,8 +95,8 @@ async function runConvergence() {
 function nMarker(u) {
   // The paper's N = 15, and the page's own N when it shows plain matching.
   const job = conv.job;
-  const marks = [[15, [3, 3], 'rgba(0,0,0,0.55)']];
-  if (job && job.state.method === 'plain' && job.state.modes !== 15) marks.push([job.state.modes, [1, 3], 'rgba(179,89,0,0.9)']);
+  const marks = [[PAPER_MODES, [3, 3], 'rgba(0,0,0,0.55)']];
+  if (job && job.state.method === 'plain' && job.state.modes !== PAPER_MODES) marks.push([job.state.modes, [1, 3], 'rgba(179,89,0,0.9)']);
   const { ctx } = u;
   for (const [x, dash, colour] of marks) {
     const cx = u.valToPos(x, 'x', true);
@@ -136,11 +137,11 @@ export function drawConvergence() {
     return;
   }
   const n = xs.length;
-  const at15 = job.modes.indexOf(15);
+  const at15 = job.modes.indexOf(PAPER_MODES);
   const parts = job.periods.map((t, k) => {
     const c = job.converged ? job.converged.reflection[k] : null;
     const r15 = at15 >= 0 ? job.reflection[k][at15] : null;
-    return c != null && r15 != null ? `T = ${fmt(t, 4)} s: R(N = 15) − R(converged) = ${fmt(r15 - c, 2)}` : null;
+    return c != null && r15 != null ? `T = ${fmt(t, 4)} s: R(N = ${PAPER_MODES}) − R(converged) = ${fmt(r15 - c, 2)}` : null;
   }).filter(Boolean);
   status.textContent = (job.done ? `N = 1 to ${N_MAX} done. ` : `computing… N = 1 to ${n} of ${N_MAX}. `) + parts.join('; ') + (parts.length ? '.' : '');
 }
