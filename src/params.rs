@@ -57,6 +57,13 @@ fn check_range(
     Ok(())
 }
 
+/// The row `name` of the table of fields ([`crate::inputs::FIELDS`]), for
+/// a check against its fixed bounds ([`crate::inputs::FieldSpec::check`]:
+/// the range is written once, in the table, and the error quotes it).
+fn fixed(name: &str) -> &'static crate::inputs::FieldSpec {
+    crate::inputs::field(name).unwrap_or_else(|| panic!("FIELDS has a row `{name}`"))
+}
+
 /// Largest number of modes accepted for plain matching.
 pub const MAX_MODES: usize = 2000;
 
@@ -131,9 +138,9 @@ impl Geometry {
 
     /// Validates the geometry alone.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("depth", self.depth, 0.0, 1.0e4, false, "m")?;
-        check_range("half_width", self.half_width, 0.0, 1.0e4, false, "m")?;
-        check_range("gravity", self.gravity, 0.0, 100.0, false, "m/s²")?;
+        fixed("depth").check(self.depth)?;
+        fixed("half_width").check(self.half_width)?;
+        fixed("gravity").check(self.gravity)?;
         if !self.draft.is_finite() || self.draft <= 0.0 || self.draft >= self.depth {
             return Err(err(
                 "draft",
@@ -244,15 +251,15 @@ pub struct Mooring {
 impl Dynamics {
     /// Validates the dynamic inputs against a (valid) geometry.
     pub fn validate(&self, geometry: &Geometry) -> Result<(), ParamError> {
-        check_range("water_density", self.water_density, 0.0, 1.0e5, false, "kg/m³")?;
+        fixed("water_density").check(self.water_density)?;
         check_range("mass", self.mass, 0.0, 1.0e9, false, "kg/m")?;
-        check_range("amplitude", self.amplitude, 0.0, 1.0e3, false, "m")?;
-        check_range("youngs", self.youngs, 0.0, 1.0e13, false, "Pa")?;
-        check_range("tether_density", self.tether_density, 0.0, 1.0e5, false, "kg/m³")?;
-        check_range("diameter", self.diameter, 0.0, 100.0, false, "m")?;
-        check_range("cd", self.cd, 0.0, 100.0, true, "")?;
-        check_range("cm", self.cm, 0.0, 100.0, true, "")?;
-        check_range("damping", self.damping, 0.0, 1.0e12, true, "N s/m²")?;
+        fixed("amplitude").check(self.amplitude)?;
+        fixed("youngs").check(self.youngs)?;
+        fixed("tether_density").check(self.tether_density)?;
+        fixed("diameter").check(self.diameter)?;
+        fixed("cd").check(self.cd)?;
+        fixed("cm").check(self.cm)?;
+        fixed("damping").check(self.damping)?;
         let b = geometry.half_width;
         if !self.inset.is_finite() || self.inset <= 0.0 || self.inset >= b {
             return Err(err(
@@ -306,7 +313,7 @@ pub fn validate_periods(periods: &[f64]) -> Result<(), ParamError> {
 
 /// `points` periods evenly spaced from `min` to `max`, both ends included.
 pub fn period_range(min: f64, max: f64, points: usize) -> Result<Vec<f64>, ParamError> {
-    check_range("period_min", min, 0.0, 1.0e4, false, "s")?;
+    fixed("period_min").check(min)?;
     check_range("period_max", max, 0.0, 1.0e4, false, "s")?;
     if max < min {
         return Err(err("period_max", format!("{max} s is below period-min = {min} s; valid range is [{min}, 1e4] s")));

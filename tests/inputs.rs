@@ -126,3 +126,30 @@ fn defaults_are_the_documented_base_case() {
     let sea: Vec<Option<f64>> = SEA_FIELDS.iter().map(|f| f.default_number()).collect();
     assert_eq!(sea, [Some(0.2), Some(9.6), Some(3.3), Some(10800.0)]);
 }
+
+/// Every fixed bound of an input row is checked by the row itself: the
+/// error for a value just outside it (or NaN) names the field and ends with
+/// the row's range words, the same words `tlp --help`, `fields()` and the
+/// page's tooltip show.
+#[test]
+fn input_errors_quote_the_tables_range() {
+    use tlp_surge::inputs::Inputs;
+    for f in FIELDS {
+        let Some((lo, hi, lo_included)) = f.bounds else { continue };
+        let below = if lo_included { lo - lo.abs().max(1.0) * 1e-9 - 1e-12 } else { lo };
+        for bad in [below, hi * (1.0 + 1e-9), f64::NAN] {
+            let mut i = Inputs { period_max: 1.0e4, ..Inputs::default() };
+            i.set_text(f.name, &bad.to_string()).unwrap();
+            let mut errors = vec![i.resolve().map(|_| ()).expect_err(f.name)];
+            // `tlp hydro` takes the geometry, periods and the water density.
+            if f.section != Section::Dynamics {
+                errors.push(i.hydro().map(|_| ()).expect_err(f.name));
+            }
+            for e in errors {
+                assert_eq!(e.parameter, f.name, "{e}");
+                assert!(e.message.ends_with(&format!("valid range is {}", f.range)), "{}: {e}", f.name);
+                assert_eq!(range_of(e.parameter), Some(f.range));
+            }
+        }
+    }
+}
