@@ -157,10 +157,11 @@ pub enum Interpolation {
 }
 
 /// Fewest periods for which [`Interpolation::Auto`] interpolates. Measured
-/// (docs/model.md §11.6): over 2-20 s the fit needs ≈ 160 exact solves
-/// (degree 64 to reach 1e-8, plus its check), over 0.5-60 s ≈ 540, so only
-/// sweeps of thousands of periods gain; shorter ones are solved exactly.
-pub const INTERP_MIN_PERIODS: usize = 2000;
+/// (docs/model.md §11.6): over 2-20 s the rational fit needs ≈ 30-40 exact
+/// solves (checks included), and a fit may spend at most half the periods
+/// (else every period is solved exactly), so sweeps from about 100 periods
+/// gain; shorter ones are solved exactly.
+pub const INTERP_MIN_PERIODS: usize = 100;
 
 /// Largest number of f64 held by cached interpolated tether tables; longer
 /// sweeps combine each period's tables on the fly (no cache).
@@ -345,12 +346,25 @@ impl Solver {
             if let Some(o) = opts.filter(|_| lo < hi) {
                 // The fit must save at least half the solves, else exact.
                 let o = InterpOptions { max_solves: o.max_solves.min(periods.len() / 2), ..o };
-                let fit = FrequencyFit::new(&problem, lo, hi, &o, &|_| {});
+                let mut fit = FrequencyFit::new(&problem, lo, hi, &o, &|_| {});
                 self.fluid_solves += fit.solves() as u64;
                 // A check that gave up (`converged` false with the check on):
                 // every period exactly.
                 if fit.converged || !o.check {
-                    self.weights = periods.iter().map(|&t| fit.weights(two_pi / t)).collect();
+                    // A period where the rational is near a pole (its
+                    // Lebesgue sum past the bound, between the fit's probe
+                    // points) is solved exactly and becomes a node.
+                    self.weights = Vec::with_capacity(periods.len());
+                    for &t in periods {
+                        let omega = two_pi / t;
+                        if o.check && fit.lebesgue(omega) > FrequencyFit::MAX_LEBESGUE {
+                            fit.nodes.push(problem.solve(t));
+                            self.fluid_solves += 1;
+                            self.weights.push(vec![(fit.nodes.len() - 1, 1.0)]);
+                        } else {
+                            self.weights.push(fit.weights(omega));
+                        }
+                    }
                     self.fluid = periods.iter().zip(&self.weights).map(|(&t, w)| crate::fluid::interp::combine(&fit.nodes, w, t, two_pi / t)).collect();
                     self.fit = Some(fit);
                 }
@@ -383,7 +397,11 @@ impl Solver {
         dynamics.validate(geometry)?;
         self.fluid(geometry, periods)?;
         let setup = DynamicSetup::new(geometry, dynamics);
-        if let Some(fit) = &mut self.fit {
+        // Interpolated Galerkin solutions carry their combined interface
+        // coefficients (a gap source), so they take the exact path below:
+        // gap modes extended per solution, tables from the basis tables.
+        let node_tables = self.fit.is_some() && self.fluid[0].gap_source.is_none();
+        if let (Some(fit), true) = (&mut self.fit, node_tables) {
             // Extend the nodes, then interpolate again (the weights stay).
             let wanted = fit.nodes[0].wanted_gap_modes(dynamics.inset);
             if fit.nodes[0].gap_modes() != wanted {
@@ -410,7 +428,7 @@ impl Solver {
         // Interpolated sweeps: tables at the nodes, combined per period (and
         // cached while they fit in TABLE_CACHE_F64).
         let mut on_the_fly = false;
-        if let Some(fit) = &self.fit {
+        if let (Some(fit), true) = (&self.fit, node_tables) {
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
                 self.node_prepared = tether_tables(&fit.nodes, dynamics.inset, grid);
                 self.prepared.clear();

@@ -63,7 +63,7 @@ fn interpolated_curves_match_exact_solves_on_the_documented_geometries() {
         match s.frequency_fit() {
             Some(fit) => {
                 assert!(fit.converged, "{name}: an unconverged fit was used");
-                eprintln!("{name} [{lo}, {hi}] s: {} solves, {} panels, |S|/A {ds:.1e}, R/T {drt:.1e}", fit.solves(), fit.panels());
+                eprintln!("{name} [{lo}, {hi}] s: {} solves, {} support nodes, |S|/A {ds:.1e}, R/T {drt:.1e}", fit.solves(), fit.support_nodes());
             }
             None => {
                 let wasted = s.fluid_solves - periods.len() as u64;
@@ -81,8 +81,13 @@ fn plain_matching_interpolates_to_the_same_accuracy() {
     let (g, d) = (Geometry { modes: 15, method: FluidMethod::Plain, ..Geometry::default() }, Dynamics::default());
     let periods = period_range(2.0, 20.0, 120).unwrap();
     let mut s = Solver::new();
-    s.interpolation = Interpolation::With(InterpOptions::default());
+    // Plain matching's gap flows are smooth in σ (no Galerkin jitter, see
+    // InterpOptions::gap_tol) and enter the tether drag directly: the check
+    // holds them to 1e-8 as well (with the default 3e-4 the drag curve is
+    // off by ~5e-8).
+    s.interpolation = Interpolation::With(InterpOptions { gap_tol: 1e-8, ..InterpOptions::default() });
     let (ds, drt) = worst(&s.curve(&g, &d, &periods).unwrap(), &exact(&g, &d, &periods));
+    eprintln!("plain N = 15 over 2-20 s: {} solves, |S|/A {ds:.1e}, R/T {drt:.1e}", s.frequency_fit().unwrap().solves());
     assert!(ds <= 1e-8 && drt <= 1e-8, "plain N = 15: |S|/A off by {ds:e}, R/T by {drt:e}");
     // The default policy keeps the paper's truncation exact at every period.
     let mut auto = Solver::new();
@@ -121,7 +126,7 @@ fn a_ten_thousand_point_sweep_is_interpolated_and_matches_exact_solves() {
     let sub: Vec<f64> = idx.iter().map(|&i| periods[i]).collect();
     let picked: Vec<CurvePoint> = idx.iter().map(|&i| c[i].clone()).collect();
     let (ds, drt) = worst(&picked, &exact(&g, &d, &sub));
-    eprintln!("10 000 points over 2-60 s: {} solves, {} panels, |S|/A {ds:.1e}, R/T {drt:.1e}", fit.solves(), fit.panels());
+    eprintln!("10 000 points over 2-60 s: {} solves, {} support nodes, |S|/A {ds:.1e}, R/T {drt:.1e}", fit.solves(), fit.support_nodes());
     assert!(ds <= 1e-8 && drt <= 1e-8, "|S|/A off by {ds:e}, R/T by {drt:e}");
     // A dynamics change reuses the fit: no new solve.
     s.curve(&g, &Dynamics { mass: 1200.0, inset: 0.3, ..d }, &periods).unwrap();
@@ -140,10 +145,11 @@ fn the_check_adds_nodes_where_a_wide_range_needs_them_and_without_it_the_fit_fai
     let (lo, hi) = (two_pi / 20.0, two_pi / 2.0);
     let checked = FrequencyFit::new(&problem, lo, hi, &InterpOptions::default(), &|_| {});
     assert!(checked.converged);
-    assert!(checked.failed_checks > 0, "a 2-20 s range must fail the first check at degree 16");
-    assert!(checked.solves() > 17);
+    let first = InterpOptions::default().first_degree + 1;
+    assert!(checked.failed_checks > 0, "a 2-20 s range must fail the first check on {first} samples");
+    assert!(checked.solves() > first + tlp_surge::fluid::interp::CHECK_POINTS);
     let unchecked = FrequencyFit::new(&problem, lo, hi, &InterpOptions { check: false, ..InterpOptions::default() }, &|_| {});
-    assert_eq!(unchecked.solves(), 17);
+    assert_eq!(unchecked.solves(), first);
     // Both against exact solves between the nodes.
     let mut err = [0.0f64; 2];
     for i in 0..60 {
@@ -155,7 +161,7 @@ fn the_check_adds_nodes_where_a_wide_range_needs_them_and_without_it_the_fit_fai
             err[k] = err[k].max((f.excitation - e.excitation).norm() / scale).max((f.scatter_reflected - e.scatter_reflected).norm()).max((f.scatter_transmitted - e.scatter_transmitted).norm());
         }
     }
-    eprintln!("checked fit: {:.1e}, unchecked degree 16: {:.1e}", err[0], err[1]);
+    eprintln!("checked fit: {:.1e}, unchecked first fit: {:.1e}", err[0], err[1]);
     assert!(err[0] <= 1e-8, "checked fit off by {:e}", err[0]);
     assert!(err[1] > 1e-6, "the unchecked fit should be far off, is {:e}", err[1]);
 }

@@ -7,43 +7,59 @@
 //! the curve come from the platform and the tethers, not from the fluid. So
 //! every quantity the dynamics reads from a [`FluidSolution`] (excitation,
 //! radiation force, far-field amplitudes a_1, c_1 of both problems, the gap
-//! flow coefficients, and every table built linearly from them) is an
-//! analytic function of σ, and polynomial interpolation at Chebyshev points
-//! converges geometrically in the degree.
+//! flow, and every table built linearly from them) is an analytic function
+//! of σ. Its singularities nearest the real axis (complex resonances of the
+//! open-water problem) sit about 0.5 rad/s from it in the base case, so a
+//! polynomial in σ needs degree ≈ 48–64 for 1e-8 over 2–20 s (measured).
 //!
-//! The fit: the σ range is covered by panels; on each panel the solution is
-//! solved exactly at the n + 1 Chebyshev–Lobatto points
-//! `σ_j = mid + half·cos(jπ/n)` and interpolated by the barycentric formula
-//! (weights (-1)^j, halved at the ends), which is stable for any degree.
-//! The a-posteriori check: the n new points of degree 2n (they lie between
-//! the old ones, the old ones are kept) are solved exactly and compared
-//! with the degree-n interpolant there; the panel is accepted at degree 2n
-//! when every quantity group (each complex scalar; each gap flow) agrees to
-//! `tol` relative to the group's largest modulus on the panel, else the
-//! degree doubles again, and past `max_degree` the panel is halved. The
-//! accepted degree-2n interpolant is then at least as accurate as the
-//! checked degree-n one (geometric convergence), so `tol` bounds the error
-//! at every σ of the panel up to that one assumption, which the tests check
-//! against exact per-period solves.
+//! The fit (one rational function for every quantity): the variable is
+//! `x = ln k(σ)` (k the propagating wavenumber; σ = √(g k tanh kh) inverts it
+//! in closed form), which spreads the short waves and halves the polynomial
+//! degree against σ; the interpolant is a barycentric rational
+//! `r(x) = Σ_j (w_j/(x-x_j)) f_j / Σ_j (w_j/(x-x_j))` over support nodes x_j
+//! with real weights w_j chosen by the AAA algorithm (Nakatsukasa, Sète,
+//! Trefethen 2018), vector-valued: one set of weights for the forces, the
+//! far-field amplitudes and a few gap modes of both flows, each group scaled
+//! by its largest modulus (the gap modes by `tol/gap_tol` more, their floor).
+//! Greedy: the sample with the largest residual becomes a support node, the
+//! weights are the smallest right singular vector of the Loewner matrix of
+//! the other samples, until every sample is met to `tol/10` or three
+//! quarters of them are support nodes. The interpolant is linear in the node
+//! values (coefficients `c_j(σ)`, Σ c_j = 1), so tables built linearly from
+//! the solutions combine with the same c_j ([`FrequencyFit::weights`]).
 //!
-//! Interpolated solutions carry no [`GapSource`](super::GapSource): their gap
-//! flow has the node solutions' mode count (the caller extends the nodes
-//! first) and their outer amplitudes are the propagating ones only, so the
-//! near field of [`crate::field`] needs an exact solve of that period.
-//! k and c_g are computed exactly at every σ (they are cheap).
+//! Samples: the Chebyshev–Lobatto points of degree `first_degree` in x. The
+//! a-posteriori check: [`CHECK_POINTS`] new points (Chebyshev points of the
+//! first kind in x, rotated each round so no two rounds coincide) are solved
+//! exactly and compared with the fit; it passes when every quantity group
+//! (each complex scalar group; each gap flow, all its modes) agrees to `tol`
+//! (gap flows `gap_tol`) relative to the group's largest modulus over the
+//! nodes, and the fit has no pole in the range (support weights alternate in
+//! sign, Berrut's condition, and the Lebesgue sum Σ|c_j| stays below 1e3 on
+//! a fine probe of the range). A failed check adds its points to the samples
+//! and the fit is redone, until `max_solves`; then `converged` is false and
+//! the caller solves every period exactly.
 //!
-//! Cost (measured, base case, Galerkin M = 9): 2-20 s needs degree 64 on one
-//! panel or two (≈ 160 solves with the checks), 0.5-60 s five panels (≈ 540
-//! solves): the solution has structure at the 1e-3 level that degree 16-32
-//! does not resolve over a wide range, so only long sweeps gain.
+//! Interpolated solutions of the Galerkin solver carry a gap source with the
+//! combined interface coefficients Σ c_j α_j (the gap flow is linear in them,
+//! so the combined flow is exactly Σ c_j of the node flows), so the tether
+//! tables come from the Galerkin basis tables as for exact solves; the outer
+//! amplitudes projected from it are an approximation, so the near field of
+//! [`crate::field`] is solved exactly at its period. k and c_g are computed
+//! exactly at every σ (they are cheap).
 //!
-//! Known failure modes: a σ range that includes a singularity of the fluid
-//! problem (none are known for valid inputs) would make the panels halve
-//! until `max_panels`; the fit then reports `converged = false` and the
-//! caller solves every period exactly.
+//! Cost (measured, base case, Galerkin M = 9, 2–20 s): about 30–40 exact
+//! solves (checks included) instead of 159 for the Chebyshev panels in σ this
+//! replaced; the AAA steps cost well under one solve.
+//!
+//! Known failure modes: a range with structure finer than the sample budget
+//! (short waves over a shallow draft, the thin body at the Galerkin noise
+//! floor) makes the check fail until `max_solves`; the fit then reports
+//! `converged = false` and the caller solves every period exactly.
 
 use super::{propagating_outer, FluidProblem, FluidSolution, GapFlow};
 use crate::waves;
+use nalgebra::DMatrix;
 use num_complex::Complex64 as C64;
 
 /// Settings of the adaptive fit.
@@ -59,49 +75,43 @@ pub struct InterpOptions {
     /// forces are variational, so second order in that jitter, and smooth to
     /// ~3e-9); no interpolant can follow jitter.
     pub gap_tol: f64,
-    /// Degree of a new panel (its first check doubles it).
+    /// Degree of the first Chebyshev–Lobatto sample set (degree + 1 solves).
     pub first_degree: usize,
-    /// Largest degree of a panel before it is halved.
-    pub max_degree: usize,
-    /// Largest number of panels; more means the fit gave up.
-    pub max_panels: usize,
     /// Most exact solves the fit may spend; past them it gives up
     /// (`converged` false) and the caller solves every period exactly.
     pub max_solves: usize,
-    /// Whether the a-posteriori check runs (false: one panel of
-    /// `first_degree` over the whole range, unchecked; for tests).
+    /// Whether the a-posteriori check runs (false: one fit of the first
+    /// samples, unchecked; for tests).
     pub check: bool,
 }
 
 impl Default for InterpOptions {
     fn default() -> Self {
-        InterpOptions { tol: 1e-8, gap_tol: 3e-4, first_degree: 16, max_degree: 64, max_panels: 64, max_solves: usize::MAX, check: true }
+        InterpOptions { tol: 1e-8, gap_tol: 3e-4, first_degree: 12, max_solves: 96, check: true }
     }
 }
 
-/// One accepted panel [lo, hi] in σ (rad/s) with its Lobatto nodes.
-#[derive(Clone, Debug)]
-struct Panel {
-    lo: f64,
-    hi: f64,
-    /// σ of each node, in the Lobatto order j = 0..=n (σ_0 = hi).
-    omegas: Vec<f64>,
-    /// Index of each node's solution in [`FrequencyFit::nodes`].
-    index: Vec<usize>,
-}
+/// New exact solves per a-posteriori check.
+pub const CHECK_POINTS: usize = 8;
 
-/// The accepted panels and the exact node solutions of one sweep.
+/// Largest Lebesgue sum Σ|c_j| the fit accepts on its probe of the range.
+const MAX_LEBESGUE: f64 = 1e3;
+
+/// The exact node solutions of one sweep and the rational fit over them.
 #[derive(Clone, Debug)]
 pub struct FrequencyFit {
-    panels: Vec<Panel>,
-    /// Exact solutions at the nodes (every σ solved, checks included).
+    /// Support nodes: (index into `nodes`, x_j = ln k_j, weight w_j).
+    support: Vec<(usize, f64, f64)>,
+    /// Depth and gravity of the geometry (for x = ln k(σ)).
+    depth: f64,
+    gravity: f64,
+    /// Exact solutions at the nodes (every σ solved: samples and checks).
     pub nodes: Vec<FluidSolution>,
-    /// Whether every panel passed its check (false: gave up, or unchecked).
+    /// Whether the last check passed (false: gave up, or unchecked).
     pub converged: bool,
-    /// Number of checks that failed (each added nodes or halved a panel).
+    /// Number of checks that failed (each added samples).
     pub failed_checks: usize,
 }
-
 
 /// Chebyshev–Lobatto points of degree n on [lo, hi], j = 0..=n.
 fn lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -115,28 +125,12 @@ fn lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Barycentric coefficients c_j (Σ c_j = 1) of the Lobatto interpolant on
-/// `omegas` (Lobatto order) at σ: value(σ) = Σ c_j value_j.
-fn barycentric(omegas: &[f64], omega: f64) -> Vec<f64> {
-    let n = omegas.len() - 1;
-    if let Some(j) = omegas.iter().position(|&x| x == omega) {
-        let mut c = vec![0.0; n + 1];
-        c[j] = 1.0;
-        return c;
-    }
-    let mut c: Vec<f64> = omegas
-        .iter()
-        .enumerate()
-        .map(|(j, &x)| {
-            let w = if j % 2 == 0 { 1.0 } else { -1.0 } * if j == 0 || j == n { 0.5 } else { 1.0 };
-            w / (omega - x)
-        })
-        .collect();
-    let s: f64 = c.iter().sum();
-    for v in c.iter_mut() {
-        *v /= s;
-    }
-    c
+/// The check points of round r: Chebyshev points of the first kind, the
+/// angles rotated by the golden-ratio sequence (never a Lobatto point).
+fn check_points(lo: f64, hi: f64, round: usize) -> Vec<f64> {
+    let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+    let phase = (0.5 + 0.618_033_988_749_894_9 * round as f64).fract().clamp(0.05, 0.95);
+    (0..CHECK_POINTS).map(|j| mid + half * (std::f64::consts::PI * (j as f64 + phase) / CHECK_POINTS as f64).cos()).collect()
 }
 
 /// The quantities the check compares, as groups of complex values.
@@ -160,35 +154,165 @@ fn groups(f: &FluidSolution) -> Vec<Vec<C64>> {
     ]
 }
 
-/// Largest group error of `coarse`'s interpolant at the `checks`, relative to
-/// each group's largest modulus over every node of the panel, in units of
-/// `tol` (gap flows: `tol` × error / `gap_tol`), so ≤ `tol` passes.
-fn check_error(coarse: &[f64], coarse_sol: &[&FluidSolution], checks: &[f64], check_sol: &[&FluidSolution], tol: f64, gap_tol: f64) -> f64 {
-    let cg: Vec<Vec<Vec<C64>>> = coarse_sol.iter().map(|f| groups(f)).collect();
-    let kg: Vec<Vec<Vec<C64>>> = check_sol.iter().map(|f| groups(f)).collect();
-    let ng = cg[0].len();
-    let mut scale = vec![0.0f64; ng];
-    for g in cg.iter().chain(&kg) {
-        for (s, grp) in scale.iter_mut().zip(g) {
-            *s = grp.iter().map(|v| v.norm()).fold(*s, f64::max);
+/// Groups 4 and 5 are the gap flows.
+const FIRST_GAP_GROUP: usize = 4;
+/// Gap modes of each side (left, right) entering the AAA rows.
+const FIT_GAP_MODES: usize = 4;
+
+/// The real rows of one solution that the AAA weights are fitted to: every
+/// scalar group and a few gap modes, divided by the group's scale (gap
+/// modes also by gap_tol/tol).
+fn fit_rows(g: &[Vec<C64>], scale: &[f64], tol: f64, gap_tol: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for (gi, grp) in g.iter().enumerate() {
+        if scale[gi] == 0.0 {
+            continue;
+        }
+        let mut push = |z: C64, w: f64| {
+            out.push(z.re * w);
+            out.push(z.im * w);
+        };
+        if gi < FIRST_GAP_GROUP {
+            for z in grp {
+                push(*z, 1.0 / scale[gi]);
+            }
+        } else {
+            let w = tol / gap_tol / scale[gi];
+            let modes = (grp.len() - 1) / 2;
+            let take = FIT_GAP_MODES.min(modes);
+            push(grp[0], w);
+            for m in 0..take {
+                push(grp[1 + m], w);
+                push(grp[1 + modes + m], w);
+            }
         }
     }
-    let mut worst = 0.0f64;
-    for (x, exact) in checks.iter().zip(&kg) {
-        let c = barycentric(coarse, *x);
-        for (gi, grp) in exact.iter().enumerate() {
-            if scale[gi] == 0.0 {
+    out
+}
+
+/// Barycentric coefficients c_j (Σ c_j = 1) of the support at x.
+fn rational_coefficients(support: &[(usize, f64, f64)], x: f64) -> Vec<f64> {
+    if let Some(j) = support.iter().position(|s| s.1 == x) {
+        let mut c = vec![0.0; support.len()];
+        c[j] = 1.0;
+        return c;
+    }
+    let mut c: Vec<f64> = support.iter().map(|&(_, xj, wj)| wj / (x - xj)).collect();
+    let s: f64 = c.iter().sum();
+    for v in c.iter_mut() {
+        *v /= s;
+    }
+    c
+}
+
+/// Smallest right singular vector of the Loewner matrix of support `sup`
+/// over the other samples (thin QR, then the SVD of its triangle).
+fn loewner_weights(x: &[f64], f: &[Vec<f64>], sup: &[usize]) -> Vec<f64> {
+    let m = sup.len();
+    let q = f[0].len();
+    let rest: Vec<usize> = (0..x.len()).filter(|s| !sup.contains(s)).collect();
+    if m <= 1 || rest.len() * q < m {
+        return vec![1.0; m];
+    }
+    let mut a = DMatrix::<f64>::zeros(rest.len() * q, m);
+    for (ri, &s) in rest.iter().enumerate() {
+        for (jj, &j) in sup.iter().enumerate() {
+            let c = 1.0 / (x[s] - x[j]);
+            for k in 0..q {
+                a[(ri * q + k, jj)] = (f[s][k] - f[j][k]) * c;
+            }
+        }
+    }
+    let r = if a.nrows() > m { a.qr().r() } else { a };
+    let svd = r.svd(false, true);
+    match (svd.v_t, svd.singular_values.len() == m) {
+        (Some(vt), true) => {
+            let imin = (0..m).min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j])).unwrap_or(0);
+            (0..m).map(|jj| vt[(imin, jj)]).collect()
+        }
+        _ => vec![1.0; m],
+    }
+}
+
+/// Vector AAA with real weights on samples (x_s, rows f_s): the support
+/// (sample index, weight), greedy from the support `start` until every
+/// non-support sample is met to `tol` (max norm) or `max_support` nodes
+/// are used; the weights are the smallest right singular vector of the
+/// Loewner matrix ([`loewner_weights`]).
+fn aaa(x: &[f64], f: &[Vec<f64>], tol: f64, max_support: usize, start: &[usize]) -> Vec<(usize, f64)> {
+    let ns = x.len();
+    let q = f[0].len();
+    let mut sup: Vec<usize> = start.to_vec();
+    let mut w: Vec<f64> = loewner_weights(x, f, &sup);
+    let mean: Vec<f64> = (0..q).map(|k| f.iter().map(|v| v[k]).sum::<f64>() / ns as f64).collect();
+    let mut approx: Vec<Vec<f64>> = vec![mean; ns];
+    loop {
+        if !sup.is_empty() {
+            for s in 0..ns {
+                if sup.contains(&s) {
+                    approx[s].clone_from(&f[s]);
+                    continue;
+                }
+                let c: Vec<f64> = sup.iter().zip(&w).map(|(&j, &wj)| wj / (x[s] - x[j])).collect();
+                let den: f64 = c.iter().sum();
+                for (k, a) in approx[s].iter_mut().enumerate() {
+                    *a = sup.iter().zip(&c).map(|(&j, cj)| cj * f[j][k]).sum::<f64>() / den;
+                }
+            }
+        }
+        let mut best = (usize::MAX, -1.0f64);
+        for s in 0..ns {
+            if sup.contains(&s) {
                 continue;
             }
-            // The gap flows (groups 4, 5) against their own floor.
-            let tol = if gi >= 4 { gap_tol / tol } else { 1.0 };
-            for (vi, v) in grp.iter().enumerate() {
-                let p: C64 = c.iter().zip(&cg).map(|(w, g)| g[gi][vi] * *w).sum();
-                worst = worst.max((p - v).norm() / scale[gi] / tol);
+            let e = f[s].iter().zip(&approx[s]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            if e > best.1 {
+                best = (s, e);
             }
         }
+        if best.0 == usize::MAX || (best.1 <= tol && !sup.is_empty()) || sup.len() >= max_support {
+            break;
+        }
+        sup.push(best.0);
+        w = loewner_weights(x, f, &sup);
     }
-    worst
+    sup.into_iter().zip(w).collect()
+}
+
+/// Whether the rational of `support` stays bounded on [lo, hi]: finite
+/// weights, and the Lebesgue sum Σ|c_j| below [`MAX_LEBESGUE`] on a probe of
+/// [`PROBE_POINTS`] points (a pole in the range makes it blow up nearby).
+/// [`FrequencyFit::lebesgue`] measures it at any σ (the Solver checks every
+/// period of its sweep).
+/// None when bounded, else the probe point where the sum is largest (the
+/// fit solves there and refits: a sample next to a spurious pole removes it).
+fn pole_free(support: &[(usize, f64, f64)], lo: f64, hi: f64) -> Option<f64> {
+    if support.iter().any(|s| !s.2.is_finite() || s.2 == 0.0) {
+        return Some(0.5 * (lo + hi));
+    }
+    let mut worst = (0.0f64, lo);
+    for i in 0..=PROBE_POINTS {
+        let x = lo + (hi - lo) * i as f64 / PROBE_POINTS as f64;
+        let l = rational_coefficients(support, x).iter().map(|c| c.abs()).sum::<f64>();
+        if l > worst.0 {
+            worst = (l, x);
+        }
+    }
+    (worst.0 > MAX_LEBESGUE).then_some(worst.1)
+}
+
+/// Points of the pole probe over the range (uniform in x).
+const PROBE_POINTS: usize = 8192;
+
+/// x = ln k(σ) of the fit.
+fn log_k(omega: f64, depth: f64, gravity: f64) -> f64 {
+    waves::propagating_wavenumber(omega, depth, gravity).ln()
+}
+
+/// σ of x = ln k: σ = √(g k tanh kh).
+fn omega_of(x: f64, depth: f64, gravity: f64) -> f64 {
+    let k = x.exp();
+    (gravity * k * (k * depth).tanh()).sqrt()
 }
 
 impl FrequencyFit {
@@ -196,77 +320,90 @@ impl FrequencyFit {
     /// every node solution before it is compared or stored (e.g. extending
     /// the gap flow to the modes a tether needs).
     pub fn new(problem: &FluidProblem, lo: f64, hi: f64, opts: &InterpOptions, prepare: &dyn Fn(&mut FluidSolution)) -> Self {
+        let geo = *problem.geometry();
+        let (h, g) = (geo.depth, geo.gravity);
         let two_pi = 2.0 * std::f64::consts::PI;
+        let (xa, xb) = (log_k(lo, h, g), log_k(hi, h, g));
         let mut nodes: Vec<FluidSolution> = Vec::new();
         let mut xs: Vec<f64> = Vec::new();
-        let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| -> usize {
-            // Panels share their ends: solve each node once.
-            if let Some(i) = xs.iter().rposition(|&v| v == x) {
-                return i;
-            }
-            let mut f = problem.solve(two_pi / x);
+        let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| {
+            // The range ends exactly as given.
+            let omega = if x == xa { lo } else if x == xb { hi } else { omega_of(x, h, g) };
+            let mut f = problem.solve(two_pi / omega);
             prepare(&mut f);
             nodes.push(f);
             xs.push(x);
-            nodes.len() - 1
         };
-        let mut panels = Vec::new();
-        let mut failed = 0usize;
-        let mut converged = true;
-        // Panels still to fit, in order of σ (a stack, high σ first).
-        let mut todo = vec![(lo, hi)];
-        while let Some((a, b)) = todo.pop() {
-            let mut n = opts.first_degree.max(1);
-            if nodes.len() + n + 1 > opts.max_solves {
-                converged = false;
-                break;
-            }
-            let mut om = lobatto(a, b, n);
-            let mut idx: Vec<usize> = om.iter().map(|&w| solve(w, &mut nodes, &mut xs)).collect();
-            if !opts.check {
-                panels.push(Panel { lo: a, hi: b, omegas: om, index: idx });
-                converged = false;
-                continue;
-            }
-            loop {
-                if nodes.len() + n > opts.max_solves {
-                    converged = false;
-                    panels.push(Panel { lo: a, hi: b, omegas: om, index: idx });
-                    break;
-                }
-                let fine = lobatto(a, b, 2 * n);
-                let checks: Vec<f64> = fine.iter().skip(1).step_by(2).copied().collect();
-                let cidx: Vec<usize> = checks.iter().map(|&w| solve(w, &mut nodes, &mut xs)).collect();
-                let coarse_sol: Vec<&FluidSolution> = idx.iter().map(|&i| &nodes[i]).collect();
-                let check_sol: Vec<&FluidSolution> = cidx.iter().map(|&i| &nodes[i]).collect();
-                let err = check_error(&om, &coarse_sol, &checks, &check_sol, opts.tol, opts.gap_tol);
-                // The fine panel: coarse nodes at even j, checks at odd j.
-                let fidx: Vec<usize> = (0..=2 * n).map(|j| if j % 2 == 0 { idx[j / 2] } else { cidx[j / 2] }).collect();
-                if err <= opts.tol {
-                    panels.push(Panel { lo: a, hi: b, omegas: fine, index: fidx });
-                    break;
-                }
-                failed += 1;
-                if 2 * n < opts.max_degree {
-                    n *= 2;
-                    om = fine;
-                    idx = fidx;
-                    continue;
-                }
-                if panels.len() + todo.len() + 2 > opts.max_panels {
-                    // Give up: keep the finest panel, report not converged.
-                    converged = false;
-                    panels.push(Panel { lo: a, hi: b, omegas: fine, index: fidx });
-                    break;
-                }
-                let m = 0.5 * (a + b);
-                todo.push((a, m));
-                todo.push((m, b));
-                break;
-            }
+        let first = lobatto(xa, xb, opts.first_degree.max(1));
+        let mut fit = FrequencyFit { support: Vec::new(), depth: h, gravity: g, nodes: Vec::new(), converged: false, failed_checks: 0 };
+        if first.len() > opts.max_solves {
+            return fit;
         }
-        panels.sort_by(|p, q| p.lo.total_cmp(&q.lo));
-        FrequencyFit { panels, nodes, converged, failed_checks: failed }
+        for &x in &first {
+            solve(x, &mut nodes, &mut xs);
+        }
+        let mut round = 0usize;
+        loop {
+            // Groups and scales over every node so far.
+            let gs: Vec<Vec<Vec<C64>>> = nodes.iter().map(groups).collect();
+            let ng = gs[0].len();
+            let mut scale = vec![0.0f64; ng];
+            for grp in &gs {
+                for (sc, v) in scale.iter_mut().zip(grp) {
+                    *sc = v.iter().map(|z| z.norm()).fold(*sc, f64::max);
+                }
+            }
+            let rows: Vec<Vec<f64>> = gs.iter().map(|gr| fit_rows(gr, &scale, opts.tol, opts.gap_tol)).collect();
+            let start: Vec<usize> = fit.support.iter().map(|s| s.0).collect();
+            let sup = aaa(&xs, &rows, 0.1 * opts.tol, (3 * xs.len() / 4).max(1), &start);
+            fit.support = sup.iter().map(|&(j, w)| (j, xs[j], w)).collect();
+            if !opts.check {
+                break;
+            }
+            if nodes.len() + CHECK_POINTS > opts.max_solves {
+                break;
+            }
+            let checks = check_points(xa, xb, round);
+            round += 1;
+            let from = nodes.len();
+            for &x in &checks {
+                solve(x, &mut nodes, &mut xs);
+            }
+            // Compare at the checks (scales including them).
+            for f in &nodes[from..] {
+                for (sc, v) in scale.iter_mut().zip(groups(f)) {
+                    *sc = v.iter().map(|z| z.norm()).fold(*sc, f64::max);
+                }
+            }
+            let mut worst = 0.0f64;
+            for (ci, &x) in checks.iter().enumerate() {
+                let exact = groups(&nodes[from + ci]);
+                let c = rational_coefficients(&fit.support, x);
+                for (gi, grp) in exact.iter().enumerate() {
+                    if scale[gi] == 0.0 {
+                        continue;
+                    }
+                    let t = if gi >= FIRST_GAP_GROUP { opts.gap_tol } else { opts.tol };
+                    for (vi, v) in grp.iter().enumerate() {
+                        let p: C64 = fit.support.iter().zip(&c).map(|(s, w)| gs[s.0][gi][vi] * *w).sum();
+                        worst = worst.max((p - v).norm() / scale[gi] / t);
+                    }
+                }
+            }
+            if worst <= 1.0 {
+                match pole_free(&fit.support, xa.min(xb), xa.max(xb)) {
+                    None => {
+                        fit.converged = true;
+                        break;
+                    }
+                    Some(x) if nodes.len() < opts.max_solves => solve(x, &mut nodes, &mut xs),
+                    Some(_) => {}
+                }
+            }
+            fit.failed_checks += 1;
+        }
+        fit.nodes = nodes;
+        fit
     }
 
     /// Number of exact solves the fit made.
@@ -274,9 +411,18 @@ impl FrequencyFit {
         self.nodes.len()
     }
 
-    /// Number of panels.
-    pub fn panels(&self) -> usize {
-        self.panels.len()
+    /// Lebesgue sum Σ|c_j| of the interpolation weights at σ (1 at a node;
+    /// large near a pole of the rational).
+    pub fn lebesgue(&self, omega: f64) -> f64 {
+        self.weights(omega).iter().map(|w| w.1.abs()).sum()
+    }
+
+    /// Largest Lebesgue sum a Solver accepts at a period of its sweep.
+    pub const MAX_LEBESGUE: f64 = MAX_LEBESGUE;
+
+    /// Number of support nodes of the rational.
+    pub fn support_nodes(&self) -> usize {
+        self.support.len()
     }
 
     /// The node σ of the fit exactly equal to `omega`, if any.
@@ -286,19 +432,18 @@ impl FrequencyFit {
 
     /// Interpolation weights at σ: (node index, coefficient) pairs whose
     /// coefficients sum to 1; any quantity linear in the node solutions
-    /// (their tether tables too) interpolates as Σ c_j q_j.
+    /// (their tether tables too) interpolates as Σ c_j q_j. A σ solved
+    /// exactly (a node) gets that node alone.
     pub fn weights(&self, omega: f64) -> Vec<(usize, f64)> {
-        let p = self
-            .panels
-            .iter()
-            .find(|p| omega >= p.lo && omega <= p.hi)
-            .unwrap_or_else(|| if omega < self.panels[0].lo { &self.panels[0] } else { self.panels.last().expect("a fit has a panel") });
-        let c = barycentric(&p.omegas, omega);
-        p.index.iter().copied().zip(c).filter(|(_, w)| *w != 0.0).collect()
+        if let Some(j) = self.node_at(omega) {
+            return vec![(j, 1.0)];
+        }
+        let c = rational_coefficients(&self.support, log_k(omega, self.depth, self.gravity));
+        self.support.iter().map(|s| s.0).zip(c).filter(|(_, w)| *w != 0.0).collect()
     }
 
     /// The interpolated solution at `period` (s): σ, k, c_g exact, the rest
-    /// Σ c_j (node j). No gap source (see the module header).
+    /// Σ c_j (node j) (see the module header).
     pub fn solution(&self, period: f64) -> FluidSolution {
         let omega = 2.0 * std::f64::consts::PI / period;
         let w = self.weights(omega);
@@ -345,6 +490,6 @@ pub fn combine(nodes: &[FluidSolution], w: &[(usize, f64)], period: f64, omega: 
         gap_radiation: flow(&|f| &f.gap_radiation),
         geometry: g,
         outer: propagating_outer(k, sr, st, rr, rt),
-        gap_source: None,
+        gap_source: super::galerkin::GalerkinGapFlow::combination(nodes, w, omega).map(|g| std::sync::Arc::new(g) as std::sync::Arc<dyn super::GapSource>),
     }
 }

@@ -96,6 +96,11 @@ pub trait GapSource: Send + Sync + std::fmt::Debug {
     fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
         None
     }
+    /// The Galerkin interface coefficients behind this source, when it is
+    /// one (frequency interpolation combines them, [`interp::combine`]).
+    fn as_galerkin(&self) -> Option<&galerkin::GalerkinGapFlow> {
+        None
+    }
 }
 
 /// Modal amplitudes of the outer regions, both problems (scattering per unit

@@ -477,6 +477,38 @@ pub struct GalerkinGapFlow {
     pub(super) odd_radiation: Vec<C64>,
 }
 
+impl GalerkinGapFlow {
+    /// Σ_j c_j (α of node j) for the weights `w` = (node index, c_j) over
+    /// Galerkin solutions of one problem, at σ = `omega` (rad/s): the source
+    /// of an interpolated solution ([`crate::fluid::interp::combine`]). Its
+    /// gap flows are Σ c_j (flow of node j) exactly (they are linear in α);
+    /// None unless every weighted node has a Galerkin source.
+    pub fn combination(nodes: &[FluidSolution], w: &[(usize, f64)], omega: f64) -> Option<Self> {
+        let srcs: Vec<(&GalerkinGapFlow, f64)> = w.iter().map(|&(j, c)| nodes[j].gap_source.as_ref().and_then(|s| s.as_galerkin()).map(|g| (g, c))).collect::<Option<_>>()?;
+        let (first, _) = *srcs.first()?;
+        let mix = |pick: &dyn Fn(&GalerkinGapFlow) -> &Vec<C64>| -> Vec<C64> {
+            let mut out = vec![C64::new(0.0, 0.0); pick(first).len()];
+            for &(g, c) in &srcs {
+                for (o, v) in out.iter_mut().zip(pick(g)) {
+                    *o += v * c;
+                }
+            }
+            out
+        };
+        let gravity = nodes[w[0].0].geometry.gravity;
+        Some(GalerkinGapFlow {
+            projections: first.projections.clone(),
+            half_width: first.half_width,
+            gap_length: first.gap_length,
+            depth: first.depth,
+            nu: omega * omega / gravity,
+            even_scatter: mix(&|g| &g.even_scatter),
+            odd_scatter: mix(&|g| &g.odd_scatter),
+            odd_radiation: mix(&|g| &g.odd_radiation),
+        })
+    }
+}
+
 impl GapSource for GalerkinGapFlow {
     fn flows(&self, modes: usize) -> (GapFlow, GapFlow) {
         let modes = modes.max(1);
@@ -557,6 +589,10 @@ impl GapSource for GalerkinGapFlow {
             }
         }
         Some(out)
+    }
+
+    fn as_galerkin(&self) -> Option<&GalerkinGapFlow> {
+        Some(self)
     }
 
     fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
