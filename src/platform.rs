@@ -841,8 +841,11 @@ pub fn layer_grid(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 /// layers of its converged Rd, until the refined grid for the new Rd is the
 /// one it was solved on (a depends on Rd), so the reported Rd is a fixed
 /// point on `layer_grid(grid, rd)`.
-fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, mut p: PointResponse) -> PointResponse {
+/// `full` gives the solution with its whole gap flow (`fluid` may be lean,
+/// [`respond_prepared_extending`]; only `fluid.omega` is read from it).
+fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::borrow::Cow<'a, FluidSolution>, setup: &DynamicSetup, grid: &TetherGrid, mut p: PointResponse) -> PointResponse {
     let mut used: Option<TetherGrid> = None;
+    let mut whole: Option<std::borrow::Cow<'a, FluidSolution>> = None;
     for _ in 0..6 {
         if !p.converged() {
             return p;
@@ -856,7 +859,8 @@ fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &Teth
         if same {
             return p;
         }
-        p = respond_direct(fluid, setup, next.as_ref().unwrap_or(grid), Some(p.rd));
+        let f = whole.get_or_insert_with(full);
+        p = respond_direct(f, setup, next.as_ref().unwrap_or(grid), Some(p.rd));
         used = next;
     }
     p
@@ -869,7 +873,7 @@ fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &Teth
 /// layers of the strings at the converged Rd, the point is re-solved on a
 /// refined grid ([`layer_grid`]).
 pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
-    with_resolved_layers(fluid, setup, grid, respond_direct(fluid, setup, grid, start))
+    with_resolved_layers(fluid, &|| std::borrow::Cow::Borrowed(fluid), setup, grid, respond_direct(fluid, setup, grid, start))
 }
 
 fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
@@ -885,11 +889,31 @@ fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 /// Solves the response at one period on prepared tether tables (fast path;
 /// falls back to [`respond`] where the mode expansion is not valid).
 pub fn respond_prepared(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
+    respond_prepared_extending(fluid, fluid.gap_modes(), setup, grid, tables, start)
+}
+
+/// [`respond_prepared`] for a solution that may hold fewer gap modes than
+/// the `modes` its tables were built with (a lean Galerkin solution,
+/// [`crate::fluid::FluidProblem::solve_lean`]): the prepared path reads
+/// only the tables and the solution's scalars; the direct fallbacks (mode
+/// expansion invalid, end layers unresolved) run on a copy extended to
+/// `modes` ([`FluidSolution::ensure_gap_modes`]), so the result is the one
+/// of the whole solution.
+pub fn respond_prepared_extending(fluid: &FluidSolution, modes: usize, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
+    let full = || -> std::borrow::Cow<'_, FluidSolution> {
+        if fluid.gap_modes() == modes || fluid.gap_source.is_none() {
+            std::borrow::Cow::Borrowed(fluid)
+        } else {
+            let mut f = fluid.clone();
+            f.ensure_gap_modes(modes);
+            std::borrow::Cow::Owned(f)
+        }
+    };
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_prepared(fluid, setup, tables, grid));
     match iterate(setup, start, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
-        Ok(Some(it)) => with_resolved_layers(fluid, setup, grid, finish(fluid, setup, out, it)),
-        Ok(None) => respond(fluid, setup, grid, start),
+        Ok(Some(it)) => with_resolved_layers(fluid, &full, setup, grid, finish(fluid, setup, out, it)),
+        Ok(None) => respond(&full(), setup, grid, start),
         Err(_) => out,
     }
 }

@@ -20,7 +20,7 @@ use crate::fluid::{FluidPlanner, FluidSolution};
 use crate::params::FluidMethod;
 use crate::tether::prepared::PreparedFlow;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{respond, respond_prepared, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
+use crate::platform::{respond, respond_prepared, respond_prepared_extending, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
 use crate::tether::TetherGrid;
 use serde::Serialize;
 
@@ -310,6 +310,9 @@ pub struct Solver {
     /// The fluid problem of the last geometry and the gap-Bessel table: every
     /// cache under the fluid solutions lives here, none in a `static`.
     planner: FluidPlanner,
+    /// Gap modes the public [`Solver::fluid`] view holds (lean Galerkin
+    /// solutions are extended to it there).
+    full_modes: usize,
     /// Number of single-period fluid problems solved so far.
     pub fluid_solves: u64,
     /// Number of curve evaluations that reused the cached fluid solutions.
@@ -326,7 +329,22 @@ impl Solver {
     }
 
     /// Solves (or reuses) the fluid problem for `geometry` at `periods`.
+    /// Galerkin solutions hold the gap modes of the last curve's inset
+    /// (before any curve: those of [`FluidProblem::solve`]).
     pub fn fluid(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<&[FluidSolution], ParamError> {
+        self.fluid_lean(geometry, periods)?;
+        let modes = self.full_modes;
+        for f in self.fluid.iter_mut() {
+            f.ensure_gap_modes(modes);
+        }
+        Ok(&self.fluid)
+    }
+
+    /// [`Solver::fluid`] with Galerkin solutions left lean
+    /// ([`crate::fluid::LEAN_GAP_MODES`] gap modes; [`Solver::curve`] takes
+    /// their tether tables from the basis tables and extends a copy only
+    /// where a direct path needs the flow).
+    fn fluid_lean(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<(), ParamError> {
         geometry.validate()?;
         validate_periods(periods)?;
         if self.geometry.as_ref() == Some(geometry) && self.periods == periods {
@@ -370,8 +388,13 @@ impl Solver {
                 }
             }
             if self.fit.is_none() {
-                self.fluid = periods.iter().map(|&t| problem.solve(t)).collect();
+                self.fluid = periods.iter().map(|&t| problem.solve_lean(t)).collect();
                 self.fluid_solves += periods.len() as u64;
+            }
+            // What FluidProblem::solve would hold (the public view).
+            self.full_modes = self.fluid[0].wanted_gap_modes(0.1).max(self.fluid[0].gap_modes());
+            if self.fluid[0].gap_source.is_none() {
+                self.full_modes = self.fluid[0].gap_modes();
             }
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
@@ -380,7 +403,7 @@ impl Solver {
             self.prepared.clear();
             self.prepared_inset = None;
         }
-        Ok(&self.fluid)
+        Ok(())
     }
 
     /// Hydrodynamic coefficients at `periods`.
@@ -388,19 +411,25 @@ impl Solver {
         if !(water_density.is_finite() && water_density > 0.0 && water_density <= 1e5) {
             return Err(ParamError { parameter: "water_density", message: format!("{water_density} kg/m³ is out of range; valid range is (0, 100000] kg/m³") });
         }
-        Ok(self.fluid(geometry, periods)?.iter().map(|f| hydro_point(f, water_density)).collect())
+        self.fluid_lean(geometry, periods)?;
+        Ok(self.fluid.iter().map(|f| hydro_point(f, water_density)).collect())
     }
 
     /// The response curve at `periods`, with and without tether drag.
     pub fn curve(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64]) -> Result<Vec<CurvePoint>, ParamError> {
         geometry.validate()?;
         dynamics.validate(geometry)?;
-        self.fluid(geometry, periods)?;
+        self.fluid_lean(geometry, periods)?;
         let setup = DynamicSetup::new(geometry, dynamics);
         // Interpolated Galerkin solutions carry their combined interface
         // coefficients (a gap source), so they take the exact path below:
-        // gap modes extended per solution, tables from the basis tables.
+        // tables from the basis tables.
         let node_tables = self.fit.is_some() && self.fluid[0].gap_source.is_none();
+        // Galerkin (exact or interpolated): the solutions stay lean; the
+        // first one holds the wanted modes (the basis tables and the grid
+        // are sized by it), the others are extended only where a direct
+        // path needs them (respond_prepared_extending).
+        let lean = self.fluid[0].gap_source.is_some();
         if let (Some(fit), true) = (&mut self.fit, node_tables) {
             // Extend the nodes, then interpolate again (the weights stay).
             let wanted = fit.nodes[0].wanted_gap_modes(dynamics.inset);
@@ -412,6 +441,10 @@ impl Solver {
                 self.prepared.clear();
                 self.node_prepared.clear();
             }
+        } else if lean {
+            let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
+            self.fluid[0].ensure_gap_modes(wanted);
+            self.full_modes = wanted;
         } else {
             let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
             for f in self.fluid.iter_mut() {
@@ -463,7 +496,7 @@ impl Solver {
             } else {
                 &self.prepared[i]
             };
-            let p = respond_prepared(f, &setup, grid, tables, start);
+            let p = respond_prepared_extending(f, modes, &setup, grid, tables, start);
             if p.converged() {
                 self.warm_prev[i] = self.warm[i];
                 self.warm[i] = Some(p.rd);
@@ -494,7 +527,7 @@ impl Solver {
         // A single-period fluid solve for an off-grid period keeps the cache of
         // the curve intact.
         let mut fluid = if idx < periods.len() {
-            self.fluid(geometry, periods)?;
+            self.fluid_lean(geometry, periods)?;
             match self.exact_cached(idx) {
                 Some(f) => f,
                 None => {

@@ -109,3 +109,51 @@ fn solver_caches_are_its_own_and_match_the_pure_solve() {
     assert_eq!(f.geometry, other_n);
     same(&f, &fluid::solve(&other_n, periods[0]));
 }
+
+/// A lean Galerkin solution (the sweep's cache holds its gap flow with
+/// LEAN_GAP_MODES modes) extended to the full count is the full solve, and
+/// its other fields are bitwise those of the full solve; the sweep's curve
+/// (lean cache, tables from the basis) equals per-period direct responses on
+/// full solutions.
+#[test]
+fn lean_galerkin_solutions_extend_to_the_full_solve_and_give_the_same_curve() {
+    use tlp_surge::fluid::{FluidProblem, LEAN_GAP_MODES};
+    use tlp_surge::params::Geometry;
+    use tlp_surge::platform::{respond, DynamicSetup};
+    use tlp_surge::sweep::Interpolation;
+    use tlp_surge::tether::TetherGrid;
+    let g = Geometry::default();
+    let problem = FluidProblem::new(&g);
+    for t in [2.5, 7.0, 19.0] {
+        let full = problem.solve(t);
+        let mut lean = problem.solve_lean(t);
+        assert_eq!(lean.gap_modes(), LEAN_GAP_MODES);
+        assert!(full.gap_modes() > LEAN_GAP_MODES);
+        assert_eq!(lean.gap_scatter.left[..], full.gap_scatter.left[..LEAN_GAP_MODES]);
+        assert_eq!((lean.excitation, lean.radiation, lean.scatter_reflected, lean.radiation_transmitted), (full.excitation, full.radiation, full.scatter_reflected, full.radiation_transmitted));
+        assert!(lean.ensure_gap_modes(full.gap_modes()));
+        assert_eq!(lean.gap_scatter, full.gap_scatter);
+        assert_eq!(lean.gap_radiation, full.gap_radiation);
+    }
+    // The curve against the direct path (every gap mode summed at every
+    // iteration) on full solutions: the same fixed points to the drag
+    // iteration's tolerance.
+    let d = Dynamics { inset: 0.3, ..Dynamics::default() };
+    let periods: Vec<f64> = (0..12).map(|i| 2.0 + 1.5 * i as f64).collect();
+    let mut s = Solver::new();
+    s.interpolation = Interpolation::Exact;
+    let c = s.curve(&g, &d, &periods).unwrap();
+    let setup = DynamicSetup::new(&g, &d);
+    for (p, &t) in c.iter().zip(&periods) {
+        let mut f = problem.solve(t);
+        f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        let grid = TetherGrid::new(g.gap(), f.gap_modes());
+        let r = respond(&f, &setup, &grid, None);
+        assert!(r.converged(), "T = {t}");
+        let (x, y) = (p.response.unwrap(), r.surge.norm() / d.amplitude);
+        assert!((x - y).abs() <= 1e-8 * y, "T = {t}: {x} vs {y}");
+    }
+    // The public view holds the full flows.
+    let view = s.fluid(&g, &periods).unwrap();
+    assert!(view.iter().all(|f| f.gap_modes() == f.wanted_gap_modes(d.inset)));
+}

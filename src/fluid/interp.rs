@@ -343,16 +343,23 @@ impl FrequencyFit {
             solve(x, &mut nodes, &mut xs);
         }
         let mut round = 0usize;
-        loop {
-            // Groups and scales over every node so far.
-            let gs: Vec<Vec<Vec<C64>>> = nodes.iter().map(groups).collect();
-            let ng = gs[0].len();
-            let mut scale = vec![0.0f64; ng];
-            for grp in &gs {
-                for (sc, v) in scale.iter_mut().zip(grp) {
-                    *sc = v.iter().map(|z| z.norm()).fold(*sc, f64::max);
+        // Groups of every node (computed once per node) and the squared
+        // largest modulus of each group over the nodes so far.
+        let mut gs: Vec<Vec<Vec<C64>>> = Vec::new();
+        let mut scale2: Vec<f64> = Vec::new();
+        let add_groups = |nodes: &[FluidSolution], gs: &mut Vec<Vec<Vec<C64>>>, scale2: &mut Vec<f64>| {
+            for f in &nodes[gs.len()..] {
+                let g = groups(f);
+                scale2.resize(g.len(), 0.0);
+                for (sc, v) in scale2.iter_mut().zip(&g) {
+                    *sc = v.iter().map(|z| z.norm_sqr()).fold(*sc, f64::max);
                 }
+                gs.push(g);
             }
+        };
+        loop {
+            add_groups(&nodes, &mut gs, &mut scale2);
+            let scale: Vec<f64> = scale2.iter().map(|s| s.sqrt()).collect();
             let rows: Vec<Vec<f64>> = gs.iter().map(|gr| fit_rows(gr, &scale, opts.tol, opts.gap_tol)).collect();
             let start: Vec<usize> = fit.support.iter().map(|s| s.0).collect();
             let sup = aaa(&xs, &rows, 0.1 * opts.tol, (3 * xs.len() / 4).max(1), &start);
@@ -370,26 +377,24 @@ impl FrequencyFit {
                 solve(x, &mut nodes, &mut xs);
             }
             // Compare at the checks (scales including them).
-            for f in &nodes[from..] {
-                for (sc, v) in scale.iter_mut().zip(groups(f)) {
-                    *sc = v.iter().map(|z| z.norm()).fold(*sc, f64::max);
-                }
-            }
-            let mut worst = 0.0f64;
+            add_groups(&nodes, &mut gs, &mut scale2);
+            let mut worst2 = 0.0f64;
             for (ci, &x) in checks.iter().enumerate() {
-                let exact = groups(&nodes[from + ci]);
+                let exact = &gs[from + ci];
                 let c = rational_coefficients(&fit.support, x);
                 for (gi, grp) in exact.iter().enumerate() {
-                    if scale[gi] == 0.0 {
+                    if scale2[gi] == 0.0 {
                         continue;
                     }
                     let t = if gi >= FIRST_GAP_GROUP { opts.gap_tol } else { opts.tol };
+                    let inv = 1.0 / (scale2[gi] * t * t);
                     for (vi, v) in grp.iter().enumerate() {
                         let p: C64 = fit.support.iter().zip(&c).map(|(s, w)| gs[s.0][gi][vi] * *w).sum();
-                        worst = worst.max((p - v).norm() / scale[gi] / t);
+                        worst2 = worst2.max((p - v).norm_sqr() * inv);
                     }
                 }
             }
+            let worst = worst2.sqrt();
             if worst <= 1.0 {
                 match pole_free(&fit.support, xa.min(xb), xa.max(xb)) {
                     None => {
@@ -458,7 +463,10 @@ pub fn combine(nodes: &[FluidSolution], w: &[(usize, f64)], period: f64, omega: 
     let k = waves::propagating_wavenumber(omega, g.depth, g.gravity);
     let zero = C64::new(0.0, 0.0);
     let sum = |f: &dyn Fn(&FluidSolution) -> C64| -> C64 { w.iter().map(|&(j, c)| f(&nodes[j]) * c).sum() };
-    let modes = first.gap_modes();
+    let source = super::galerkin::GalerkinGapFlow::combination(nodes, w, omega).map(|g| std::sync::Arc::new(g) as std::sync::Arc<dyn super::GapSource>);
+    // With a gap source the combined flow is held lean (it extends from
+    // the combined coefficients, `FluidSolution::ensure_gap_modes`).
+    let modes = if source.is_some() { first.gap_modes().min(super::LEAN_GAP_MODES) } else { first.gap_modes() };
     let flow = |pick: &dyn Fn(&FluidSolution) -> &GapFlow| -> GapFlow {
         let mut out = GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] };
         for &(j, c) in w {
@@ -490,6 +498,6 @@ pub fn combine(nodes: &[FluidSolution], w: &[(usize, f64)], period: f64, omega: 
         gap_radiation: flow(&|f| &f.gap_radiation),
         geometry: g,
         outer: propagating_outer(k, sr, st, rr, rt),
-        gap_source: super::galerkin::GalerkinGapFlow::combination(nodes, w, omega).map(|g| std::sync::Arc::new(g) as std::sync::Arc<dyn super::GapSource>),
+        gap_source: source,
     }
 }

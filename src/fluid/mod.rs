@@ -103,6 +103,12 @@ pub trait GapSource: Send + Sync + std::fmt::Debug {
     }
 }
 
+/// Gap modes a lean solution holds ([`FluidProblem::solve_lean`]): the
+/// sweep keeps Galerkin solutions lean (their tether tables come from the
+/// basis tables and the interface coefficients) and extends a copy where a
+/// direct path needs the whole flow.
+pub const LEAN_GAP_MODES: usize = 16;
+
 /// Modal amplitudes of the outer regions, both problems (scattering per unit
 /// A, radiation per unit S), in the vertical modes Z̃_n of [`waves`]:
 /// * region I (x < -b): `ψ = A e^{ikx} + Σ_n a_n Z̃_n(z) e^{K_n(x+b)}`
@@ -357,6 +363,17 @@ impl FluidProblem {
         match self {
             FluidProblem::Plain(g) => split::solve(g, period),
             FluidProblem::Galerkin(p) => p.solve(period),
+        }
+    }
+
+    /// [`FluidProblem::solve`] with a lean gap flow where the solver can
+    /// extend it later ([`FluidSolution::ensure_gap_modes`]): Galerkin holds
+    /// [`LEAN_GAP_MODES`] modes (the rest of the solution is bitwise the
+    /// same); plain matching is unchanged (its N modes are its unknowns).
+    pub fn solve_lean(&self, period: f64) -> FluidSolution {
+        match self {
+            FluidProblem::Plain(g) => split::solve(g, period),
+            FluidProblem::Galerkin(p) => p.solve_with_gap_modes(period, Some(LEAN_GAP_MODES)),
         }
     }
 }

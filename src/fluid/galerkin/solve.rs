@@ -306,8 +306,18 @@ impl GalerkinProblem {
         (outer, vsum, wself)
     }
 
-    /// Solves the fluid problem at `period` (s).
+    /// Solves the fluid problem at `period` (s); the gap flow is held with
+    /// the modes a tether at 0.1 m inset needs ([`wanted_gap_modes`]).
     pub fn solve(&self, period: f64) -> FluidSolution {
+        self.solve_with_gap_modes(period, None)
+    }
+
+    /// [`GalerkinProblem::solve`] holding `modes` gap modes (None: as
+    /// `solve`). Every mode is a projection of the same interface
+    /// coefficients, so fewer modes change nothing else; a lean solution
+    /// ([`crate::fluid::LEAN_GAP_MODES`]) saves the projections (≈ 0.15 ms
+    /// per period at 1000 modes) where tether tables come from the basis.
+    pub fn solve_with_gap_modes(&self, period: f64, modes: Option<usize>) -> FluidSolution {
         let geo = &self.geometry;
         let (h, d, b, l, g) = (geo.depth, geo.draft, geo.half_width, geo.gap(), geo.gravity);
         let nf = self.funcs.len();
@@ -357,7 +367,7 @@ impl GalerkinProblem {
         let excitation = i2g * (-phase * wall1 - v_dot(&alpha_o));
         let radiation = i2g * (-v_dot(&alpha_r) - i1 * nu * w_self);
         let source = GalerkinGapFlow { projections: self.projections.clone(), half_width: b, gap_length: l, depth: h, nu, even_scatter: alpha_e, odd_scatter: alpha_o, odd_radiation: alpha_r };
-        let count = source.wanted_modes(0.1);
+        let count = modes.unwrap_or_else(|| source.wanted_modes(0.1)).max(1);
         let (gs, gr) = source.flows(count);
         FluidSolution {
             period,
