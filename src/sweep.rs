@@ -241,25 +241,120 @@ fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedF
     out
 }
 
+/// a + sign·b for tables on the same grid (sign ±1).
+fn add_flows(a: &PreparedFlow, b: &PreparedFlow, sign: f64) -> PreparedFlow {
+    let mut out = a.clone();
+    for (o, v) in out.low.iter_mut().zip(&b.low) {
+        *o += v * sign;
+    }
+    for r in 0..2 {
+        for (o, v) in out.nodes[r].iter_mut().zip(&b.nodes[r]) {
+            *o += v * sign;
+        }
+        for (o, v) in out.tail_nodes[r].iter_mut().zip(&b.tail_nodes[r]) {
+            *o += v * sign;
+        }
+    }
+    for p in 0..crate::tether::prepared::TAIL_TERMS {
+        out.tail_bottom[p] += b.tail_bottom[p] * sign;
+        out.tail_top[p] += b.tail_top[p] * sign;
+    }
+    out
+}
+
+/// -t (bitwise: tabulation is linear and rounding is symmetric).
+fn negated(t: &PreparedFlow) -> PreparedFlow {
+    let mut out = t.clone();
+    out.low.iter_mut().for_each(|v| *v = -*v);
+    for r in 0..2 {
+        out.nodes[r].iter_mut().for_each(|v| *v = -*v);
+        out.tail_nodes[r].iter_mut().for_each(|v| *v = -*v);
+    }
+    out.tail_bottom.iter_mut().chain(out.tail_top.iter_mut()).for_each(|v| *v = -*v);
+    out
+}
+
 /// Tether tables of each basis flow of a Galerkin geometry
 /// ([`crate::fluid::GapSource::basis_flows`]) at both tethers; per period
 /// the tables are Σ (-g/σ) s_i (table i), radiation likewise with r_i.
+///
+/// The tethers sit symmetrically (x = ∓(b - ε)) and each basis flow is even
+/// or odd in x, so its ∂ψ/∂x modes at the second tether are bitwise ± those
+/// at the first (checked, `signs`): the second tether's basis tables are
+/// then ± the first's, and per period the flows are P ± Q with P (Q) the
+/// mix over the basis flows of sign + (-): one pass over the basis tables
+/// for both tethers instead of two.
 struct BasisTables {
     /// [tether][basis function].
     tables: [Vec<PreparedFlow>; 2],
     /// Whether the radiation tables agree bitwise at both tethers.
     radiation_shared: bool,
+    /// Sign of each basis flow's tables at the second tether against the
+    /// first, when every one is ±1 bitwise.
+    signs: Option<Vec<f64>>,
 }
 
 impl BasisTables {
     fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
         let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
         let (b, l) = (f.geometry.half_width, f.geometry.gap());
-        let at = |x: f64| -> Vec<PreparedFlow> { basis.iter().map(|g| PreparedFlow::new(grid, &g.dpsi_dx(x, b, l))).collect() };
-        let tables = [at(-b + inset), at(b - inset)];
+        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
+        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(b - inset, b, l)).collect();
+        let signs: Option<Vec<f64>> = d1
+            .iter()
+            .zip(&d2)
+            .map(|(p, q)| {
+                if p == q {
+                    Some(1.0)
+                } else if p.iter().zip(q).all(|(x, y)| *x == -*y) {
+                    Some(-1.0)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::new(grid, u)).collect();
+        let t2: Vec<PreparedFlow> = match &signs {
+            Some(sg) => t1.iter().zip(sg).map(|(t, &s)| if s > 0.0 { t.clone() } else { negated(t) }).collect(),
+            None => d2.iter().map(|u| PreparedFlow::new(grid, u)).collect(),
+        };
+        let tables = [t1, t2];
         let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
         let radiation_shared = tables[0].iter().zip(&tables[1]).zip(&r).all(|((p, q), c)| c.norm() == 0.0 || (p.nodes == q.nodes && p.tail_nodes == q.tail_nodes && p.low == q.low));
-        Some(BasisTables { tables, radiation_shared })
+        Some(BasisTables { tables, radiation_shared, signs })
+    }
+
+    /// Both tethers' flows for coefficients `c` (see the type's header).
+    fn pair(&self, c: &[num_complex::Complex64], shared: bool) -> (PreparedFlow, PreparedFlow) {
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        match &self.signs {
+            Some(sg) if !shared => {
+                let plus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s > 0.0 { v } else { zero }).collect();
+                let minus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s < 0.0 { v } else { zero }).collect();
+                let (any_p, any_m) = (plus.iter().any(|v| *v != zero), minus.iter().any(|v| *v != zero));
+                match (any_p, any_m) {
+                    (_, false) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        (p.clone(), p)
+                    }
+                    (false, true) => {
+                        let q = mix_flows(&self.tables[0], &minus);
+                        let n = negated(&q);
+                        (q, n)
+                    }
+                    (true, true) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        let q = mix_flows(&self.tables[0], &minus);
+                        (add_flows(&p, &q, 1.0), add_flows(&p, &q, -1.0))
+                    }
+                }
+            }
+            _ => {
+                let one = mix_flows(&self.tables[0], c);
+                let two = if shared { one.clone() } else { mix_flows(&self.tables[1], c) };
+                (one, two)
+            }
+        }
     }
 
     fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
@@ -267,9 +362,9 @@ impl BasisTables {
         let scale = -f.geometry.gravity / f.omega;
         let s: Vec<_> = s.iter().map(|c| c * scale).collect();
         let r: Vec<_> = r.iter().map(|c| c * scale).collect();
-        let rad1 = mix_flows(&self.tables[0], &r);
-        let rad2 = if self.radiation_shared { rad1.clone() } else { mix_flows(&self.tables[1], &r) };
-        Some(PreparedTethers { flows: [[mix_flows(&self.tables[0], &s), rad1], [mix_flows(&self.tables[1], &s), rad2]] })
+        let (rad1, rad2) = self.pair(&r, self.radiation_shared);
+        let (sc1, sc2) = self.pair(&s, false);
+        Some(PreparedTethers { flows: [[sc1, rad1], [sc2, rad2]] })
     }
 }
 

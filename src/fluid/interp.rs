@@ -329,7 +329,7 @@ impl FrequencyFit {
         let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| {
             // The range ends exactly as given.
             let omega = if x == xa { lo } else if x == xb { hi } else { omega_of(x, h, g) };
-            let mut f = problem.solve(two_pi / omega);
+            let mut f = problem.solve_lean(two_pi / omega);
             prepare(&mut f);
             nodes.push(f);
             xs.push(x);
