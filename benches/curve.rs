@@ -36,6 +36,15 @@ fn curves(c: &mut Criterion) {
     // The converged default: Galerkin M = 9 (gap modes sized by the inset).
     let g = Geometry::default();
     group.bench_function("galerkin_full_recompute_M9", |b| b.iter(|| Solver::new().curve(black_box(&g), &d, &periods).unwrap()));
+    // The same with every period solved exactly (no frequency interpolation):
+    // what the interpolation saves, in the same run.
+    group.bench_function("galerkin_full_recompute_M9_exact", |b| {
+        b.iter(|| {
+            let mut s = Solver::new();
+            s.interpolation = tlp_surge::sweep::Interpolation::Exact;
+            s.curve(black_box(&g), &d, &periods).unwrap()
+        })
+    });
     let mut s = Solver::new();
     s.curve(&g, &d, &periods).unwrap();
     let mut i = 0u32;

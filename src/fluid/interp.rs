@@ -34,11 +34,20 @@
 //! exactly and compared with the fit; it passes when every quantity group
 //! (each complex scalar group; each gap flow, all its modes) agrees to `tol`
 //! (gap flows `gap_tol`) relative to the group's largest modulus over the
-//! nodes, and the fit has no pole in the range (support weights alternate in
-//! sign, Berrut's condition, and the Lebesgue sum Σ|c_j| stays below 1e3 on
-//! a fine probe of the range). A failed check adds its points to the samples
-//! and the fit is redone, until `max_solves`; then `converged` is false and
-//! the caller solves every period exactly.
+//! nodes, and the fit has no pole in the range: finite nonzero weights and
+//! the Lebesgue sum Σ|c_j| below 1e3 on [`PROBE_POINTS`] + 1 probe points
+//! (a spike adds an exact sample at it: a sample next to a spurious pole
+//! removes it). A failed check adds its points to the samples and the fit is
+//! redone, until `max_solves`; then `converged` is false and the caller
+//! solves every period exactly. Between probe points a pole can still sit
+//! near a requested period: the Solver evaluates [`FrequencyFit::lebesgue`]
+//! at each and solves a period exactly where it passes the bound.
+//!
+//! Nodes are solved lean ([`FluidProblem::solve_lean`]: Galerkin holds 16
+//! gap modes), so the check compares the first 16 modes of each gap flow;
+//! every mode is the same linear map of the interface coefficients, which an
+//! interpolated Galerkin solution carries combined (below), and the tests
+//! compare whole curves (the tether drag sums every mode) with exact solves.
 //!
 //! Interpolated solutions of the Galerkin solver carry a gap source with the
 //! combined interface coefficients Σ c_j α_j (the gap flow is linear in them,
@@ -48,14 +57,20 @@
 //! [`crate::field`] is solved exactly at its period. k and c_g are computed
 //! exactly at every σ (they are cheap).
 //!
-//! Cost (measured, base case, Galerkin M = 9, 2–20 s): about 30–40 exact
-//! solves (checks included) instead of 159 for the Chebyshev panels in σ this
-//! replaced; the AAA steps cost well under one solve.
+//! Cost (measured, tests/interp.rs, Galerkin M = 9): 2–20 s 45 exact solves
+//! (checks included; 25 support nodes), 20–60 s 21, shallow 37, deep draft
+//! 45, 2–60 s 89, instead of 159 over 2–20 s for the Chebyshev panels in σ
+//! this replaced; the AAA steps, checks and probe cost about 20 solves.
 //!
 //! Known failure modes: a range with structure finer than the sample budget
-//! (short waves over a shallow draft, the thin body at the Galerkin noise
-//! floor) makes the check fail until `max_solves`; the fit then reports
-//! `converged = false` and the caller solves every period exactly.
+//! (0.5–2 s on the base case, the thin body: the Galerkin noise floor)
+//! makes the check fail until `max_solves` (93–94 solves); the fit then
+//! reports `converged = false` and the caller solves every period exactly
+//! (those solves are wasted). Plain matching's gap flows are smooth and
+//! enter the drag directly: with the default `gap_tol` (3e-4) its drag curve
+//! is off by ~5e-8, so a plain fit wants `gap_tol` 1e-8 (tests/interp.rs).
+//! No panic path: an empty or degenerate Loewner matrix gives unit weights
+//! (and a failed check), non-finite weights fail the pole check.
 
 use super::{propagating_outer, FluidProblem, FluidSolution, GapFlow};
 use crate::waves;
@@ -302,7 +317,7 @@ fn pole_free(support: &[(usize, f64, f64)], lo: f64, hi: f64) -> Option<f64> {
 }
 
 /// Points of the pole probe over the range (uniform in x).
-const PROBE_POINTS: usize = 8192;
+pub const PROBE_POINTS: usize = 8192;
 
 /// x = ln k(σ) of the fit.
 fn log_k(omega: f64, depth: f64, gravity: f64) -> f64 {
