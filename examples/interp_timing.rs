@@ -1,6 +1,7 @@
 //! Ratios of the 200-period curve paths in one run (interleaved, median of
 //! `reps` rounds): Galerkin full recompute interpolated (the default) and
-//! exact per period, plain N = 15, and the dynamics-only changes.
+//! exact per period, plain N = 15 (exact, and interpolated as an option),
+//! and the dynamics-only changes.
 //! `cargo run --release --example interp_timing -- 15`
 use std::time::Instant;
 use tlp_surge::params::{period_range, Dynamics, FluidMethod, Geometry};
@@ -12,7 +13,7 @@ fn main() {
     let d = Dynamics::default();
     let g = Geometry::default();
     let gp = Geometry { modes: 15, method: FluidMethod::Plain, ..Geometry::default() };
-    let names = ["galerkin_full_interp", "galerkin_full_exact", "plain_full_N15", "galerkin_dynamics", "plain_dynamics"];
+    let names = ["galerkin_full_interp", "galerkin_full_exact", "plain_full_N15", "galerkin_dynamics", "plain_dynamics", "plain_full_N15_interp"];
     let mut t = vec![Vec::new(); names.len()];
     let (mut sg, mut sp) = (Solver::new(), Solver::new());
     sg.curve(&g, &d, &p).unwrap();
@@ -39,8 +40,14 @@ fn main() {
                 3 => {
                     sg.curve(&g, &dd, &p).unwrap();
                 }
-                _ => {
+                4 => {
                     sp.curve(&gp, &dd, &p).unwrap();
+                }
+                _ => {
+                    // Plain matching interpolated (its gap flows held to 1e-8).
+                    let mut s = Solver::new();
+                    s.interpolation = Interpolation::With(tlp_surge::fluid::interp::InterpOptions { gap_tol: 1e-8, ..Default::default() });
+                    s.curve(&gp, &d, &p).unwrap();
                 }
             }
             v.push(t0.elapsed().as_secs_f64() * 1e3);
@@ -61,4 +68,5 @@ fn main() {
     println!("galerkin_full_exact / plain_full_N15  = {:.2}", med[1] / med[2]);
     println!("galerkin_dynamics / plain_full_N15    = {:.2}", med[3] / med[2]);
     println!("plain_dynamics / plain_full_N15       = {:.3}", med[4] / med[2]);
+    println!("plain_full_N15_interp / plain_full_N15 = {:.2}", med[5] / med[2]);
 }

@@ -425,7 +425,7 @@ impl Solver {
 
     /// Solves (or reuses) the fluid problem for `geometry` at `periods`.
     /// Galerkin solutions hold the gap modes of the last curve's inset
-    /// (before any curve: those of [`FluidProblem::solve`]).
+    /// (before any curve: those of [`crate::fluid::FluidProblem::solve`]).
     pub fn fluid(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<&[FluidSolution], ParamError> {
         self.fluid_lean(geometry, periods)?;
         let modes = self.full_modes;

@@ -471,7 +471,7 @@ impl FrequencyFit {
     }
 }
 
-/// Σ c_j nodes[j] for the fields the dynamics reads (see [`FrequencyFit::solution`]).
+/// `Σ c_j nodes[j]` for the fields the dynamics reads (see [`FrequencyFit::solution`]).
 pub fn combine(nodes: &[FluidSolution], w: &[(usize, f64)], period: f64, omega: f64) -> FluidSolution {
     let first = &nodes[w[0].0];
     let g = first.geometry;
