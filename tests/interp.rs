@@ -165,3 +165,24 @@ fn the_check_adds_nodes_where_a_wide_range_needs_them_and_without_it_the_fit_fai
     assert!(err[0] <= 1e-8, "checked fit off by {:e}", err[0]);
     assert!(err[1] > 1e-6, "the unchecked fit should be far off, is {:e}", err[1]);
 }
+
+/// A sample set whose Loewner SVD does not converge (16 + 1 first samples
+/// over 2-20 s met it; nalgebra's `svd` then iterated forever): the fit
+/// returns within its budget, and a fit it reports converged is accurate.
+#[test]
+fn a_loewner_svd_that_does_not_converge_ends_the_fit_within_its_budget() {
+    let g = Geometry::default();
+    let problem = FluidProblem::new(&g);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let opts = InterpOptions { first_degree: 16, ..InterpOptions::default() };
+    let fit = FrequencyFit::new(&problem, two_pi / 20.0, two_pi / 2.0, &opts, &|_| {});
+    assert!(fit.solves() <= opts.max_solves);
+    eprintln!("first_degree 16: converged {}, {} solves", fit.converged, fit.solves());
+    if fit.converged {
+        for i in 0..40 {
+            let t = 2.0 + 18.0 * (i as f64 + 0.37) / 40.0;
+            let (e, f) = (problem.solve(t), fit.solution(t));
+            assert!((f.excitation - e.excitation).norm() <= 1e-8 * e.excitation.norm(), "T = {t}");
+        }
+    }
+}

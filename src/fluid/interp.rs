@@ -220,6 +220,9 @@ fn rational_coefficients(support: &[(usize, f64, f64)], x: f64) -> Vec<f64> {
     c
 }
 
+/// Most QR sweeps of the Loewner SVD before it counts as failed.
+const SVD_MAX_SWEEPS: usize = 1000;
+
 /// Smallest right singular vector of the Loewner matrix of support `sup`
 /// over the other samples (thin QR, then the SVD of its triangle).
 fn loewner_weights(x: &[f64], f: &[Vec<f64>], sup: &[usize]) -> Vec<f64> {
@@ -238,8 +241,16 @@ fn loewner_weights(x: &[f64], f: &[Vec<f64>], sup: &[usize]) -> Vec<f64> {
             }
         }
     }
+    // A non-finite entry (coincident samples) or an SVD that does not
+    // converge (nalgebra's `svd` would iterate forever; `try_svd` caps the
+    // sweeps): unit weights, and the check fails.
+    if a.iter().any(|v| !v.is_finite()) {
+        return vec![1.0; m];
+    }
     let r = if a.nrows() > m { a.qr().r() } else { a };
-    let svd = r.svd(false, true);
+    let Some(svd) = r.try_svd(false, true, f64::EPSILON, SVD_MAX_SWEEPS) else {
+        return vec![1.0; m];
+    };
     match (svd.v_t, svd.singular_values.len() == m) {
         (Some(vt), true) => {
             let imin = (0..m).min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j])).unwrap_or(0);
