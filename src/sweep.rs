@@ -157,10 +157,14 @@ pub enum Interpolation {
 }
 
 /// Fewest periods for which [`Interpolation::Auto`] interpolates. Measured
-/// (docs/model.md §11.6): over 2-20 s the rational fit needs ≈ 30-40 exact
-/// solves (checks included), and a fit may spend at most half the periods
-/// (else every period is solved exactly), so sweeps from about 100 periods
-/// gain; shorter ones are solved exactly.
+/// (docs/model.md §11.6): over 2-20 s the rational fit needs 45 exact solves
+/// (checks included; 20-60 s 21, 2-60 s 89), and a fit may spend at most
+/// half the periods (else every period is solved exactly), so sweeps from
+/// about 100 periods gain (200 periods: 45 solves, the geometry change
+/// 0.75-0.87 of the exact sweep's, examples/interp_timing.rs); shorter ones
+/// are solved exactly. Plain matching is never interpolated by `Auto`: its
+/// solves are cheap enough that the fit costs more than it saves (measured
+/// 1.33-1.45x the exact plain curve at 200 periods).
 pub const INTERP_MIN_PERIODS: usize = 100;
 
 /// Largest number of f64 held by cached interpolated tether tables; longer
