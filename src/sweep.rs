@@ -20,7 +20,7 @@ use crate::fluid::{FluidPlanner, FluidSolution};
 use crate::params::FluidMethod;
 use crate::tether::prepared::PreparedFlow;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{respond, respond_prepared, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
+use crate::platform::{respond, respond_prepared, respond_prepared_extending, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
 use crate::tether::TetherGrid;
 use serde::Serialize;
 
@@ -157,10 +157,15 @@ pub enum Interpolation {
 }
 
 /// Fewest periods for which [`Interpolation::Auto`] interpolates. Measured
-/// (docs/model.md §11.6): over 2-20 s the fit needs ≈ 160 exact solves
-/// (degree 64 to reach 1e-8, plus its check), over 0.5-60 s ≈ 540, so only
-/// sweeps of thousands of periods gain; shorter ones are solved exactly.
-pub const INTERP_MIN_PERIODS: usize = 2000;
+/// (docs/model.md §11.6): over 2-20 s the rational fit needs 45 exact solves
+/// (checks included; 20-60 s 21, 2-60 s 89), and a fit may spend at most
+/// half the periods (else every period is solved exactly), so sweeps from
+/// about 100 periods gain (200 periods: 45 solves, the geometry change
+/// 0.75-0.87 of the exact sweep's, examples/interp_timing.rs); shorter ones
+/// are solved exactly. Plain matching is never interpolated by `Auto`: its
+/// solves are cheap enough that the fit costs more than it saves (measured
+/// 1.33-1.45x the exact plain curve at 200 periods).
+pub const INTERP_MIN_PERIODS: usize = 100;
 
 /// Largest number of f64 held by cached interpolated tether tables; longer
 /// sweeps combine each period's tables on the fly (no cache).
@@ -240,25 +245,120 @@ fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedF
     out
 }
 
+/// a + sign·b for tables on the same grid (sign ±1).
+fn add_flows(a: &PreparedFlow, b: &PreparedFlow, sign: f64) -> PreparedFlow {
+    let mut out = a.clone();
+    for (o, v) in out.low.iter_mut().zip(&b.low) {
+        *o += v * sign;
+    }
+    for r in 0..2 {
+        for (o, v) in out.nodes[r].iter_mut().zip(&b.nodes[r]) {
+            *o += v * sign;
+        }
+        for (o, v) in out.tail_nodes[r].iter_mut().zip(&b.tail_nodes[r]) {
+            *o += v * sign;
+        }
+    }
+    for p in 0..crate::tether::prepared::TAIL_TERMS {
+        out.tail_bottom[p] += b.tail_bottom[p] * sign;
+        out.tail_top[p] += b.tail_top[p] * sign;
+    }
+    out
+}
+
+/// -t (bitwise: tabulation is linear and rounding is symmetric).
+fn negated(t: &PreparedFlow) -> PreparedFlow {
+    let mut out = t.clone();
+    out.low.iter_mut().for_each(|v| *v = -*v);
+    for r in 0..2 {
+        out.nodes[r].iter_mut().for_each(|v| *v = -*v);
+        out.tail_nodes[r].iter_mut().for_each(|v| *v = -*v);
+    }
+    out.tail_bottom.iter_mut().chain(out.tail_top.iter_mut()).for_each(|v| *v = -*v);
+    out
+}
+
 /// Tether tables of each basis flow of a Galerkin geometry
 /// ([`crate::fluid::GapSource::basis_flows`]) at both tethers; per period
 /// the tables are Σ (-g/σ) s_i (table i), radiation likewise with r_i.
+///
+/// The tethers sit symmetrically (x = ∓(b - ε)) and each basis flow is even
+/// or odd in x, so its ∂ψ/∂x modes at the second tether are bitwise ± those
+/// at the first (checked, `signs`): the second tether's basis tables are
+/// then ± the first's, and per period the flows are P ± Q with P (Q) the
+/// mix over the basis flows of sign + (-): one pass over the basis tables
+/// for both tethers instead of two.
 struct BasisTables {
     /// [tether][basis function].
     tables: [Vec<PreparedFlow>; 2],
     /// Whether the radiation tables agree bitwise at both tethers.
     radiation_shared: bool,
+    /// Sign of each basis flow's tables at the second tether against the
+    /// first, when every one is ±1 bitwise.
+    signs: Option<Vec<f64>>,
 }
 
 impl BasisTables {
     fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
         let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
         let (b, l) = (f.geometry.half_width, f.geometry.gap());
-        let at = |x: f64| -> Vec<PreparedFlow> { basis.iter().map(|g| PreparedFlow::new(grid, &g.dpsi_dx(x, b, l))).collect() };
-        let tables = [at(-b + inset), at(b - inset)];
+        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
+        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(b - inset, b, l)).collect();
+        let signs: Option<Vec<f64>> = d1
+            .iter()
+            .zip(&d2)
+            .map(|(p, q)| {
+                if p == q {
+                    Some(1.0)
+                } else if p.iter().zip(q).all(|(x, y)| *x == -*y) {
+                    Some(-1.0)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::new(grid, u)).collect();
+        let t2: Vec<PreparedFlow> = match &signs {
+            Some(sg) => t1.iter().zip(sg).map(|(t, &s)| if s > 0.0 { t.clone() } else { negated(t) }).collect(),
+            None => d2.iter().map(|u| PreparedFlow::new(grid, u)).collect(),
+        };
+        let tables = [t1, t2];
         let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
         let radiation_shared = tables[0].iter().zip(&tables[1]).zip(&r).all(|((p, q), c)| c.norm() == 0.0 || (p.nodes == q.nodes && p.tail_nodes == q.tail_nodes && p.low == q.low));
-        Some(BasisTables { tables, radiation_shared })
+        Some(BasisTables { tables, radiation_shared, signs })
+    }
+
+    /// Both tethers' flows for coefficients `c` (see the type's header).
+    fn pair(&self, c: &[num_complex::Complex64], shared: bool) -> (PreparedFlow, PreparedFlow) {
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        match &self.signs {
+            Some(sg) if !shared => {
+                let plus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s > 0.0 { v } else { zero }).collect();
+                let minus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s < 0.0 { v } else { zero }).collect();
+                let (any_p, any_m) = (plus.iter().any(|v| *v != zero), minus.iter().any(|v| *v != zero));
+                match (any_p, any_m) {
+                    (_, false) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        (p.clone(), p)
+                    }
+                    (false, true) => {
+                        let q = mix_flows(&self.tables[0], &minus);
+                        let n = negated(&q);
+                        (q, n)
+                    }
+                    (true, true) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        let q = mix_flows(&self.tables[0], &minus);
+                        (add_flows(&p, &q, 1.0), add_flows(&p, &q, -1.0))
+                    }
+                }
+            }
+            _ => {
+                let one = mix_flows(&self.tables[0], c);
+                let two = if shared { one.clone() } else { mix_flows(&self.tables[1], c) };
+                (one, two)
+            }
+        }
     }
 
     fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
@@ -266,9 +366,9 @@ impl BasisTables {
         let scale = -f.geometry.gravity / f.omega;
         let s: Vec<_> = s.iter().map(|c| c * scale).collect();
         let r: Vec<_> = r.iter().map(|c| c * scale).collect();
-        let rad1 = mix_flows(&self.tables[0], &r);
-        let rad2 = if self.radiation_shared { rad1.clone() } else { mix_flows(&self.tables[1], &r) };
-        Some(PreparedTethers { flows: [[mix_flows(&self.tables[0], &s), rad1], [mix_flows(&self.tables[1], &s), rad2]] })
+        let (rad1, rad2) = self.pair(&r, self.radiation_shared);
+        let (sc1, sc2) = self.pair(&s, false);
+        Some(PreparedTethers { flows: [[sc1, rad1], [sc2, rad2]] })
     }
 }
 
@@ -309,6 +409,9 @@ pub struct Solver {
     /// The fluid problem of the last geometry and the gap-Bessel table: every
     /// cache under the fluid solutions lives here, none in a `static`.
     planner: FluidPlanner,
+    /// Gap modes the public [`Solver::fluid`] view holds (lean Galerkin
+    /// solutions are extended to it there).
+    full_modes: usize,
     /// Number of single-period fluid problems solved so far.
     pub fluid_solves: u64,
     /// Number of curve evaluations that reused the cached fluid solutions.
@@ -325,7 +428,22 @@ impl Solver {
     }
 
     /// Solves (or reuses) the fluid problem for `geometry` at `periods`.
+    /// Galerkin solutions hold the gap modes of the last curve's inset
+    /// (before any curve: those of [`crate::fluid::FluidProblem::solve`]).
     pub fn fluid(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<&[FluidSolution], ParamError> {
+        self.fluid_lean(geometry, periods)?;
+        let modes = self.full_modes;
+        for f in self.fluid.iter_mut() {
+            f.ensure_gap_modes(modes);
+        }
+        Ok(&self.fluid)
+    }
+
+    /// [`Solver::fluid`] with Galerkin solutions left lean
+    /// ([`crate::fluid::LEAN_GAP_MODES`] gap modes; [`Solver::curve`] takes
+    /// their tether tables from the basis tables and extends a copy only
+    /// where a direct path needs the flow).
+    fn fluid_lean(&mut self, geometry: &Geometry, periods: &[f64]) -> Result<(), ParamError> {
         geometry.validate()?;
         validate_periods(periods)?;
         if self.geometry.as_ref() == Some(geometry) && self.periods == periods {
@@ -345,19 +463,37 @@ impl Solver {
             if let Some(o) = opts.filter(|_| lo < hi) {
                 // The fit must save at least half the solves, else exact.
                 let o = InterpOptions { max_solves: o.max_solves.min(periods.len() / 2), ..o };
-                let fit = FrequencyFit::new(&problem, lo, hi, &o, &|_| {});
+                let mut fit = FrequencyFit::new(&problem, lo, hi, &o, &|_| {});
                 self.fluid_solves += fit.solves() as u64;
                 // A check that gave up (`converged` false with the check on):
                 // every period exactly.
                 if fit.converged || !o.check {
-                    self.weights = periods.iter().map(|&t| fit.weights(two_pi / t)).collect();
+                    // A period where the rational is near a pole (its
+                    // Lebesgue sum past the bound, between the fit's probe
+                    // points) is solved exactly and becomes a node.
+                    self.weights = Vec::with_capacity(periods.len());
+                    for &t in periods {
+                        let omega = two_pi / t;
+                        if o.check && fit.lebesgue(omega) > FrequencyFit::MAX_LEBESGUE {
+                            fit.nodes.push(problem.solve(t));
+                            self.fluid_solves += 1;
+                            self.weights.push(vec![(fit.nodes.len() - 1, 1.0)]);
+                        } else {
+                            self.weights.push(fit.weights(omega));
+                        }
+                    }
                     self.fluid = periods.iter().zip(&self.weights).map(|(&t, w)| crate::fluid::interp::combine(&fit.nodes, w, t, two_pi / t)).collect();
                     self.fit = Some(fit);
                 }
             }
             if self.fit.is_none() {
-                self.fluid = periods.iter().map(|&t| problem.solve(t)).collect();
+                self.fluid = periods.iter().map(|&t| problem.solve_lean(t)).collect();
                 self.fluid_solves += periods.len() as u64;
+            }
+            // What FluidProblem::solve would hold (the public view).
+            self.full_modes = self.fluid[0].wanted_gap_modes(0.1).max(self.fluid[0].gap_modes());
+            if self.fluid[0].gap_source.is_none() {
+                self.full_modes = self.fluid[0].gap_modes();
             }
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
@@ -366,7 +502,7 @@ impl Solver {
             self.prepared.clear();
             self.prepared_inset = None;
         }
-        Ok(&self.fluid)
+        Ok(())
     }
 
     /// Hydrodynamic coefficients at `periods`.
@@ -374,16 +510,26 @@ impl Solver {
         if !(water_density.is_finite() && water_density > 0.0 && water_density <= 1e5) {
             return Err(ParamError { parameter: "water_density", message: format!("{water_density} kg/m³ is out of range; valid range is (0, 100000] kg/m³") });
         }
-        Ok(self.fluid(geometry, periods)?.iter().map(|f| hydro_point(f, water_density)).collect())
+        self.fluid_lean(geometry, periods)?;
+        Ok(self.fluid.iter().map(|f| hydro_point(f, water_density)).collect())
     }
 
     /// The response curve at `periods`, with and without tether drag.
     pub fn curve(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64]) -> Result<Vec<CurvePoint>, ParamError> {
         geometry.validate()?;
         dynamics.validate(geometry)?;
-        self.fluid(geometry, periods)?;
+        self.fluid_lean(geometry, periods)?;
         let setup = DynamicSetup::new(geometry, dynamics);
-        if let Some(fit) = &mut self.fit {
+        // Interpolated Galerkin solutions carry their combined interface
+        // coefficients (a gap source), so they take the exact path below:
+        // tables from the basis tables.
+        let node_tables = self.fit.is_some() && self.fluid[0].gap_source.is_none();
+        // Galerkin (exact or interpolated): the solutions stay lean; the
+        // first one holds the wanted modes (the basis tables and the grid
+        // are sized by it), the others are extended only where a direct
+        // path needs them (respond_prepared_extending).
+        let lean = self.fluid[0].gap_source.is_some();
+        if let (Some(fit), true) = (&mut self.fit, node_tables) {
             // Extend the nodes, then interpolate again (the weights stay).
             let wanted = fit.nodes[0].wanted_gap_modes(dynamics.inset);
             if fit.nodes[0].gap_modes() != wanted {
@@ -394,6 +540,10 @@ impl Solver {
                 self.prepared.clear();
                 self.node_prepared.clear();
             }
+        } else if lean {
+            let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
+            self.fluid[0].ensure_gap_modes(wanted);
+            self.full_modes = wanted;
         } else {
             let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
             for f in self.fluid.iter_mut() {
@@ -410,7 +560,7 @@ impl Solver {
         // Interpolated sweeps: tables at the nodes, combined per period (and
         // cached while they fit in TABLE_CACHE_F64).
         let mut on_the_fly = false;
-        if let Some(fit) = &self.fit {
+        if let (Some(fit), true) = (&self.fit, node_tables) {
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
                 self.node_prepared = tether_tables(&fit.nodes, dynamics.inset, grid);
                 self.prepared.clear();
@@ -445,7 +595,7 @@ impl Solver {
             } else {
                 &self.prepared[i]
             };
-            let p = respond_prepared(f, &setup, grid, tables, start);
+            let p = respond_prepared_extending(f, modes, &setup, grid, tables, start);
             if p.converged() {
                 self.warm_prev[i] = self.warm[i];
                 self.warm[i] = Some(p.rd);
@@ -476,7 +626,7 @@ impl Solver {
         // A single-period fluid solve for an off-grid period keeps the cache of
         // the curve intact.
         let mut fluid = if idx < periods.len() {
-            self.fluid(geometry, periods)?;
+            self.fluid_lean(geometry, periods)?;
             match self.exact_cached(idx) {
                 Some(f) => f,
                 None => {

@@ -306,8 +306,18 @@ impl GalerkinProblem {
         (outer, vsum, wself)
     }
 
-    /// Solves the fluid problem at `period` (s).
+    /// Solves the fluid problem at `period` (s); the gap flow is held with
+    /// the modes a tether at 0.1 m inset needs ([`wanted_gap_modes`]).
     pub fn solve(&self, period: f64) -> FluidSolution {
+        self.solve_with_gap_modes(period, None)
+    }
+
+    /// [`GalerkinProblem::solve`] holding `modes` gap modes (None: as
+    /// `solve`). Every mode is a projection of the same interface
+    /// coefficients, so fewer modes change nothing else; a lean solution
+    /// ([`crate::fluid::LEAN_GAP_MODES`]) saves the projections (≈ 0.15 ms
+    /// per period at 1000 modes) where tether tables come from the basis.
+    pub fn solve_with_gap_modes(&self, period: f64, modes: Option<usize>) -> FluidSolution {
         let geo = &self.geometry;
         let (h, d, b, l, g) = (geo.depth, geo.draft, geo.half_width, geo.gap(), geo.gravity);
         let nf = self.funcs.len();
@@ -357,7 +367,7 @@ impl GalerkinProblem {
         let excitation = i2g * (-phase * wall1 - v_dot(&alpha_o));
         let radiation = i2g * (-v_dot(&alpha_r) - i1 * nu * w_self);
         let source = GalerkinGapFlow { projections: self.projections.clone(), half_width: b, gap_length: l, depth: h, nu, even_scatter: alpha_e, odd_scatter: alpha_o, odd_radiation: alpha_r };
-        let count = source.wanted_modes(0.1);
+        let count = modes.unwrap_or_else(|| source.wanted_modes(0.1)).max(1);
         let (gs, gr) = source.flows(count);
         FluidSolution {
             period,
@@ -477,6 +487,38 @@ pub struct GalerkinGapFlow {
     pub(super) odd_radiation: Vec<C64>,
 }
 
+impl GalerkinGapFlow {
+    /// Σ_j c_j (α of node j) for the weights `w` = (node index, c_j) over
+    /// Galerkin solutions of one problem, at σ = `omega` (rad/s): the source
+    /// of an interpolated solution ([`crate::fluid::interp::combine`]). Its
+    /// gap flows are Σ c_j (flow of node j) exactly (they are linear in α);
+    /// None unless every weighted node has a Galerkin source.
+    pub fn combination(nodes: &[FluidSolution], w: &[(usize, f64)], omega: f64) -> Option<Self> {
+        let srcs: Vec<(&GalerkinGapFlow, f64)> = w.iter().map(|&(j, c)| nodes[j].gap_source.as_ref().and_then(|s| s.as_galerkin()).map(|g| (g, c))).collect::<Option<_>>()?;
+        let (first, _) = *srcs.first()?;
+        let mix = |pick: &dyn Fn(&GalerkinGapFlow) -> &Vec<C64>| -> Vec<C64> {
+            let mut out = vec![C64::new(0.0, 0.0); pick(first).len()];
+            for &(g, c) in &srcs {
+                for (o, v) in out.iter_mut().zip(pick(g)) {
+                    *o += v * c;
+                }
+            }
+            out
+        };
+        let gravity = nodes[w[0].0].geometry.gravity;
+        Some(GalerkinGapFlow {
+            projections: first.projections.clone(),
+            half_width: first.half_width,
+            gap_length: first.gap_length,
+            depth: first.depth,
+            nu: omega * omega / gravity,
+            even_scatter: mix(&|g| &g.even_scatter),
+            odd_scatter: mix(&|g| &g.odd_scatter),
+            odd_radiation: mix(&|g| &g.odd_radiation),
+        })
+    }
+}
+
 impl GapSource for GalerkinGapFlow {
     fn flows(&self, modes: usize) -> (GapFlow, GapFlow) {
         let modes = modes.max(1);
@@ -557,6 +599,10 @@ impl GapSource for GalerkinGapFlow {
             }
         }
         Some(out)
+    }
+
+    fn as_galerkin(&self) -> Option<&GalerkinGapFlow> {
+        Some(self)
     }
 
     fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
