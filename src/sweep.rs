@@ -507,9 +507,8 @@ impl Solver {
 
     /// Hydrodynamic coefficients at `periods`.
     pub fn hydro(&mut self, geometry: &Geometry, periods: &[f64], water_density: f64) -> Result<Vec<HydroPoint>, ParamError> {
-        if !(water_density.is_finite() && water_density > 0.0 && water_density <= 1e5) {
-            return Err(ParamError { parameter: "water_density", message: format!("{water_density} kg/m³ is out of range; valid range is (0, 100000] kg/m³") });
-        }
+        // The range is the table's row (the one place it is written).
+        crate::inputs::field("water_density").expect("FIELDS has a row `water_density`").check(water_density)?;
         self.fluid_lean(geometry, periods)?;
         Ok(self.fluid.iter().map(|f| hydro_point(f, water_density)).collect())
     }
