@@ -826,7 +826,7 @@ pub fn solve(
     // Refinement on the no-drag spectrum.
     refine(&mut quad, &h2_nd, tolerance);
     let gap_modes = table.modes;
-    let mut grid = TetherGrid::new(geometry.gap(), gap_modes);
+    let mut grid = TetherGrid::for_inset(geometry.gap(), gap_modes, dynamics.inset);
     let cd = dynamics.cd;
     let mut beta_start: Option<[f64; 2]> = None;
     let mut iterations = 0usize;

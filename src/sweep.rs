@@ -401,8 +401,8 @@ impl Solver {
             }
         }
         let modes = self.fluid[0].gap_modes();
-        if self.grid.as_ref().map(|g| (g.length, g.modes)) != Some((geometry.gap(), modes)) {
-            self.grid = Some(TetherGrid::new(geometry.gap(), modes));
+        if !self.grid.as_ref().is_some_and(|g| g.fits(geometry.gap(), modes, dynamics.inset)) {
+            self.grid = Some(TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset));
             self.prepared.clear();
             self.node_prepared.clear();
         }
@@ -495,9 +495,9 @@ impl Solver {
         // curve on the page), else one for this solution.
         let own;
         let grid = match &self.grid {
-            Some(g) if g.length == geometry.gap() && g.modes == fluid.gap_modes() => g,
+            Some(g) if g.fits(geometry.gap(), fluid.gap_modes(), dynamics.inset) => g,
             _ => {
-                own = TetherGrid::new(geometry.gap(), fluid.gap_modes());
+                own = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
                 &own
             }
         };
@@ -556,12 +556,12 @@ impl Solver {
         };
         fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
         let setup = DynamicSetup::new(geometry, dynamics);
-        let curve_grid = matches!(&self.grid, Some(g) if g.length == geometry.gap() && g.modes == fluid.gap_modes());
+        let curve_grid = matches!(&self.grid, Some(g) if g.fits(geometry.gap(), fluid.gap_modes(), dynamics.inset));
         let own;
         let grid = match &self.grid {
             Some(g) if curve_grid => g,
             _ => {
-                own = TetherGrid::new(geometry.gap(), fluid.gap_modes());
+                own = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
                 &own
             }
         };

@@ -37,6 +37,9 @@ pub struct TetherGrid {
     /// cos(λ_m s_q) mode-major (m * nodes + q), for loops over the nodes
     /// that carry no dependency and vectorise.
     pub cos_by_mode: Vec<f64>,
+    /// The inset ε (m) a smooth grid ([`TetherGrid::smooth`]) was graded
+    /// for; `None` for the ripple-resolving grids.
+    pub smooth_inset: Option<f64>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -105,10 +108,17 @@ pub const FEW_MODES_STEP: f64 = 4.0;
 /// Fewest equal panels of the default grid.
 pub const MIN_PANELS: usize = 16;
 
-/// Cap on node × mode entries of the default grid (cost and memory: the
-/// prepared tables cost nodes × modes per period to build). Above about
-/// 600 gap modes the ripple rule of [`TetherGrid::new`] is cut back to it.
-pub const DEFAULT_TABLE_ENTRIES: usize = 400_000;
+/// Smallest λ_N ε (the phase e^{-λ_N ε} of the first omitted gap mode at the
+/// tether) for which a gap series counts as converged at the tether and the
+/// smooth grid [`TetherGrid::smooth`] is used. Galerkin's default mode count
+/// (`fluid::galerkin::wanted_gap_modes`) meets it below its mode cap.
+pub const SMOOTH_TAIL_PHASE: f64 = crate::fluid::galerkin::GAP_TAIL_PHASE;
+
+/// Target relative error per panel of the ripple rule ([`TetherGrid::ripple`]).
+pub const RIPPLE_TOLERANCE: f64 = 1e-11;
+
+/// Equal panels of the smooth grid before the top one is graded.
+pub const SMOOTH_COARSE: usize = 2;
 
 impl TetherGrid {
     /// Default grid for `modes` gap modes on a tether of length ℓ.
@@ -146,13 +156,80 @@ impl TetherGrid {
             let panels = ((phase / FEW_MODES_STEP).ceil() as usize).max(MIN_PANELS);
             Self::with_panels(gap_length, modes, panels)
         } else {
-            let budget = DEFAULT_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
+            let budget = MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
             let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
-            // Beyond the budget the rule cannot be met: the ripple stays
-            // aliased whatever the panel count, so take the fewest panels.
+            // Beyond the budget (plain matching above ~1300 modes) the rule
+            // cannot be met: the ripple stays aliased whatever the panel
+            // count, so take the fewest panels.
             let coarse = if wanted + 8 <= budget { wanted } else { MIN_PANELS };
             Self::graded(gap_length, modes, coarse, 2.0 * gap_length / modes as f64)
         }
+    }
+
+    /// The grid for a gap flow of `modes` modes evaluated at a tether at
+    /// inset ε = `inset` (m) from the wall: [`TetherGrid::smooth`] where the
+    /// series has converged at the tether (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`]:
+    /// the omitted modes carry e^{-λ_m ε} ≤ 2e-9), else the ripple-resolving
+    /// [`TetherGrid::new`] (plain matching's truncated series; Galerkin at
+    /// the mode cap).
+    pub fn for_inset(gap_length: f64, modes: usize, inset: f64) -> Self {
+        if Self::converged_at(gap_length, modes, inset) {
+            Self::smooth(gap_length, modes, inset)
+        } else {
+            Self::ripple(gap_length, modes, inset)
+        }
+    }
+
+    /// Grid for a truncated gap series at inset ε (m): equal panels short
+    /// enough for the truncation ripple, the top one graded down to 2ℓ/N.
+    ///
+    /// Error model. The ripple at λ ≤ λ_max = (N-1)π/ℓ has relative size
+    /// r ≈ e^{-λ_max ε} at the tether (up to 1 when the modes do not resolve
+    /// the inset). |V|³ and |V|² carry it linearly (wavenumber λ_max) and
+    /// quadratically (2λ_max); 8-point Gauss errs by about 2e-18 (κh/2)^16
+    /// on e^{iκs}, so the panel phase λ_max h is the smaller of
+    /// 2 (τ/(2e-18 r))^{1/16} and (τ/(2e-18 r²))^{1/16} with τ =
+    /// [`RIPPLE_TOLERANCE`], and at most [`FEW_MODES_STEP`] (≤ 48 modes) or
+    /// [`RIPPLE_STEP`]. Limited to [`MAX_TABLE_ENTRIES`] node × mode
+    /// entries: beyond (plain matching with more than ~1300 modes at a
+    /// small inset) the ripple is under-resolved (reported in docs/model.md §11.5).
+    pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
+        let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
+        let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };
+        let tau = RIPPLE_TOLERANCE;
+        let linear = 2.0 * (tau / (2e-18 * r)).powf(1.0 / 16.0);
+        let quadratic = (tau / (2e-18 * r * r)).powf(1.0 / 16.0);
+        let cap = if modes <= GRADED_ABOVE { FEW_MODES_STEP } else { RIPPLE_STEP };
+        let step = linear.min(quadratic).min(cap);
+        let budget = (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).saturating_sub(8).max(MIN_PANELS);
+        let panels = ((phase / step).ceil() as usize).clamp(MIN_PANELS, budget);
+        Self::graded(gap_length, modes, panels, 2.0 * gap_length / modes.max(1) as f64)
+    }
+
+    /// Whether `modes` gap modes have converged at inset ε (see
+    /// [`TetherGrid::for_inset`]).
+    pub fn converged_at(gap_length: f64, modes: usize, inset: f64) -> bool {
+        inset.is_finite() && inset > 0.0 && waves::gap_wavenumber(modes, gap_length) * inset >= SMOOTH_TAIL_PHASE
+    }
+
+    /// Grid for a converged gap flow at inset ε (m): the flow is analytic
+    /// along the tether except at the platform's corner, a distance ε from
+    /// the top node, so [`SMOOTH_COARSE`] equal panels with the top one
+    /// halved geometrically down to panels of ≤ ε (each panel at least its
+    /// own length from the corner: 8-point Gauss then errs by about ρ^{-16}
+    /// with ρ ≥ 5.8, ≈ 2e-12 of the panel's share).
+    pub fn smooth(gap_length: f64, modes: usize, inset: f64) -> Self {
+        let mut g = Self::graded(gap_length, modes, SMOOTH_COARSE, inset.min(gap_length));
+        g.smooth_inset = Some(inset);
+        g
+    }
+
+    /// Whether this grid is the one [`TetherGrid::for_inset`] builds for
+    /// these arguments (for caches).
+    pub fn fits(&self, gap_length: f64, modes: usize, inset: f64) -> bool {
+        self.length == gap_length
+            && self.modes == modes
+            && if Self::converged_at(gap_length, modes, inset) { self.smooth_inset == Some(inset) } else { self.smooth_inset.is_none() }
     }
 
     /// Equal panels (used by convergence tests).
@@ -211,7 +288,7 @@ impl TetherGrid {
                 cos_by_mode.push(cos_table[q * modes + m]);
             }
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_by_mode }
+        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
     }
 
     /// Largest panel length allowed at distance `dist` (m) from the nearer
@@ -261,7 +338,9 @@ impl TetherGrid {
                 panels.push((start, lev));
             }
         }
-        Self::build(self.length, self.modes, panels, level_length)
+        let mut g = Self::build(self.length, self.modes, panels, level_length);
+        g.smooth_inset = self.smooth_inset;
+        g
     }
 
     /// Number of nodes.

@@ -50,9 +50,11 @@
 //! [`TetherError::StringResonance`], never divided by zero.
 
 mod grid;
+mod lorentz;
 pub mod prepared;
 
-pub use grid::{gauss_legendre, TetherGrid, DEFAULT_TABLE_ENTRIES, FEW_MODES_STEP, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP};
+pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
+pub use lorentz::{LorentzSums, KINK_DEPTH, KINK_TOLERANCE};
 
 use crate::params::{Dynamics, Geometry, Mooring};
 use crate::waves;
@@ -86,31 +88,6 @@ pub fn expm1c(z: C64) -> C64 {
     let (s, c) = z.im.sin_cos();
     let h = (0.5 * z.im).sin();
     C64::new(z.re.exp_m1() * c - 2.0 * h * h, z.re.exp() * s)
-}
-
-/// Running sums of the Lorentz linearisation, `∫|V|³ dz` and `∫|V|² dz`.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct LorentzSums {
-    cubic: f64,
-    square: f64,
-}
-
-impl LorentzSums {
-    /// Adds a node with weight `w` (m) and relative velocity `v` (m/s).
-    #[inline]
-    pub fn add(&mut self, w: f64, v: C64) {
-        let v2 = v.norm_sqr();
-        self.square += w * v2;
-        self.cubic += w * v2 * v2.sqrt();
-    }
-
-    /// `Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m); 0 for a tether at rest.
-    pub fn rd(&self, cd: f64, omega: f64) -> f64 {
-        if self.square == 0.0 {
-            return 0.0;
-        }
-        4.0 * cd / (3.0 * PI * omega) * self.cubic / self.square
-    }
 }
 
 /// Tether constants that do not depend on frequency.

@@ -21,7 +21,7 @@ pub fn nylon() -> Dynamics {
 pub fn point(g: &Geometry, d: &Dynamics, t: f64) -> (FluidSolution, PointResponse) {
     let f = split::solve(g, t);
     let setup = DynamicSetup::new(g, d);
-    let grid = TetherGrid::new(g.gap(), f.gap_modes());
+    let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
     let p = respond(&f, &setup, &grid, None);
     (f, p)
 }

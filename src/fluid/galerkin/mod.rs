@@ -105,8 +105,15 @@ pub const DEFAULT_NSUM: usize = 50;
 /// Cap on the outer modes summed term by term per period and on the gap
 /// modes summed per geometry.
 pub const MAX_EXACT_MODES: usize = 200_000;
-/// Range of [`super::GapSource::wanted_modes`]: ceil(4ℓ/(πε)) clamped to this.
+/// Range of [`super::GapSource::wanted_modes`]: ceil(GAP_TAIL_PHASE ℓ/(πε)) clamped to this.
 pub const GAP_MODES_RANGE: (usize, usize) = (16, 1200);
+/// λ_N ε of the first gap mode left out at a tether at inset ε
+/// ([`wanted_gap_modes`]): the omitted modes carry e^{-λ_m ε} ≤
+/// e^{-20} ≈ 2e-9 there, so Rd is converged in the mode count (the error is
+/// quadratic in the omitted tail: measured 1e-12) and the series has no
+/// truncation ripple along the tether (the tether quadrature's smooth grid,
+/// `tether::TetherGrid::smooth`).
+pub const GAP_TAIL_PHASE: f64 = 20.0;
 /// Hankel terms β_0..β_{HANKEL_TERMS-1} used in the closed-form tails.
 pub(super) const HANKEL_TERMS: usize = 6;
 /// Relative size (against the leading Hankel term) below which a higher

@@ -609,9 +609,11 @@ impl GapSource for GalerkinGapFlow {
     }
 }
 
-/// Gap modes for a tether at inset ε: ceil(4ℓ/(πε)) in [16, 1200].
+/// Gap modes for a tether at inset ε: ceil(20ℓ/(πε)) ([`GAP_TAIL_PHASE`])
+/// in [16, 1200]. (Until session 9: ceil(4ℓ/(πε)), which left e^{-4} of the
+/// top flow in the omitted modes and Rd off by 1e-6..1e-5 relative.)
 pub fn wanted_gap_modes(gap_length: f64, inset: f64) -> usize {
-    let n = if inset > 0.0 && inset.is_finite() { (4.0 * gap_length / (PI * inset)).ceil() } else { GAP_MODES_RANGE.1 as f64 };
+    let n = if inset > 0.0 && inset.is_finite() { (GAP_TAIL_PHASE * gap_length / (PI * inset)).ceil() } else { GAP_MODES_RANGE.1 as f64 };
     (n as usize).clamp(GAP_MODES_RANGE.0, GAP_MODES_RANGE.1)
 }
 

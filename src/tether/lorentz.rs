@@ -1,0 +1,212 @@
+//! The Lorentz sums `∫|V|³ ds`, `∫|V|² ds` over a composite Gauss grid, with
+//! the near-zeros of |V| resolved inside the panels.
+//!
+//! V (m/s) is smooth (analytic) wherever the grid resolves the flow, so
+//! `|V|² = V V̄` is integrated to the grid's accuracy by the panel's Gauss
+//! rule. `|V|³ = (|V|²)^{3/2}` is not: where |V| passes close to zero
+//! (|V| ≥ δ|V'| near s₀) it has branch points at s₀ ± iδ, and a panel much
+//! longer than δ integrates it with an error of order δ/h of the panel's
+//! share (issue 9: 2.4e-7 in Rd at T = 8 s in the base case on 9 m panels,
+//! where |V| dips to 0.7 % of its top value 1 m above the seabed).
+//!
+//! Error control (per panel, every evaluation, no new flow evaluations): the
+//! n = [`GAUSS_ORDER`] node values define the interpolating polynomial
+//! p (degree n−1) of V on the panel, accurate to the grid's resolution of
+//! V. The panel's rule integrates `|p|³` exactly at the nodes (p = V there),
+//! so comparing it with the same rule on the two halves, with p evaluated
+//! between the nodes, measures only the non-smoothness of `|p|³` (the
+//! near-zeros), not the resolution of V. Where the two differ by more than
+//! [`KINK_TOLERANCE`] of the panel's share, `∫|p|³` is computed by adaptive
+//! bisection (the same test on each half, at most [`KINK_DEPTH`] levels) and
+//! replaces the panel's Gauss value. Panels where |V| varies by less than a
+//! factor 2 across the nodes are not tested (no near-zero can hide there
+//! while V is resolved). Nodes must arrive panel by panel, n per panel, in
+//! order (as [`super::TetherGrid`] lists them).
+
+use super::grid::{gauss_legendre, GAUSS_ORDER};
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// Relative difference between a panel's Gauss value of ∫|V|³ and the value
+/// on its two halves above which the panel is integrated adaptively.
+pub const KINK_TOLERANCE: f64 = 1e-12;
+
+/// Deepest bisection of a panel in the adaptive ∫|p|³.
+pub const KINK_DEPTH: usize = 40;
+
+const N: usize = GAUSS_ORDER;
+
+/// Gauss nodes and weights on [-1, 1], barycentric weights of the nodes and
+/// the interpolation matrix from the nodes to the nodes of the two halves.
+struct Rule {
+    x: [f64; N],
+    w: [f64; N],
+    bary: [f64; N],
+    /// halves[k][j]: Lagrange basis j at node k of the halves (k < N left).
+    halves: [[f64; N]; 2 * N],
+}
+
+fn rule() -> &'static Rule {
+    static RULE: OnceLock<Rule> = OnceLock::new();
+    RULE.get_or_init(|| {
+        let (gx, gw) = gauss_legendre(N);
+        let mut x = [0.0; N];
+        let mut w = [0.0; N];
+        x.copy_from_slice(&gx);
+        w.copy_from_slice(&gw);
+        let mut bary = [0.0; N];
+        for j in 0..N {
+            let mut p = 1.0;
+            for k in 0..N {
+                if k != j {
+                    p *= x[j] - x[k];
+                }
+            }
+            bary[j] = 1.0 / p;
+        }
+        let mut halves = [[0.0; N]; 2 * N];
+        for (k, row) in halves.iter_mut().enumerate() {
+            let t = if k < N { 0.5 * (x[k] - 1.0) } else { 0.5 * (x[k - N] + 1.0) };
+            lagrange(&x, &bary, t, row);
+        }
+        Rule { x, w, bary, halves }
+    })
+}
+
+/// Lagrange basis of the nodes `x` at t (second barycentric form).
+fn lagrange(x: &[f64; N], bary: &[f64; N], t: f64, out: &mut [f64; N]) {
+    for j in 0..N {
+        if t == x[j] {
+            out.fill(0.0);
+            out[j] = 1.0;
+            return;
+        }
+    }
+    let mut sum = 0.0;
+    for j in 0..N {
+        out[j] = bary[j] / (t - x[j]);
+        sum += out[j];
+    }
+    for o in out.iter_mut() {
+        *o /= sum;
+    }
+}
+
+/// Running sums of the Lorentz linearisation, `∫|V|³ dz` and `∫|V|² dz`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LorentzSums {
+    cubic: f64,
+    square: f64,
+    /// The current panel's nodes: weight (m) and V (m/s).
+    weights: [f64; N],
+    values: [C64; N],
+    fill: usize,
+    /// Panels integrated adaptively so far.
+    kinked: usize,
+}
+
+impl LorentzSums {
+    /// Adds a node with weight `w` (m) and relative velocity `v` (m/s).
+    #[inline]
+    pub fn add(&mut self, w: f64, v: C64) {
+        let v2 = v.norm_sqr();
+        self.square += w * v2;
+        self.weights[self.fill] = w;
+        self.values[self.fill] = v;
+        self.fill += 1;
+        if self.fill == N {
+            self.fill = 0;
+            self.panel();
+        }
+    }
+
+    /// Adds the finished panel's ∫|V|³.
+    fn panel(&mut self) {
+        let mut gauss = 0.0;
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for (w, v) in self.weights.iter().zip(&self.values) {
+            let v2 = v.norm_sqr();
+            gauss += w * v2 * v2.sqrt();
+            lo = lo.min(v2);
+            hi = hi.max(v2);
+        }
+        if lo >= 0.25 * hi {
+            self.cubic += gauss;
+            return;
+        }
+        let r = rule();
+        // In units of the reference panel [-1, 1]: ∫_panel = (len/2) ∫_{-1}^{1}.
+        let half_len = 0.5 * self.weights.iter().sum::<f64>();
+        let whole = gauss / half_len;
+        let (left, right) = halves_cubic(r, &self.values);
+        if (left + right - whole).abs() <= KINK_TOLERANCE * whole {
+            self.cubic += gauss;
+            return;
+        }
+        self.kinked += 1;
+        let vals = self.values;
+        let eval = |t: f64| -> f64 {
+            let mut l = [0.0; N];
+            lagrange(&r.x, &r.bary, t, &mut l);
+            let p: C64 = vals.iter().zip(&l).map(|(v, c)| v * c).sum();
+            let p2 = p.norm_sqr();
+            p2 * p2.sqrt()
+        };
+        // Absolute tolerance per unit length of the reference panel.
+        let tol = 0.5 * KINK_TOLERANCE * whole.max(hi * hi.sqrt() * 1e-3);
+        let total = adaptive(r, &eval, -1.0, 0.0, left, tol, 1) + adaptive(r, &eval, 0.0, 1.0, right, tol, 1);
+        self.cubic += half_len * total;
+    }
+
+    /// `Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m); 0 for a tether at rest.
+    pub fn rd(&self, cd: f64, omega: f64) -> f64 {
+        let mut cubic = self.cubic;
+        // A partial panel (not from a grid) is summed by its weights.
+        for (w, v) in self.weights.iter().zip(&self.values).take(self.fill) {
+            let v2 = v.norm_sqr();
+            cubic += w * v2 * v2.sqrt();
+        }
+        if self.square == 0.0 {
+            return 0.0;
+        }
+        4.0 * cd / (3.0 * PI * omega) * cubic / self.square
+    }
+
+    /// Panels whose ∫|V|³ needed the adaptive integration.
+    pub fn kinked_panels(&self) -> usize {
+        self.kinked
+    }
+}
+
+/// The Gauss values of ∫|p|³ dt on [-1, 0] and [0, 1] (reference panel),
+/// p interpolated from the node values.
+fn halves_cubic(r: &Rule, vals: &[C64; N]) -> (f64, f64) {
+    let mut sums = [0.0; 2];
+    for (k, l) in r.halves.iter().enumerate() {
+        let mut p = C64::new(0.0, 0.0);
+        for j in 0..N {
+            p += vals[j] * l[j];
+        }
+        let p2 = p.norm_sqr();
+        sums[k / N] += 0.5 * r.w[k % N] * p2 * p2.sqrt();
+    }
+    (sums[0], sums[1])
+}
+
+/// ∫_a^b f on [a, b] ⊂ [-1, 1] by bisection: `coarse` is the Gauss value on
+/// [a, b]; accepted when the halves agree with it to `tol` (scaled by the
+/// interval length).
+fn adaptive(r: &Rule, f: &impl Fn(f64) -> f64, a: f64, b: f64, coarse: f64, tol: f64, depth: usize) -> f64 {
+    let m = 0.5 * (a + b);
+    let q = |lo: f64, hi: f64| -> f64 {
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        r.x.iter().zip(&r.w).map(|(x, w)| w * h * f(c + h * x)).sum()
+    };
+    let left = q(a, m);
+    let right = q(m, b);
+    if (left + right - coarse).abs() <= tol * (b - a) || depth >= KINK_DEPTH {
+        return left + right;
+    }
+    adaptive(r, f, a, m, left, tol, depth + 1) + adaptive(r, f, m, b, right, tol, depth + 1)
+}
