@@ -223,8 +223,8 @@ fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse,
     }
     // Rd is a fixed point of the map (direct path, the solver's grid).
     let setup = DynamicSetup::new(g, d);
-    if grids.as_ref().map(|q| (q.length, q.modes)) != Some((g.gap(), f.gap_modes())) {
-        *grids = Some(TetherGrid::new(g.gap(), f.gap_modes()));
+    if !grids.as_ref().is_some_and(|q| q.fits(g.gap(), f.gap_modes(), d.inset)) {
+        *grids = Some(TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset));
     }
     let refined = layer_grid(f, &setup, grids.as_ref().unwrap(), p.rd);
     let grid = refined.as_ref().unwrap_or(grids.as_ref().unwrap());

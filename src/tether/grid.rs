@@ -22,8 +22,6 @@ pub struct TetherGrid {
     pub s: Vec<f64>,
     /// Quadrature weights (m).
     pub weights: Vec<f64>,
-    /// cos(λ_m s_q), row-major q * modes + m.
-    pub cos_table: Vec<f64>,
     /// Gap modes tabulated.
     pub modes: usize,
     /// Tether length ℓ (m).
@@ -35,7 +33,8 @@ pub struct TetherGrid {
     /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
     pub fractions: Vec<f64>,
     /// cos(λ_m s_q) mode-major (m * nodes + q), for loops over the nodes
-    /// that carry no dependency and vectorise.
+    /// that carry no dependency and vectorise (the only mode table: at most
+    /// [`MAX_TABLE_ENTRIES`] entries on the grids built here).
     pub cos_by_mode: Vec<f64>,
     /// The inset ε (m) a smooth grid ([`TetherGrid::smooth`]) was graded
     /// for; `None` for the ripple-resolving grids.
@@ -88,10 +87,15 @@ pub const GAUSS_ORDER: usize = 8;
 /// string, uniform panels for an oscillating one).
 pub const LAYER_STEP: f64 = 0.5;
 
-/// Cap on node × mode table entries of a refined grid (memory): beyond it
-/// the end layers are not fully resolved (a known failure mode for
-/// extremely stiff, long tethers with very many gap modes).
-pub const MAX_TABLE_ENTRIES: usize = 4_000_000;
+/// Cap on the node × mode entries of a grid's mode table (memory: 8 bytes
+/// each, 64 MB at the cap; the grid has one table, mode-major). The ripple
+/// rule ([`TetherGrid::ripple`]) and the end-layer refinement
+/// ([`TetherGrid::refined`]) stop there: with Galerkin's 1200-mode cap the
+/// ripple rule fits (≤ 825 coarse panels, λ_max h ≥ 4.57); plain matching
+/// above about 1200 modes at an inset its modes do not resolve, and
+/// extremely stiff, long tethers with very many gap modes, are not fully
+/// resolved (docs/model.md §11.5).
+pub const MAX_TABLE_ENTRIES: usize = 8_000_000;
 
 /// Above this many gap modes the grid is graded towards the platform.
 pub const GRADED_ABOVE: usize = 48;
@@ -115,7 +119,7 @@ pub const MIN_PANELS: usize = 16;
 pub const SMOOTH_TAIL_PHASE: f64 = crate::fluid::galerkin::GAP_TAIL_PHASE;
 
 /// Target relative error per panel of the ripple rule ([`TetherGrid::ripple`]).
-pub const RIPPLE_TOLERANCE: f64 = 1e-11;
+pub const RIPPLE_TOLERANCE: f64 = 1e-12;
 
 /// Equal panels of the smooth grid before the top one is graded.
 pub const SMOOTH_COARSE: usize = 2;
@@ -185,22 +189,25 @@ impl TetherGrid {
     ///
     /// Error model. The ripple at λ ≤ λ_max = (N-1)π/ℓ has relative size
     /// r ≈ e^{-λ_max ε} at the tether (up to 1 when the modes do not resolve
-    /// the inset). |V|³ and |V|² carry it linearly (wavenumber λ_max) and
-    /// quadratically (2λ_max); 8-point Gauss errs by about 2e-18 (κh/2)^16
-    /// on e^{iκs}, so the panel phase λ_max h is the smaller of
-    /// 2 (τ/(2e-18 r))^{1/16} and (τ/(2e-18 r²))^{1/16} with τ =
-    /// [`RIPPLE_TOLERANCE`], and at most [`FEW_MODES_STEP`] (≤ 48 modes) or
-    /// [`RIPPLE_STEP`]. Limited to [`MAX_TABLE_ENTRIES`] node × mode
-    /// entries: beyond (plain matching with more than ~1300 modes at a
-    /// small inset) the ripple is under-resolved (reported in docs/model.md §11.5).
+    /// the inset: Galerkin at its 1200-mode cap, plain matching at a small
+    /// inset). 8-point Gauss errs by about 2e-18 (κh/2)^16 on e^{iκs}, and
+    /// |V|³, |V|² carry the ripple linearly, so the panel phase is
+    /// λ_max h ≤ 2 (τ/(2e-18 r))^{1/16} with τ = [`RIPPLE_TOLERANCE`]
+    /// (4.54 at r = 1, 7.9 at r = 2e-4), at most [`FEW_MODES_STEP`]
+    /// (≤ 48 modes) or [`RIPPLE_STEP`]. Calibration (r ≈ 1, Galerkin at
+    /// 1200 modes, ε = 1e-3 b; relative residual of Rd in a dense map):
+    /// λ_max h = 9.2 → 3e-8..8e-7, 6.3 → 1e-9..4e-9, 4.7 → 3e-11..7e-10,
+    /// 3.4 → 1e-13..4e-13 (the quadratic term at 2λ_max matters less than
+    /// its bound: the ripple is largest near the top, where the graded
+    /// panels are short). At most [`MAX_TABLE_ENTRIES`] node × mode
+    /// entries: with more than about 1200 modes at r ≈ 1 (plain matching
+    /// only) the panels are longer than the rule asks.
     pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };
-        let tau = RIPPLE_TOLERANCE;
-        let linear = 2.0 * (tau / (2e-18 * r)).powf(1.0 / 16.0);
-        let quadratic = (tau / (2e-18 * r * r)).powf(1.0 / 16.0);
+        let linear = 2.0 * (RIPPLE_TOLERANCE / (2e-18 * r)).powf(1.0 / 16.0);
         let cap = if modes <= GRADED_ABOVE { FEW_MODES_STEP } else { RIPPLE_STEP };
-        let step = linear.min(quadratic).min(cap);
+        let step = linear.min(cap);
         let budget = (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).saturating_sub(8).max(MIN_PANELS);
         let panels = ((phase / step).ceil() as usize).clamp(MIN_PANELS, budget);
         Self::graded(gap_length, modes, panels, 2.0 * gap_length / modes.max(1) as f64)
@@ -276,19 +283,12 @@ impl TetherGrid {
                 weights.push(0.5 * len * wi);
             }
         }
-        let mut cos_table = Vec::with_capacity(s.len() * modes);
-        for &sq in &s {
-            for m in 0..modes {
-                cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
-            }
-        }
         let mut cos_by_mode = Vec::with_capacity(modes * s.len());
         for m in 0..modes {
-            for q in 0..s.len() {
-                cos_by_mode.push(cos_table[q * modes + m]);
-            }
+            let lam = waves::gap_wavenumber(m, gap_length);
+            cos_by_mode.extend(s.iter().map(|&sq| (lam * sq).cos()));
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
+        TetherGrid { s, weights, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
     }
 
     /// Largest panel length allowed at distance `dist` (m) from the nearer

@@ -269,34 +269,38 @@ impl StringResponse {
     /// sea-state linearisation, which sums |V|² over frequencies per node.
     pub fn relative_velocity_nodes(&self, grid: &TetherGrid, u: &[C64], defl: &Deflection, mut f: impl FnMut(usize, C64)) {
         let nm = u.len().min(grid.modes);
+        let n = grid.len();
         let iw = C64::new(0.0, self.omega);
-        // The modal velocities on the stack for the usual few modes.
-        let mut v_stack = [C64::new(0.0, 0.0); 64];
-        let mut v_heap = Vec::new();
-        let v_modal: &mut [C64] = if nm <= 64 {
-            &mut v_stack[..nm]
+        // Σ_m (u_m + iσα_m) cos λ_m s at all nodes, mode by mode over the
+        // mode-major table (the loop over nodes vectorises; per node the
+        // modes are summed in ascending order as before).
+        let mut stack_re = [0.0f64; 256];
+        let mut stack_im = [0.0f64; 256];
+        let mut heap_re = Vec::new();
+        let mut heap_im = Vec::new();
+        let (vre, vim): (&mut [f64], &mut [f64]) = if n <= 256 {
+            (&mut stack_re[..n], &mut stack_im[..n])
         } else {
-            v_heap.resize(nm, C64::new(0.0, 0.0));
-            &mut v_heap
+            heap_re.resize(n, 0.0);
+            heap_im.resize(n, 0.0);
+            (&mut heap_re, &mut heap_im)
         };
         for m in 0..nm {
-            v_modal[m] = u[m] + iw * defl.alpha[m];
+            let vm = u[m] + iw * defl.alpha[m];
+            let row = &grid.cos_by_mode[m * n..(m + 1) * n];
+            for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
+                *r += vm.re * c;
+                *i += vm.im * c;
+            }
         }
-        let v_modal = &*v_modal;
         let inv_d = 1.0 / self.denom;
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
         let e_l = (-self.a * grid.length).exp();
         grid.for_each_node(self.a, |q, xq, yq| {
             // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
-            let (mut vr, mut vi) = (0.0, 0.0);
-            for (vm, c) in v_modal.iter().zip(row) {
-                vr += vm.re * c;
-                vi += vm.im * c;
-            }
             // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
-            f(q, C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
+            f(q, C64::new(vre[q], vim[q]) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
         });
     }
 
@@ -308,12 +312,12 @@ impl StringResponse {
         let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
         let top = iw * (defl.top - defl.zp_top);
         let bottom = iw * defl.zp_bottom;
+        let n = grid.len();
         let mut sums = LorentzSums::default();
         for (q, (&s, &w)) in grid.s.iter().zip(&grid.weights).enumerate() {
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
             let mut v = C64::new(0.0, 0.0);
-            for (vm, c) in v_modal.iter().zip(row) {
-                v += vm * c;
+            for (m, vm) in v_modal.iter().enumerate() {
+                v += vm * grid.cos_by_mode[m * n + q];
             }
             v += top * self.sinh_ratio(s) - bottom * self.sinh_ratio(self.length - s);
             sums.add(w, v);
