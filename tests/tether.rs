@@ -236,11 +236,12 @@ fn dense_residual(inp: &tlp_surge::inputs::Inputs, periods: &[f64]) -> (f64, usi
 }
 
 /// Issue 9's target: Rd within 1e-9 (relative) of a dense quadrature for the
-/// converged default (Galerkin M = 9: 230 gap modes at ε = 0.1 m, 58 at
-/// ε = 0.4 m), plain matching with 15 and 40 modes, short and long periods
-/// (1.2 to 60 s). (Where the modes exceed the table budget or do not resolve
-/// the inset, see `documented_quadrature_gaps_stay_within_their_bounds`.) Before the ripple rule of `TetherGrid::new` the base case was off
-/// by 2.6e-6..4.7e-6 and plain N = 15 at T = 2 s by 1.2e-9.
+/// converged default (Galerkin M = 9: 1146 gap modes at ε = 0.1 m on the
+/// smooth grid, 287 at ε = 0.4 m), plain matching with 15 and 40 modes,
+/// short and long periods (1.2 to 60 s). The full range (ε from 1e-3 b to
+/// 0.99 b, the mode cap, deep water, random inputs) is tests/quadrature.rs.
+/// Before the ripple rule of `TetherGrid::new` (session 9) the base case was
+/// off by 2.6e-6..4.7e-6 and plain N = 15 at T = 2 s by 1.2e-9.
 #[test]
 fn rd_matches_a_dense_reference_over_insets_modes_and_periods() {
     use tlp_surge::inputs::Inputs;
@@ -259,28 +260,5 @@ fn rd_matches_a_dense_reference_over_insets_modes_and_periods() {
     }
     for (name, res, what) in report {
         assert!(res < 1e-9, "{name}: {res:e} at {what}");
-    }
-}
-
-/// The documented gaps of the quadrature (docs/model.md §11.5), measured so
-/// that they cannot grow unnoticed. (1) Above ~600 gap modes (Galerkin at
-/// ε = 1e-2 b: 573 modes; a 60 m deep base case: 739) the ripple rule would
-/// exceed the table budget and the grid keeps 16 coarse panels (1.1e-5 and
-/// 1.3e-5 measured). (2) Modes that do not resolve the inset (plain N = 100
-/// at ε = 0.02 m; b = 5 mm, ε = 1 mm, N = 150 in 200 m of water): the
-/// truncated flow's ripple is of the size of the flow itself (6e-6, 3e-7).
-#[test]
-fn documented_quadrature_gaps_stay_within_their_bounds() {
-    use tlp_surge::inputs::Inputs;
-    let cases = [
-        ("galerkin inset 1e-2 b", Inputs { inset: 0.04, ..Inputs::default() }, 3e-5),
-        ("galerkin depth 60 m", Inputs { depth: 60.0, ..Inputs::default() }, 3e-5),
-        ("plain N = 100, inset 0.02 m", Inputs { method: "plain".into(), modes: 100.0, inset: 0.02, ..Inputs::default() }, 2e-5),
-        ("b = 5 mm, inset 1 mm, N = 150", Inputs { method: "plain".into(), modes: 150.0, depth: 200.0, draft: 2.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..Inputs::default() }, 1e-6),
-    ];
-    for (name, inp, bound) in cases {
-        let (res, modes, what) = dense_residual(&inp, &[2.5, 8.0, 14.0]);
-        eprintln!("{name}: {modes} modes, {res:.2e} ({what})");
-        assert!(res < bound, "{name}: {res:e} at {what}");
     }
 }

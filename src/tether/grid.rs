@@ -119,7 +119,7 @@ pub const MIN_PANELS: usize = 16;
 pub const SMOOTH_TAIL_PHASE: f64 = crate::fluid::galerkin::GAP_TAIL_PHASE;
 
 /// Target relative error per panel of the ripple rule ([`TetherGrid::ripple`]).
-pub const RIPPLE_TOLERANCE: f64 = 1e-12;
+pub const RIPPLE_TOLERANCE: f64 = 1e-14;
 
 /// Equal panels of the smooth grid before the top one is graded.
 pub const SMOOTH_COARSE: usize = 2;
@@ -193,15 +193,19 @@ impl TetherGrid {
     /// inset). 8-point Gauss errs by about 2e-18 (κh/2)^16 on e^{iκs}, and
     /// |V|³, |V|² carry the ripple linearly, so the panel phase is
     /// λ_max h ≤ 2 (τ/(2e-18 r))^{1/16} with τ = [`RIPPLE_TOLERANCE`]
-    /// (4.54 at r = 1, 7.9 at r = 2e-4), at most [`FEW_MODES_STEP`]
+    /// (3.41 at r = 1, 5.9 at r = 2e-4), at most [`FEW_MODES_STEP`]
     /// (≤ 48 modes) or [`RIPPLE_STEP`]. Calibration (r ≈ 1, Galerkin at
     /// 1200 modes, ε = 1e-3 b; relative residual of Rd in a dense map):
     /// λ_max h = 9.2 → 3e-8..8e-7, 6.3 → 1e-9..4e-9, 4.7 → 3e-11..7e-10,
     /// 3.4 → 1e-13..4e-13 (the quadratic term at 2λ_max matters less than
     /// its bound: the ripple is largest near the top, where the graded
-    /// panels are short). At most [`MAX_TABLE_ENTRIES`] node × mode
-    /// entries: with more than about 1200 modes at r ≈ 1 (plain matching
-    /// only) the panels are longer than the rule asks.
+    /// panels are short); plain N = 100 at ε = 0.02 m (r = 0.7): 7.9e-10
+    /// at τ = 1e-12 (λ_max h = 4.7); plain N = 43 on a 599 m tether (r = 0.95):
+    /// 2.2e-9 at τ = 1e-13 (λ_max h = 3.9), hence τ = 1e-14. At most
+    /// [`MAX_TABLE_ENTRIES`] node × mode entries: Galerkin at its
+    /// 1200-mode cap with r ≈ 1 gets λ_max h = 4.57 (≤ 3.5e-10 measured);
+    /// plain matching with more than 1200 modes at r ≈ 1 longer panels
+    /// still (N = 2000, ε = 1e-3 b: λ_max h = 12.8, 3e-6 measured).
     pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };

@@ -18,9 +18,10 @@
 //! near-zeros), not the resolution of V. Where the two differ by more than
 //! [`KINK_TOLERANCE`] of the panel's share, `∫|p|³` is computed by adaptive
 //! bisection (the same test on each half, at most [`KINK_DEPTH`] levels) and
-//! replaces the panel's Gauss value. Panels where |V| varies by less than a
-//! factor 2 across the nodes are not tested (no near-zero can hide there
-//! while V is resolved). Nodes must arrive panel by panel, n per panel, in
+//! replaces the panel's Gauss value. Every panel is tested: the branch
+//! points of |V|³ need not sit near a near-zero on the real axis (complex
+//! zeros of |V|² about a panel length away slow the panel's convergence
+//! without a dip of |V| at the nodes). Nodes must arrive panel by panel, n per panel, in
 //! order (as [`super::TetherGrid`] lists them).
 
 use super::grid::{gauss_legendre, GAUSS_ORDER};
@@ -124,15 +125,17 @@ impl LorentzSums {
     /// Adds the finished panel's ∫|V|³.
     fn panel(&mut self) {
         let mut gauss = 0.0;
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        let mut hi = 0.0f64;
         for (w, v) in self.weights.iter().zip(&self.values) {
             let v2 = v.norm_sqr();
             gauss += w * v2 * v2.sqrt();
-            lo = lo.min(v2);
             hi = hi.max(v2);
         }
-        if lo >= 0.25 * hi {
-            self.cubic += gauss;
+        // Every panel is tested (a tether at rest has nothing to test): a
+        // skip where |V| varies by less than a factor 2 across the nodes left
+        // Rd off by 2e-8 on a 805 m tether with 16 panels (plain N = 17,
+        // deep water), where |V|² has complex zeros about a panel away.
+        if hi == 0.0 {
             return;
         }
         let r = rule();

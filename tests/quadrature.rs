@@ -1,0 +1,314 @@
+//! Issue 9's quadrature test: the Rd the Solver reports (its own tether grid,
+//! `TetherGrid::for_inset`, refined for the end layers) against an
+//! independent dense Gauss reference, over a fixed-seed set of inputs that
+//! spans the inset ε from 1e-3 b to 0.99 b, Galerkin (converged series and
+//! the 1200-mode cap) and plain matching (N = 15..100 and 1200), periods
+//! 0.8 to 60 s, shallow and deep water, all three tether materials.
+//!
+//! Measure: the relative residual max_j |G_dense(Rd)_j − Rd_j| / max_j |G_dense(Rd)_j|
+//! of the converged Rd in the dense Lorentz map G_dense. The Solver's Rd is
+//! a fixed point of its own map to 1e-12, so this is the quadrature error of
+//! one map evaluation at the converged point (the error model of
+//! src/tether/grid.rs bounds it by about 1e-10 wherever the gap series has at
+//! most 1200 modes; the test asks for issue 9's 1e-9).
+//!
+//! The reference shares nothing with the Solver's quadrature: 20-point
+//! Gauss–Legendre on max(λ_max ℓ/2, 2|a|ℓ, 60) equal panels (λ_max h ≤ 2
+//! and |a| h ≤ 0.5: the gap series is band-limited to λ_max, the string's
+//! homogeneous part varies on 1/|a|), the end panels split geometrically down
+//! to 1e-7 of their length, each panel bisected adaptively where |V|³ (branch
+//! points at the complex zeros of |V|²) is not yet integrated to 1e-13 of
+//! the panel's value, with V evaluated exactly at every node (not
+//! interpolated as in `tether::LorentzSums`): cos λ_m s by a rotation
+//! recurrence (resynchronised every 64 modes) instead of the grid's table,
+//! the homogeneous part by `StringResponse::sinh_ratio`.
+
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+use tlp_surge::fluid::FluidSolution;
+use tlp_surge::inputs::Inputs;
+use tlp_surge::platform::{coupled_at, DynamicSetup, TetherFlow};
+use tlp_surge::tether::{gauss_legendre, TetherGrid};
+
+/// The dense Lorentz map at `rd` (see the module header).
+fn dense_rd(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] {
+    let flow = TetherFlow::new(f, setup);
+    let c = coupled_at(f, setup, &flow, rd).unwrap();
+    let l = setup.geometry.gap();
+    let (gx, gw) = gauss_legendre(20);
+    let iw = C64::new(0.0, f.omega);
+    [0, 1].map(|j| {
+        let st = &c.strings[j];
+        let defl = &c.deflections[j];
+        let nm = c.flow[j].len();
+        let lam_max = tlp_surge::waves::gap_wavenumber(nm.saturating_sub(1), l);
+        let panels = ((0.5 * lam_max * l).max(2.0 * st.a.norm() * l).ceil() as usize).clamp(60, 400_000);
+        let h = l / panels as f64;
+        let mut edges: Vec<f64> = (0..=panels).map(|p| l * p as f64 / panels as f64).collect();
+        let mut w = h;
+        while w > 1e-7 * h {
+            w *= 0.5;
+            edges.push(w);
+            edges.push(l - w);
+        }
+        edges.sort_by(f64::total_cmp);
+        let v_modal: Vec<C64> = (0..nm).map(|m| c.flow[j][m] + iw * defl.alpha[m]).collect();
+        let v_at = |s: f64| -> C64 {
+            let th = PI * s / l;
+            let rot = C64::new(th.cos(), th.sin());
+            let mut z = C64::new(1.0, 0.0);
+            let mut acc = C64::new(0.0, 0.0);
+            for (m, vm) in v_modal.iter().enumerate() {
+                if m % 64 == 0 {
+                    let t = m as f64 * th;
+                    z = C64::new(t.cos(), t.sin());
+                }
+                acc += vm * z.re;
+                z *= rot;
+            }
+            acc + iw * ((defl.top - defl.zp_top) * st.sinh_ratio(s) - defl.zp_bottom * st.sinh_ratio(l - s))
+        };
+        // (∫|V|³, ∫|V|²) on [a, b] by the 20-point rule.
+        let rule = |a: f64, b: f64| -> (f64, f64) {
+            let (mut cube, mut square) = (0.0, 0.0);
+            for (x, wt) in gx.iter().zip(&gw) {
+                let v2 = v_at(0.5 * (a + b) + 0.5 * (b - a) * x).norm_sqr();
+                square += 0.5 * (b - a) * wt * v2;
+                cube += 0.5 * (b - a) * wt * v2 * v2.sqrt();
+            }
+            (cube, square)
+        };
+        // |V|³ has branch points at the complex zeros of |V|²: where a
+        // panel's value and its halves' differ by more than 1e-13 of the
+        // halves plus 1e-14 of the panel's share of the total (the floor
+        // keeps the rounding of V, summed over the modes, from driving the
+        // bisection), bisect (exact V at every node; at most 30 levels).
+        fn adapt(rule: &dyn Fn(f64, f64) -> (f64, f64), a: f64, b: f64, whole: (f64, f64), floor: f64, depth: usize) -> (f64, f64) {
+            let m = 0.5 * (a + b);
+            let (l, r) = (rule(a, m), rule(m, b));
+            let halves = (l.0 + r.0, l.1 + r.1);
+            if (halves.0 - whole.0).abs() <= 1e-13 * halves.0.abs() + floor * (b - a) || depth >= 30 {
+                return halves;
+            }
+            let (x, y) = (adapt(rule, a, m, l, floor, depth + 1), adapt(rule, m, b, r, floor, depth + 1));
+            (x.0 + y.0, x.1 + y.1)
+        }
+        let wholes: Vec<(f64, f64)> = edges.windows(2).map(|e| rule(e[0], e[1])).collect();
+        let floor = 1e-14 * wholes.iter().map(|w| w.0).sum::<f64>() / l;
+        let (mut cube, mut square) = (0.0, 0.0);
+        for (e, whole) in edges.windows(2).zip(&wholes) {
+            let (c3, c2) = adapt(&rule, e[0], e[1], *whole, floor, 0);
+            cube += c3;
+            square += c2;
+        }
+        4.0 * setup.dynamics.cd / (3.0 * PI * f.omega) * cube / square
+    })
+}
+
+/// splitmix64: a fixed-seed source of uniform draws in [0, 1).
+struct Draw(u64);
+
+impl Draw {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn log(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
+    }
+    fn lin(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// Named corners of the ranges, then random draws (fixed seed).
+fn cases() -> Vec<(String, Inputs, f64)> {
+    let plain = |n: f64, inp: Inputs| Inputs { method: "plain".into(), modes: n, ..inp };
+    let base = Inputs::default;
+    let mut out: Vec<(String, Inputs, f64)> = vec![
+        // The base case (Galerkin, 1146 modes, smooth grid), short and long.
+        ("base".into(), base(), 0.8),
+        ("base".into(), base(), 8.0),
+        ("base".into(), base(), 60.0),
+        // ε = 0.99 b (29 modes) and ε = 1e-3 b (the 1200-mode cap, modes
+        // that do not resolve ε: r = e^{-λ_max ε} ≈ 0.45).
+        ("ε = 0.99 b".into(), Inputs { inset: 3.96, ..base() }, 2.5),
+        ("ε = 1e-3 b".into(), Inputs { inset: 0.004, ..base() }, 8.0),
+        // The cap with a resolved inset (r = 2e-4).
+        ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
+        // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
+        ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
+        // Issue 9's small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
+        ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
+        // Plain matching with few modes at a small inset (ripple ≈ flow).
+        ("N = 100, ε = 0.02 m".into(), plain(100.0, Inputs { inset: 0.02, ..base() }), 8.0),
+        ("N = 15".into(), plain(15.0, base()), 2.0),
+        // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
+        ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
+        // Soft, thin, heavily dragged tethers in deep water (end layers).
+        ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
+    ];
+    let materials = ["nylon", "polyethylene", "gfrp"];
+    let mut r = Draw(0x5eed_0009);
+    let mut i = 0usize;
+    while out.iter().filter(|c| c.0.starts_with("draw")).count() < 20 {
+        i += 1;
+        let depth = r.log(2.0, 3000.0);
+        let draft = depth * r.lin(0.02, 0.5);
+        let half_width = r.log(0.005, 50.0);
+        let inset = half_width * r.log(1e-3, 0.99);
+        let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
+        let galerkin = i % 2 == 0;
+        let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
+        let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
+        let inp = Inputs {
+            depth,
+            draft,
+            half_width,
+            inset,
+            mass,
+            method: if galerkin { "galerkin" } else { "plain" }.into(),
+            modes,
+            material: materials[i % 3].into(),
+            diameter: r.log(0.005, 0.3),
+            cd: r.lin(0.3, 5.0),
+            damping,
+            amplitude: r.log(0.01, 2.0),
+            ..base()
+        };
+        let period = r.log(0.8, 60.0);
+        if inp.resolve().is_ok() {
+            out.push((format!("draw {i}"), inp, period));
+        }
+    }
+    out
+}
+
+/// Every case within 1e-9 of the dense reference (issue 9). Measured at
+/// commit time: worst 3.5e-10 (b = 5 mm, ε = 1 mm, Galerkin at the cap);
+/// before the ripple rule's table was widened 8.2e-7 there, and 1e-7 at
+/// ε = 1e-3 b in the base geometry.
+#[test]
+fn rd_matches_a_dense_gauss_reference_over_insets_modes_and_periods() {
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for (name, inp, period) in cases() {
+        let inp = Inputs { periods: Some(vec![period]), ..inp };
+        let (g, d, periods) = inp.resolve().unwrap();
+        let mut solver = tlp_surge::sweep::Solver::new();
+        solver.curve(&g, &d, &periods).unwrap();
+        let p = solver.last_responses()[0].clone();
+        let f = solver.fluid(&g, &periods).unwrap()[0].clone();
+        let setup = DynamicSetup::new(&g, &d);
+        let l = g.gap();
+        let modes = f.gap_modes();
+        let grid = TetherGrid::for_inset(l, modes, d.inset);
+        let kind = if TetherGrid::converged_at(l, modes, d.inset) { "smooth" } else { "ripple" };
+        let nodes = tlp_surge::platform::layer_grid(&f, &setup, &grid, p.rd).map_or(grid.len(), |g| g.len());
+        if !p.converged() {
+            failures.push(format!("{name}: {:?} ({inp:?})", p.status));
+            continue;
+        }
+        let image = dense_rd(&f, &setup, p.rd);
+        let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].abs().max(image[1].abs());
+        let line = format!(
+            "{name:<34} {:<8} T = {period:<7.3} h = {:<8.3} b = {:<7.4} ε/b = {:<8.2e} N = {modes:<5} {kind} {nodes:>5} nodes: {res:.2e}",
+            g.method.name(),
+            g.depth,
+            g.half_width,
+            d.inset / g.half_width
+        );
+        eprintln!("{line}");
+        if !(res < 1e-9) {
+            failures.push(format!("{line}\n  Rd {:?} dense {image:?}\n  {inp:?}", p.rd));
+        }
+        rows.push(res);
+    }
+    let worst = rows.iter().copied().fold(0.0, f64::max);
+    eprintln!("{} cases, worst relative residual {worst:.2e}", rows.len());
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Cost of the base case's drag iteration on the Solver's grid against
+/// main's (session 9: 230 gap modes, `TetherGrid::new`, 488 nodes), both in
+/// this process, alternating, over a 200-period sweep 2–20 s: the prepared
+/// tables are built outside the timing (a dynamics-only change). Prints
+/// nodes, evaluations and the timed ratio; asserts nothing about time (run
+/// with --ignored --nocapture). Also prints how far the base case's answers
+/// moved (|S|/A, Rd) between the two.
+#[test]
+#[ignore = "timing report: cargo test --release --test quadrature -- --ignored --nocapture"]
+fn base_case_drag_iteration_cost_against_mains_grid() {
+    use tlp_surge::platform::{respond_prepared, PreparedTethers};
+    let (g, d, _) = Inputs::default().resolve().unwrap();
+    let periods: Vec<f64> = (0..200).map(|i| 2.0 + 18.0 * i as f64 / 199.0).collect();
+    let mut solver = tlp_surge::sweep::Solver::new();
+    let fluid = solver.fluid(&g, &periods).unwrap().to_vec();
+    let setup = DynamicSetup::new(&g, &d);
+    let l = g.gap();
+    let old_modes = (4.0 * l / (PI * d.inset)).ceil() as usize;
+    let grid_old = TetherGrid::new(l, old_modes);
+    let grid_new = TetherGrid::for_inset(l, fluid[0].gap_modes(), d.inset);
+    let old: Vec<(FluidSolution, PreparedTethers)> = fluid
+        .iter()
+        .map(|f| {
+            let mut fm = f.clone();
+            fm.ensure_gap_modes(old_modes);
+            let t = PreparedTethers::new(&fm, d.inset, &grid_old);
+            (fm, t)
+        })
+        .collect();
+    let new: Vec<PreparedTethers> = fluid.iter().map(|f| PreparedTethers::new(f, d.inset, &grid_new)).collect();
+    let run_old = || -> (f64, usize, Vec<tlp_surge::platform::PointResponse>) {
+        let t0 = std::time::Instant::now();
+        let out: Vec<_> = old.iter().map(|(f, t)| respond_prepared(f, &setup, &grid_old, t, None)).collect();
+        (t0.elapsed().as_secs_f64(), out.iter().map(|p| p.iterations).sum(), out)
+    };
+    let run_new = || -> (f64, usize, Vec<tlp_surge::platform::PointResponse>) {
+        let t0 = std::time::Instant::now();
+        let out: Vec<_> = fluid.iter().zip(&new).map(|(f, t)| respond_prepared(f, &setup, &grid_new, t, None)).collect();
+        (t0.elapsed().as_secs_f64(), out.iter().map(|p| p.iterations).sum(), out)
+    };
+    let mut ratios = Vec::new();
+    let (mut t_old, mut t_new) = (Vec::new(), Vec::new());
+    let mut last = None;
+    for _ in 0..7 {
+        let (a, ea, pa) = run_old();
+        let (b, eb, pb) = run_new();
+        ratios.push(b / a);
+        t_old.push(a);
+        t_new.push(b);
+        last = Some((ea, eb, pa, pb));
+    }
+    ratios.sort_by(f64::total_cmp);
+    t_old.sort_by(f64::total_cmp);
+    t_new.sort_by(f64::total_cmp);
+    let (ea, eb, pa, pb) = last.unwrap();
+    let refined = |grid: &TetherGrid, ps: &[tlp_surge::platform::PointResponse], fs: &dyn Fn(usize) -> FluidSolution| {
+        ps.iter().enumerate().filter(|(i, p)| tlp_surge::platform::layer_grid(&fs(*i), &setup, grid, p.rd).is_some()).count()
+    };
+    eprintln!(
+        "main's grid: {old_modes} modes, {} nodes, {ea} evaluations, median {:.1} ms (layer-refined points {})",
+        grid_old.len(),
+        1e3 * t_old[3],
+        refined(&grid_old, &pa, &|i| old[i].0.clone())
+    );
+    eprintln!(
+        "this grid:   {} modes, {} nodes, {eb} evaluations, median {:.1} ms (layer-refined points {})",
+        grid_new.modes,
+        grid_new.len(),
+        1e3 * t_new[3],
+        refined(&grid_new, &pb, &|i| fluid[i].clone())
+    );
+    eprintln!("time ratio this/main: median {:.3} (min {:.3}, max {:.3}, 7 alternating runs)", ratios[3], ratios[0], ratios[6]);
+    let (mut ds, mut dr) = (0.0f64, 0.0f64);
+    for (a, b) in pa.iter().zip(&pb) {
+        ds = ds.max((b.surge.norm() - a.surge.norm()).abs() / a.surge.norm());
+        dr = dr.max((0..2).map(|j| ((b.rd[j] - a.rd[j]) / a.rd[j]).abs()).fold(0.0, f64::max));
+    }
+    eprintln!("answers moved (this vs main's modes and grid, base case, 200 periods): |S|/A by at most {ds:.2e} relative, Rd by at most {dr:.2e}");
+}
