@@ -18,10 +18,17 @@
 //! near-zeros), not the resolution of V. Where the two differ by more than
 //! [`KINK_TOLERANCE`] of the panel's share, `∫|p|³` is computed by adaptive
 //! bisection (the same test on each half, at most [`KINK_DEPTH`] levels) and
-//! replaces the panel's Gauss value. Every panel is tested: the branch
-//! points of |V|³ need not sit near a near-zero on the real axis (complex
-//! zeros of |V|² about a panel length away slow the panel's convergence
-//! without a dip of |V| at the nodes). Nodes must arrive panel by panel, n per panel, in
+//! replaces the panel's Gauss value. The branch points of |V|³ need not
+//! sit near a near-zero on the real axis: with |V|² ≈ m² + c (t − t₀)² on
+//! the reference panel t ∈ [-1, 1] its zeros are at t₀ ± i m/√c, and the
+//! relative variation of |V|² across the panel is about c/m², so a panel
+//! is tested unless |V|² varies by at most [`SKIP_VARIATION`] across its
+//! nodes (zeros ≥ 3 half-panels away: Gauss errs by ≤ 4e-16 there).
+//!
+//! Cost: the adaptive integration runs at every drag evaluation on the
+//! panels with a near-zero (plain N = 15 in the base case: one per tether
+//! at most periods); it makes a plain N = 15 200-period curve about 1.5x to
+//! 1.8x as long as without it (CLI, shared machine). Nodes must arrive panel by panel, n per panel, in
 //! order (as [`super::TetherGrid`] lists them).
 
 use super::grid::{gauss_legendre, GAUSS_ORDER};
@@ -32,6 +39,10 @@ use std::sync::OnceLock;
 /// Relative difference between a panel's Gauss value of ∫|V|³ and the value
 /// on its two halves above which the panel is integrated adaptively.
 pub const KINK_TOLERANCE: f64 = 1e-12;
+
+/// Largest relative variation (max − min)/min of |V|² across a panel's
+/// nodes for which the panel is not tested for branch points of |V|³.
+pub const SKIP_VARIATION: f64 = 0.1;
 
 /// Deepest bisection of a panel in the adaptive ∫|p|³.
 pub const KINK_DEPTH: usize = 40;
@@ -125,17 +136,21 @@ impl LorentzSums {
     /// Adds the finished panel's ∫|V|³.
     fn panel(&mut self) {
         let mut gauss = 0.0;
-        let mut hi = 0.0f64;
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
         for (w, v) in self.weights.iter().zip(&self.values) {
             let v2 = v.norm_sqr();
             gauss += w * v2 * v2.sqrt();
+            lo = lo.min(v2);
             hi = hi.max(v2);
         }
-        // Every panel is tested (a tether at rest has nothing to test): a
-        // skip where |V| varies by less than a factor 2 across the nodes left
-        // Rd off by 2e-8 on a 805 m tether with 16 panels (plain N = 17,
-        // deep water), where |V|² has complex zeros about a panel away.
-        if hi == 0.0 {
+        // Skip test (see the module header): |V|² varying by at most
+        // SKIP_VARIATION across the nodes puts its complex zeros ≥ 3
+        // half-panels from the panel (quadratic model), where 8-point Gauss
+        // errs by ≤ 4e-16 on |V|³ (≤ 5e-13 at 2, 4e-9 at 1 half-panel). A
+        // skip at a factor 4 in |V|² left Rd off by 2e-8 on an 805 m tether
+        // with 16 panels (plain N = 17, deep water).
+        if hi - lo <= SKIP_VARIATION * lo {
+            self.cubic += gauss;
             return;
         }
         let r = rule();
