@@ -162,7 +162,7 @@ fn cases() -> Vec<(String, Inputs, f64)> {
         let half_width = r.log(0.005, 50.0);
         let inset = half_width * r.log(1e-3, 0.99);
         let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
-        let galerkin = i % 2 == 0;
+        let galerkin = i.is_multiple_of(2);
         let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
         let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
         let inp = Inputs {
@@ -223,7 +223,7 @@ fn rd_matches_a_dense_gauss_reference_over_insets_modes_and_periods() {
             d.inset / g.half_width
         );
         eprintln!("{line}");
-        if !(res < 1e-9) {
+        if res.is_nan() || res >= 1e-9 {
             failures.push(format!("{line}\n  Rd {:?} dense {image:?}\n  {inp:?}", p.rd));
         }
         rows.push(res);

@@ -10,12 +10,35 @@
 //! [`TetherGrid::refined`] bisects panels until they resolve the strings' end
 //! layers for a given wavenumber a (error model at [`LAYER_STEP`]); where
 //! |e^{-a s}|² would underflow the node decays are taken per panel.
+//!
+//! Error model (which grid, from ℓ, the mode count N and the inset ε;
+//! [`TetherGrid::for_inset`]). The flow at the tether, Σ_{m<N} u_m cos λ_m s,
+//! is band-limited to λ_max = (N−1)π/ℓ and its modes carry e^{-λ_m ε}:
+//! - converged at the tether (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`]): the only
+//!   non-smooth point is the platform's corner, ε above the top node; the
+//!   smooth grid grades towards it ([`TetherGrid::smooth`]). A flow that
+//!   varies on 1/k ≫ ε (deep water, short waves: the incident e^{kz}) is
+//!   concentrated within 1/k of the top, where the graded panels are
+//!   short, and weighs e^{-3kδ} on a panel at distance δ: no k-dependent
+//!   panel bound is needed (measured up to kℓ = 1245: ≤ 2e-12);
+//! - not converged: the truncation ripple of size r = e^{-λ_max ε}
+//!   everywhere; equal panels with λ_max h bounded by r ([`TetherGrid::ripple`]);
+//! - the string's wavenumber a (its end layers and, for an undamped string,
+//!   its oscillation along the tether) is not known before the drag has
+//!   converged: [`TetherGrid::refined`] after convergence (|a| h ≤
+//!   [`LAYER_STEP`] near the ends, growing as e^{3 Re(a) δ/16} away).
+//!
+//! Measured (tests/quadrature.rs, relative residual of the Solver's Rd in an
+//! independent dense map, 33 cases over ε = 1e-3 b..0.99 b, N up to 1200,
+//! T = 0.8..60 s, h = 2 m..3 km): ≤ 5.7e-10. Memory: one mode table of at
+//! most [`MAX_TABLE_ENTRIES`] f64.
 
 use crate::waves;
 use std::f64::consts::PI;
 
 /// Composite Gauss–Legendre nodes on the tether, with the gap modes
-/// tabulated at the nodes. Depends on the geometry (ℓ) and mode count only.
+/// tabulated at the nodes. Depends on ℓ, the mode count and (for
+/// [`TetherGrid::for_inset`]) the inset.
 #[derive(Clone, Debug)]
 pub struct TetherGrid {
     /// Heights above the seabed s = z + h (m), panel by panel, bottom to top.

@@ -17,33 +17,42 @@
 //!
 //! Lorentz equivalent linearisation (eq 41):
 //! `Rd = (4 Cd/(3πσ)) ∫|V|³ dz / ∫|V|² dz`, `V = U + iσ Z` (relative velocity),
-//! integrated by composite Gauss–Legendre on a grid fixed by the geometry
-//! and the mode count ([`TetherGrid::new`]), refined after convergence where
-//! it does not resolve the end layers of the homogeneous solution
-//! (`e^{-a s}`, `e^{-a(ℓ-s)}`, width 1/|a|: stiff, heavily damped or long
-//! tethers) with the error model of [`LAYER_STEP`] (`platform::layer_grid`).
+//! integrated by composite Gauss–Legendre (8 points per panel) on a grid
+//! chosen from ℓ, the gap-mode count N and the inset ε
+//! ([`TetherGrid::for_inset`]), refined after convergence where it does not
+//! resolve the end layers of the homogeneous solution (`e^{-a s}`,
+//! `e^{-a(ℓ-s)}`, width 1/|a|: stiff, heavily damped or long tethers) with
+//! the error model of [`LAYER_STEP`] (`platform::layer_grid`).
 //!
-//! Error model of the quadrature (docs/model.md §11.5). Three sources, each
-//! with its own rule: (1) the ripple of the truncated gap flow at the
-//! highest mode wavenumber λ_max = (N-1)π/ℓ, present along the whole tether:
-//! equal panels with λ_max h ≤ [`RIPPLE_STEP`] = 12 (above 48 modes) or
-//! [`FEW_MODES_STEP`] = 4 (up to 48), so 8-point Gauss does not alias it
-//! (relative error per panel ≈ ripple size × 2e-18 (λ_max h/2)^16); (2) the
-//! variation on the inset scale near the platform: the top panel graded
-//! geometrically down to 2ℓ/N; (3) the end layers: [`LAYER_STEP`]. Measured
-//! against a dense 20-point reference (tests/tether.rs): Rd within 3.1e-10
-//! (base case, 230 modes), 9.8e-10 (58 modes), 4e-10 (plain N = 15, T =
-//! 1.2..60 s), 2e-12 (N = 40).
+//! Error model of the quadrature (docs/model.md §11.5; target: Rd within
+//! 1e-9 relative of a dense reference). The flow at the tether is the gap
+//! series Σ_{m<N} u_m cos λ_m s, band-limited to λ_max = (N−1)π/ℓ; its
+//! modes decay as e^{-λ_m ε} from the platform's corner, so wherever the
+//! incident flow varies on a scale 1/k (deep water, short periods) the flow
+//! at the tether varies on the larger of 1/k and ε, and only within that
+//! distance of the top. Four rules:
+//! (1) converged series (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`] = 20, Galerkin's
+//! default below its 1200-mode cap): V is analytic along the tether except
+//! near the corner at distance ε from s = ℓ, so [`TetherGrid::smooth`]: 2
+//! equal panels, the top one halved down to ε (each panel at least its own
+//! length from the corner, ρ ≥ 5.8; an e^{k(s-ℓ)} profile weighs e^{-3kδ}
+//! on a panel at distance δ, so no k-dependent rule is needed); 32–88 nodes.
+//! (2) truncated series (plain matching; Galerkin at the cap): the
+//! truncation ripple at λ_max of relative size r = e^{-λ_max ε} along the
+//! whole tether, [`TetherGrid::ripple`]: λ_max h ≤ 2(τ/(2e-18 r))^{1/16},
+//! τ = [`RIPPLE_TOLERANCE`] (3.41 at r = 1), at most [`MAX_TABLE_ENTRIES`]
+//! node × mode entries (at N = 1200, r = 1: λ_max h = 4.57).
+//! (3) the end layers: [`LAYER_STEP`] (|a| h ≤ 0.5 near the ends).
+//! (4) branch points of |V|³ at the complex zeros of |V|² (near-zeros of
+//! V): adaptive per panel ([`LorentzSums`]).
+//! Measured by tests/quadrature.rs (33 cases: ε from 1e-3 b to 0.99 b,
+//! Galerkin smooth and at the cap, plain N = 15..100 and 1200, T = 0.8 to
+//! 60 s, h = 2 m to 3 km): all within 1e-9, worst 5.7e-10.
 //!
-//! Known quadrature gaps (measured by tests/tether.rs
-//! `documented_quadrature_gaps_stay_within_their_bounds`): above about 600
-//! gap modes (insets below ~1e-2 b in the base geometry, deep water) rule (1)
-//! would exceed [`DEFAULT_TABLE_ENTRIES`] and the grid keeps 16 coarse
-//! panels: Rd off by up to ~1e-5 (1.1e-5 at ε = 1e-2 b, 9e-5 at 1e-3 b);
-//! where the modes do not resolve the inset (plain matching with few modes
-//! at a small inset) the ripple is as large as the flow and |V| has
-//! near-zeros (kinks of |V|³): 6e-6 at N = 100, ε = 0.02 m; 3e-7 at b = 5 mm,
-//! ε = 1 mm, N = 150.
+//! Known limit: plain matching with more than about 1200 modes at an inset
+//! its modes do not resolve (λ_max ε ≲ 3) meets [`MAX_TABLE_ENTRIES`] before
+//! rule (2): N = 2000, ε = 1e-3 b in the base geometry is off by 3e-6
+//! (measured once; the plain solve alone takes about 20 s per period there).
 //!
 //! Failure mode: a string resonance (undamped, `sinh aℓ = 0` or
 //! `λ_m² + a² = 0`) has no bounded solution; it is reported as
@@ -285,8 +294,8 @@ impl StringResponse {
             heap_im.resize(n, 0.0);
             (&mut heap_re, &mut heap_im)
         };
-        for m in 0..nm {
-            let vm = u[m] + iw * defl.alpha[m];
+        for (m, (um, am)) in u.iter().zip(&defl.alpha).take(nm).enumerate() {
+            let vm = um + iw * am;
             let row = &grid.cos_by_mode[m * n..(m + 1) * n];
             for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
                 *r += vm.re * c;
