@@ -148,35 +148,27 @@ pub const RIPPLE_TOLERANCE: f64 = 1e-14;
 pub const SMOOTH_COARSE: usize = 2;
 
 impl TetherGrid {
-    /// Default grid for `modes` gap modes on a tether of length ℓ.
+    /// The session 9 grid for `modes` gap modes on a tether of length ℓ,
+    /// independent of the inset (the Solver uses [`TetherGrid::for_inset`];
+    /// this one is kept for tests and as the cost reference of
+    /// tests/quadrature.rs).
     ///
     /// Error model. The truncated gap flow `U = Σ_{m<N} u_m cos λ_m s`
     /// carries, along the whole tether, a ripple at the highest wavenumbers
-    /// λ ≈ λ_max = (N-1)π/ℓ (the truncation of a flow that varies on the
-    /// inset scale near the top). The Lorentz integrands |V|³ and |V|² are
-    /// smooth plus terms linear in that ripple; 8-point Gauss on a panel of
-    /// length h integrates `e^{iλs}` with relative error about
-    /// `2e-18 (λh/2)^16` while λh/2 < 8 and O(1) beyond (aliasing). With 16
-    /// equal panels for 230 modes (λ_max h ≈ 45, the former grid) that
-    /// aliasing put Rd off by 2.6e-6..4.7e-6 against a dense reference
-    /// (base case, Galerkin M = 9); with λ_max h ≤ [`RIPPLE_STEP`] = 12 it is
-    /// 3e-10 (tests/tether.rs `rd_matches_a_dense_reference_*`).
+    /// λ ≈ λ_max = (N-1)π/ℓ. 8-point Gauss on a panel of length h
+    /// integrates `e^{iλs}` with relative error about `2e-18 (λh/2)^16`
+    /// while λh/2 < 8 and O(1) beyond (aliasing). With 16 equal panels for
+    /// 230 modes (λ_max h ≈ 45, the session 8 grid) that aliasing put Rd off
+    /// by 2.6e-6..4.7e-6 against a dense reference (base case); with
+    /// λ_max h ≤ [`RIPPLE_STEP`] = 12 it is 3e-10 there, but not where the
+    /// ripple is as large as the flow ([`TetherGrid::ripple`] sizes the
+    /// panels by the ripple's size).
     ///
     /// Grid: up to [`GRADED_ABOVE`] modes, equal panels with λ_max h ≤
     /// [`FEW_MODES_STEP`], at least [`MIN_PANELS`]. Above, equal panels
-    /// with λ_max h ≤ [`RIPPLE_STEP`] (at most [`DEFAULT_TABLE_ENTRIES`]
-    /// node × mode entries), the top one graded geometrically towards the
-    /// platform down to panels of 2ℓ/modes (the finest scale the modes
-    /// resolve; there the flow varies on the inset scale).
-    ///
-    /// Known limits: above about 600 modes (small insets; at the mode cap
-    /// the flow is not resolved by its modes and the ripple is large) the
-    /// rule would exceed [`DEFAULT_TABLE_ENTRIES`], and the grid keeps 16
-    /// coarse panels: Rd is then off by up to ~1e-4 (measured 4e-5 and
-    /// 9e-5 at ε = 1e-3 b, 1200 modes); where |V| has near-zeros
-    /// along the tether (few modes at a very small inset) |V|³ has kinks
-    /// the panels do not resolve (4e-7 measured at b = 5 mm, ε = 1 mm,
-    /// N = 150). Both are reported in docs/model.md §11.5.
+    /// with λ_max h ≤ [`RIPPLE_STEP`] (16 where that would exceed
+    /// [`MAX_TABLE_ENTRIES`] node × mode entries), the top one graded
+    /// geometrically towards the platform down to panels of 2ℓ/modes.
     pub fn new(gap_length: f64, modes: usize) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         if modes <= GRADED_ABOVE {

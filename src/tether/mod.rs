@@ -62,7 +62,7 @@ mod grid;
 mod lorentz;
 pub mod prepared;
 
-pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
+pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, GRADED_ABOVE, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
 pub use lorentz::{LorentzSums, KINK_DEPTH, KINK_TOLERANCE, SKIP_VARIATION};
 
 use crate::params::{Dynamics, Geometry, Mooring};
