@@ -10,20 +10,41 @@
 //! [`TetherGrid::refined`] bisects panels until they resolve the strings' end
 //! layers for a given wavenumber a (error model at [`LAYER_STEP`]); where
 //! |e^{-a s}|² would underflow the node decays are taken per panel.
+//!
+//! Error model (which grid, from ℓ, the mode count N and the inset ε;
+//! [`TetherGrid::for_inset`]). The flow at the tether, Σ_{m<N} u_m cos λ_m s,
+//! is band-limited to λ_max = (N−1)π/ℓ and its modes carry e^{-λ_m ε}:
+//! - converged at the tether (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`]): the only
+//!   non-smooth point is the platform's corner, ε above the top node; the
+//!   smooth grid grades towards it ([`TetherGrid::smooth`]). A flow that
+//!   varies on 1/k ≫ ε (deep water, short waves: the incident e^{kz}) is
+//!   concentrated within 1/k of the top, where the graded panels are
+//!   short, and weighs e^{-3kδ} on a panel at distance δ: no k-dependent
+//!   panel bound is needed (measured up to kℓ = 1245: ≤ 2e-12);
+//! - not converged: the truncation ripple of size r = e^{-λ_max ε}
+//!   everywhere; equal panels with λ_max h bounded by r ([`TetherGrid::ripple`]);
+//! - the string's wavenumber a (its end layers and, for an undamped string,
+//!   its oscillation along the tether) is not known before the drag has
+//!   converged: [`TetherGrid::refined`] after convergence (|a| h ≤
+//!   [`LAYER_STEP`] near the ends, growing as e^{3 Re(a) δ/16} away).
+//!
+//! Measured (tests/quadrature.rs, relative residual of the Solver's Rd in an
+//! independent dense map, 33 cases over ε = 1e-3 b..0.99 b, N up to 1200,
+//! T = 0.8..60 s, h = 2 m..3 km): ≤ 5.7e-10. Memory: one mode table of at
+//! most [`MAX_TABLE_ENTRIES`] f64.
 
 use crate::waves;
 use std::f64::consts::PI;
 
 /// Composite Gauss–Legendre nodes on the tether, with the gap modes
-/// tabulated at the nodes. Depends on the geometry (ℓ) and mode count only.
+/// tabulated at the nodes. Depends on ℓ, the mode count and (for
+/// [`TetherGrid::for_inset`]) the inset.
 #[derive(Clone, Debug)]
 pub struct TetherGrid {
     /// Heights above the seabed s = z + h (m), panel by panel, bottom to top.
     pub s: Vec<f64>,
     /// Quadrature weights (m).
     pub weights: Vec<f64>,
-    /// cos(λ_m s_q), row-major q * modes + m.
-    pub cos_table: Vec<f64>,
     /// Gap modes tabulated.
     pub modes: usize,
     /// Tether length ℓ (m).
@@ -35,8 +56,12 @@ pub struct TetherGrid {
     /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
     pub fractions: Vec<f64>,
     /// cos(λ_m s_q) mode-major (m * nodes + q), for loops over the nodes
-    /// that carry no dependency and vectorise.
+    /// that carry no dependency and vectorise (the only mode table: at most
+    /// [`MAX_TABLE_ENTRIES`] entries on the grids built here).
     pub cos_by_mode: Vec<f64>,
+    /// The inset ε (m) a smooth grid ([`TetherGrid::smooth`]) was graded
+    /// for; `None` for the ripple-resolving grids.
+    pub smooth_inset: Option<f64>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -85,10 +110,15 @@ pub const GAUSS_ORDER: usize = 8;
 /// string, uniform panels for an oscillating one).
 pub const LAYER_STEP: f64 = 0.5;
 
-/// Cap on node × mode table entries of a refined grid (memory): beyond it
-/// the end layers are not fully resolved (a known failure mode for
-/// extremely stiff, long tethers with very many gap modes).
-pub const MAX_TABLE_ENTRIES: usize = 4_000_000;
+/// Cap on the node × mode entries of a grid's mode table (memory: 8 bytes
+/// each, 64 MB at the cap; the grid has one table, mode-major). The ripple
+/// rule ([`TetherGrid::ripple`]) and the end-layer refinement
+/// ([`TetherGrid::refined`]) stop there: with Galerkin's 1200-mode cap the
+/// ripple rule fits (≤ 825 coarse panels, λ_max h ≥ 4.57); plain matching
+/// above about 1200 modes at an inset its modes do not resolve, and
+/// extremely stiff, long tethers with very many gap modes, are not fully
+/// resolved (docs/model.md §11.5).
+pub const MAX_TABLE_ENTRIES: usize = 8_000_000;
 
 /// Above this many gap modes the grid is graded towards the platform.
 pub const GRADED_ABOVE: usize = 48;
@@ -105,54 +135,127 @@ pub const FEW_MODES_STEP: f64 = 4.0;
 /// Fewest equal panels of the default grid.
 pub const MIN_PANELS: usize = 16;
 
-/// Cap on node × mode entries of the default grid (cost and memory: the
-/// prepared tables cost nodes × modes per period to build). Above about
-/// 600 gap modes the ripple rule of [`TetherGrid::new`] is cut back to it.
-pub const DEFAULT_TABLE_ENTRIES: usize = 400_000;
+/// Smallest λ_N ε (the phase e^{-λ_N ε} of the first omitted gap mode at the
+/// tether) for which a gap series counts as converged at the tether and the
+/// smooth grid [`TetherGrid::smooth`] is used. Galerkin's default mode count
+/// (`fluid::galerkin::wanted_gap_modes`) meets it below its mode cap.
+pub const SMOOTH_TAIL_PHASE: f64 = crate::fluid::galerkin::GAP_TAIL_PHASE;
+
+/// Target relative error per panel of the ripple rule ([`TetherGrid::ripple`]).
+pub const RIPPLE_TOLERANCE: f64 = 1e-14;
+
+/// Equal panels of the smooth grid before the top one is graded.
+pub const SMOOTH_COARSE: usize = 2;
 
 impl TetherGrid {
-    /// Default grid for `modes` gap modes on a tether of length ℓ.
+    /// The session 9 grid for `modes` gap modes on a tether of length ℓ,
+    /// independent of the inset (the Solver uses [`TetherGrid::for_inset`];
+    /// this one is kept for tests and as the cost reference of
+    /// tests/quadrature.rs).
     ///
     /// Error model. The truncated gap flow `U = Σ_{m<N} u_m cos λ_m s`
     /// carries, along the whole tether, a ripple at the highest wavenumbers
-    /// λ ≈ λ_max = (N-1)π/ℓ (the truncation of a flow that varies on the
-    /// inset scale near the top). The Lorentz integrands |V|³ and |V|² are
-    /// smooth plus terms linear in that ripple; 8-point Gauss on a panel of
-    /// length h integrates `e^{iλs}` with relative error about
-    /// `2e-18 (λh/2)^16` while λh/2 < 8 and O(1) beyond (aliasing). With 16
-    /// equal panels for 230 modes (λ_max h ≈ 45, the former grid) that
-    /// aliasing put Rd off by 2.6e-6..4.7e-6 against a dense reference
-    /// (base case, Galerkin M = 9); with λ_max h ≤ [`RIPPLE_STEP`] = 12 it is
-    /// 3e-10 (tests/tether.rs `rd_matches_a_dense_reference_*`).
+    /// λ ≈ λ_max = (N-1)π/ℓ. 8-point Gauss on a panel of length h
+    /// integrates `e^{iλs}` with relative error about `2e-18 (λh/2)^16`
+    /// while λh/2 < 8 and O(1) beyond (aliasing). With 16 equal panels for
+    /// 230 modes (λ_max h ≈ 45, the session 8 grid) that aliasing put Rd off
+    /// by 2.6e-6..4.7e-6 against a dense reference (base case); with
+    /// λ_max h ≤ [`RIPPLE_STEP`] = 12 it is 3e-10 there, but not where the
+    /// ripple is as large as the flow ([`TetherGrid::ripple`] sizes the
+    /// panels by the ripple's size).
     ///
     /// Grid: up to [`GRADED_ABOVE`] modes, equal panels with λ_max h ≤
     /// [`FEW_MODES_STEP`], at least [`MIN_PANELS`]. Above, equal panels
-    /// with λ_max h ≤ [`RIPPLE_STEP`] (at most [`DEFAULT_TABLE_ENTRIES`]
-    /// node × mode entries), the top one graded geometrically towards the
-    /// platform down to panels of 2ℓ/modes (the finest scale the modes
-    /// resolve; there the flow varies on the inset scale).
-    ///
-    /// Known limits: above about 600 modes (small insets; at the mode cap
-    /// the flow is not resolved by its modes and the ripple is large) the
-    /// rule would exceed [`DEFAULT_TABLE_ENTRIES`], and the grid keeps 16
-    /// coarse panels: Rd is then off by up to ~1e-4 (measured 4e-5 and
-    /// 9e-5 at ε = 1e-3 b, 1200 modes); where |V| has near-zeros
-    /// along the tether (few modes at a very small inset) |V|³ has kinks
-    /// the panels do not resolve (4e-7 measured at b = 5 mm, ε = 1 mm,
-    /// N = 150). Both are reported in docs/model.md §11.5.
+    /// with λ_max h ≤ [`RIPPLE_STEP`] (16 where that would exceed
+    /// [`MAX_TABLE_ENTRIES`] node × mode entries), the top one graded
+    /// geometrically towards the platform down to panels of 2ℓ/modes.
     pub fn new(gap_length: f64, modes: usize) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         if modes <= GRADED_ABOVE {
             let panels = ((phase / FEW_MODES_STEP).ceil() as usize).max(MIN_PANELS);
             Self::with_panels(gap_length, modes, panels)
         } else {
-            let budget = DEFAULT_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
+            let budget = MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
             let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
-            // Beyond the budget the rule cannot be met: the ripple stays
-            // aliased whatever the panel count, so take the fewest panels.
+            // Beyond the budget (plain matching above ~1300 modes) the rule
+            // cannot be met: the ripple stays aliased whatever the panel
+            // count, so take the fewest panels.
             let coarse = if wanted + 8 <= budget { wanted } else { MIN_PANELS };
             Self::graded(gap_length, modes, coarse, 2.0 * gap_length / modes as f64)
         }
+    }
+
+    /// The grid for a gap flow of `modes` modes evaluated at a tether at
+    /// inset ε = `inset` (m) from the wall: [`TetherGrid::smooth`] where the
+    /// series has converged at the tether (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`]:
+    /// the omitted modes carry e^{-λ_m ε} ≤ 2e-9), else the ripple-resolving
+    /// [`TetherGrid::new`] (plain matching's truncated series; Galerkin at
+    /// the mode cap).
+    pub fn for_inset(gap_length: f64, modes: usize, inset: f64) -> Self {
+        if Self::converged_at(gap_length, modes, inset) {
+            Self::smooth(gap_length, modes, inset)
+        } else {
+            Self::ripple(gap_length, modes, inset)
+        }
+    }
+
+    /// Grid for a truncated gap series at inset ε (m): equal panels short
+    /// enough for the truncation ripple, the top one graded down to 2ℓ/N.
+    ///
+    /// Error model. The ripple at λ ≤ λ_max = (N-1)π/ℓ has relative size
+    /// r ≈ e^{-λ_max ε} at the tether (up to 1 when the modes do not resolve
+    /// the inset: Galerkin at its 1200-mode cap, plain matching at a small
+    /// inset). 8-point Gauss errs by about 2e-18 (κh/2)^16 on e^{iκs}, and
+    /// |V|³, |V|² carry the ripple linearly, so the panel phase is
+    /// λ_max h ≤ 2 (τ/(2e-18 r))^{1/16} with τ = [`RIPPLE_TOLERANCE`]
+    /// (3.41 at r = 1, 5.9 at r = 2e-4), at most [`FEW_MODES_STEP`]
+    /// (≤ 48 modes) or [`RIPPLE_STEP`]. Calibration (r ≈ 1, Galerkin at
+    /// 1200 modes, ε = 1e-3 b; relative residual of Rd in a dense map):
+    /// λ_max h = 9.2 → 3e-8..8e-7, 6.3 → 1e-9..4e-9, 4.7 → 3e-11..7e-10,
+    /// 3.4 → 1e-13..4e-13 (the quadratic term at 2λ_max matters less than
+    /// its bound: the ripple is largest near the top, where the graded
+    /// panels are short); plain N = 100 at ε = 0.02 m (r = 0.7): 7.9e-10
+    /// at τ = 1e-12 (λ_max h = 4.7); plain N = 43 on a 599 m tether (r = 0.95):
+    /// 2.2e-9 at τ = 1e-13 (λ_max h = 3.9), hence τ = 1e-14. At most
+    /// [`MAX_TABLE_ENTRIES`] node × mode entries: Galerkin at its
+    /// 1200-mode cap with r ≈ 1 gets λ_max h = 4.57 (≤ 3.5e-10 measured);
+    /// plain matching with more than 1200 modes at r ≈ 1 longer panels
+    /// still (N = 2000, ε = 1e-3 b: λ_max h = 12.8, 3e-6 measured).
+    pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
+        let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
+        let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };
+        let linear = 2.0 * (RIPPLE_TOLERANCE / (2e-18 * r)).powf(1.0 / 16.0);
+        let cap = if modes <= GRADED_ABOVE { FEW_MODES_STEP } else { RIPPLE_STEP };
+        let step = linear.min(cap);
+        let budget = (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).saturating_sub(8).max(MIN_PANELS);
+        let panels = ((phase / step).ceil() as usize).clamp(MIN_PANELS, budget);
+        Self::graded(gap_length, modes, panels, 2.0 * gap_length / modes.max(1) as f64)
+    }
+
+    /// Whether `modes` gap modes have converged at inset ε (see
+    /// [`TetherGrid::for_inset`]).
+    pub fn converged_at(gap_length: f64, modes: usize, inset: f64) -> bool {
+        inset.is_finite() && inset > 0.0 && waves::gap_wavenumber(modes, gap_length) * inset >= SMOOTH_TAIL_PHASE
+    }
+
+    /// Grid for a converged gap flow at inset ε (m): the flow is analytic
+    /// along the tether except at the platform's corner, a distance ε from
+    /// the top node, so [`SMOOTH_COARSE`] equal panels with the top one
+    /// halved geometrically down to panels of ≤ ε (each panel at least its
+    /// own length from the corner: 8-point Gauss then errs by about ρ^{-16}
+    /// with ρ ≥ 5.8, ≈ 2e-12 of the panel's share).
+    pub fn smooth(gap_length: f64, modes: usize, inset: f64) -> Self {
+        let mut g = Self::graded(gap_length, modes, SMOOTH_COARSE, inset.min(gap_length));
+        g.smooth_inset = Some(inset);
+        g
+    }
+
+    /// Whether this grid is the one [`TetherGrid::for_inset`] builds for
+    /// these arguments (for caches).
+    pub fn fits(&self, gap_length: f64, modes: usize, inset: f64) -> bool {
+        self.length == gap_length
+            && self.modes == modes
+            && if Self::converged_at(gap_length, modes, inset) { self.smooth_inset == Some(inset) } else { self.smooth_inset.is_none() }
     }
 
     /// Equal panels (used by convergence tests).
@@ -199,19 +302,12 @@ impl TetherGrid {
                 weights.push(0.5 * len * wi);
             }
         }
-        let mut cos_table = Vec::with_capacity(s.len() * modes);
-        for &sq in &s {
-            for m in 0..modes {
-                cos_table.push((waves::gap_wavenumber(m, gap_length) * sq).cos());
-            }
-        }
         let mut cos_by_mode = Vec::with_capacity(modes * s.len());
         for m in 0..modes {
-            for q in 0..s.len() {
-                cos_by_mode.push(cos_table[q * modes + m]);
-            }
+            let lam = waves::gap_wavenumber(m, gap_length);
+            cos_by_mode.extend(s.iter().map(|&sq| (lam * sq).cos()));
         }
-        TetherGrid { s, weights, cos_table, modes, length: gap_length, panels, level_length, fractions, cos_by_mode }
+        TetherGrid { s, weights, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
     }
 
     /// Largest panel length allowed at distance `dist` (m) from the nearer
@@ -261,7 +357,9 @@ impl TetherGrid {
                 panels.push((start, lev));
             }
         }
-        Self::build(self.length, self.modes, panels, level_length)
+        let mut g = Self::build(self.length, self.modes, panels, level_length);
+        g.smooth_inset = self.smooth_inset;
+        g
     }
 
     /// Number of nodes.

@@ -17,42 +17,53 @@
 //!
 //! Lorentz equivalent linearisation (eq 41):
 //! `Rd = (4 Cd/(3πσ)) ∫|V|³ dz / ∫|V|² dz`, `V = U + iσ Z` (relative velocity),
-//! integrated by composite Gauss–Legendre on a grid fixed by the geometry
-//! and the mode count ([`TetherGrid::new`]), refined after convergence where
-//! it does not resolve the end layers of the homogeneous solution
-//! (`e^{-a s}`, `e^{-a(ℓ-s)}`, width 1/|a|: stiff, heavily damped or long
-//! tethers) with the error model of [`LAYER_STEP`] (`platform::layer_grid`).
+//! integrated by composite Gauss–Legendre (8 points per panel) on a grid
+//! chosen from ℓ, the gap-mode count N and the inset ε
+//! ([`TetherGrid::for_inset`]), refined after convergence where it does not
+//! resolve the end layers of the homogeneous solution (`e^{-a s}`,
+//! `e^{-a(ℓ-s)}`, width 1/|a|: stiff, heavily damped or long tethers) with
+//! the error model of [`LAYER_STEP`] (`platform::layer_grid`).
 //!
-//! Error model of the quadrature (docs/model.md §11.5). Three sources, each
-//! with its own rule: (1) the ripple of the truncated gap flow at the
-//! highest mode wavenumber λ_max = (N-1)π/ℓ, present along the whole tether:
-//! equal panels with λ_max h ≤ [`RIPPLE_STEP`] = 12 (above 48 modes) or
-//! [`FEW_MODES_STEP`] = 4 (up to 48), so 8-point Gauss does not alias it
-//! (relative error per panel ≈ ripple size × 2e-18 (λ_max h/2)^16); (2) the
-//! variation on the inset scale near the platform: the top panel graded
-//! geometrically down to 2ℓ/N; (3) the end layers: [`LAYER_STEP`]. Measured
-//! against a dense 20-point reference (tests/tether.rs): Rd within 3.1e-10
-//! (base case, 230 modes), 9.8e-10 (58 modes), 4e-10 (plain N = 15, T =
-//! 1.2..60 s), 2e-12 (N = 40).
+//! Error model of the quadrature (docs/model.md §11.5; target: Rd within
+//! 1e-9 relative of a dense reference). The flow at the tether is the gap
+//! series Σ_{m<N} u_m cos λ_m s, band-limited to λ_max = (N−1)π/ℓ; its
+//! modes decay as e^{-λ_m ε} from the platform's corner, so wherever the
+//! incident flow varies on a scale 1/k (deep water, short periods) the flow
+//! at the tether varies on the larger of 1/k and ε, and only within that
+//! distance of the top. Four rules:
+//! (1) converged series (λ_N ε ≥ [`SMOOTH_TAIL_PHASE`] = 20, Galerkin's
+//! default below its 1200-mode cap): V is analytic along the tether except
+//! near the corner at distance ε from s = ℓ, so [`TetherGrid::smooth`]: 2
+//! equal panels, the top one halved down to ε (each panel at least its own
+//! length from the corner, ρ ≥ 5.8; an e^{k(s-ℓ)} profile weighs e^{-3kδ}
+//! on a panel at distance δ, so no k-dependent rule is needed); 32–88 nodes.
+//! (2) truncated series (plain matching; Galerkin at the cap): the
+//! truncation ripple at λ_max of relative size r = e^{-λ_max ε} along the
+//! whole tether, [`TetherGrid::ripple`]: λ_max h ≤ 2(τ/(2e-18 r))^{1/16},
+//! τ = [`RIPPLE_TOLERANCE`] (3.41 at r = 1), at most [`MAX_TABLE_ENTRIES`]
+//! node × mode entries (at N = 1200, r = 1: λ_max h = 4.57).
+//! (3) the end layers: [`LAYER_STEP`] (|a| h ≤ 0.5 near the ends).
+//! (4) branch points of |V|³ at the complex zeros of |V|² (near-zeros of
+//! V): adaptive per panel ([`LorentzSums`]).
+//! Measured by tests/quadrature.rs (33 cases: ε from 1e-3 b to 0.99 b,
+//! Galerkin smooth and at the cap, plain N = 15..100 and 1200, T = 0.8 to
+//! 60 s, h = 2 m to 3 km): all within 1e-9, worst 5.7e-10.
 //!
-//! Known quadrature gaps (measured by tests/tether.rs
-//! `documented_quadrature_gaps_stay_within_their_bounds`): above about 600
-//! gap modes (insets below ~1e-2 b in the base geometry, deep water) rule (1)
-//! would exceed [`DEFAULT_TABLE_ENTRIES`] and the grid keeps 16 coarse
-//! panels: Rd off by up to ~1e-5 (1.1e-5 at ε = 1e-2 b, 9e-5 at 1e-3 b);
-//! where the modes do not resolve the inset (plain matching with few modes
-//! at a small inset) the ripple is as large as the flow and |V| has
-//! near-zeros (kinks of |V|³): 6e-6 at N = 100, ε = 0.02 m; 3e-7 at b = 5 mm,
-//! ε = 1 mm, N = 150.
+//! Known limit: plain matching with more than about 1200 modes at an inset
+//! its modes do not resolve (λ_max ε ≲ 3) meets [`MAX_TABLE_ENTRIES`] before
+//! rule (2): N = 2000, ε = 1e-3 b in the base geometry is off by 3e-6
+//! (measured once; the plain solve alone takes about 20 s per period there).
 //!
 //! Failure mode: a string resonance (undamped, `sinh aℓ = 0` or
 //! `λ_m² + a² = 0`) has no bounded solution; it is reported as
 //! [`TetherError::StringResonance`], never divided by zero.
 
 mod grid;
+mod lorentz;
 pub mod prepared;
 
-pub use grid::{gauss_legendre, TetherGrid, DEFAULT_TABLE_ENTRIES, FEW_MODES_STEP, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP};
+pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, GRADED_ABOVE, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
+pub use lorentz::{LorentzSums, KINK_DEPTH, KINK_TOLERANCE, SKIP_VARIATION};
 
 use crate::params::{Dynamics, Geometry, Mooring};
 use crate::waves;
@@ -86,31 +97,6 @@ pub fn expm1c(z: C64) -> C64 {
     let (s, c) = z.im.sin_cos();
     let h = (0.5 * z.im).sin();
     C64::new(z.re.exp_m1() * c - 2.0 * h * h, z.re.exp() * s)
-}
-
-/// Running sums of the Lorentz linearisation, `∫|V|³ dz` and `∫|V|² dz`.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct LorentzSums {
-    cubic: f64,
-    square: f64,
-}
-
-impl LorentzSums {
-    /// Adds a node with weight `w` (m) and relative velocity `v` (m/s).
-    #[inline]
-    pub fn add(&mut self, w: f64, v: C64) {
-        let v2 = v.norm_sqr();
-        self.square += w * v2;
-        self.cubic += w * v2 * v2.sqrt();
-    }
-
-    /// `Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|²` (m); 0 for a tether at rest.
-    pub fn rd(&self, cd: f64, omega: f64) -> f64 {
-        if self.square == 0.0 {
-            return 0.0;
-        }
-        4.0 * cd / (3.0 * PI * omega) * self.cubic / self.square
-    }
 }
 
 /// Tether constants that do not depend on frequency.
@@ -292,34 +278,38 @@ impl StringResponse {
     /// sea-state linearisation, which sums |V|² over frequencies per node.
     pub fn relative_velocity_nodes(&self, grid: &TetherGrid, u: &[C64], defl: &Deflection, mut f: impl FnMut(usize, C64)) {
         let nm = u.len().min(grid.modes);
+        let n = grid.len();
         let iw = C64::new(0.0, self.omega);
-        // The modal velocities on the stack for the usual few modes.
-        let mut v_stack = [C64::new(0.0, 0.0); 64];
-        let mut v_heap = Vec::new();
-        let v_modal: &mut [C64] = if nm <= 64 {
-            &mut v_stack[..nm]
+        // Σ_m (u_m + iσα_m) cos λ_m s at all nodes, mode by mode over the
+        // mode-major table (the loop over nodes vectorises; per node the
+        // modes are summed in ascending order as before).
+        let mut stack_re = [0.0f64; 256];
+        let mut stack_im = [0.0f64; 256];
+        let mut heap_re = Vec::new();
+        let mut heap_im = Vec::new();
+        let (vre, vim): (&mut [f64], &mut [f64]) = if n <= 256 {
+            (&mut stack_re[..n], &mut stack_im[..n])
         } else {
-            v_heap.resize(nm, C64::new(0.0, 0.0));
-            &mut v_heap
+            heap_re.resize(n, 0.0);
+            heap_im.resize(n, 0.0);
+            (&mut heap_re, &mut heap_im)
         };
-        for m in 0..nm {
-            v_modal[m] = u[m] + iw * defl.alpha[m];
+        for (m, (um, am)) in u.iter().zip(&defl.alpha).take(nm).enumerate() {
+            let vm = um + iw * am;
+            let row = &grid.cos_by_mode[m * n..(m + 1) * n];
+            for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
+                *r += vm.re * c;
+                *i += vm.im * c;
+            }
         }
-        let v_modal = &*v_modal;
         let inv_d = 1.0 / self.denom;
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;
         let e_l = (-self.a * grid.length).exp();
         grid.for_each_node(self.a, |q, xq, yq| {
             // xq = e^{-a s_q}, yq = e^{-a(ℓ - s_q)}
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
-            let (mut vr, mut vi) = (0.0, 0.0);
-            for (vm, c) in v_modal.iter().zip(row) {
-                vr += vm.re * c;
-                vi += vm.im * c;
-            }
             // sinh(a s)/sinh(aℓ) = (y - x e^{-aℓ})/D, sinh(a(ℓ-s))/sinh(aℓ) = (x - y e^{-aℓ})/D
-            f(q, C64::new(vr, vi) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
+            f(q, C64::new(vre[q], vim[q]) + top * (yq - xq * e_l) - bottom * (xq - yq * e_l));
         });
     }
 
@@ -331,12 +321,12 @@ impl StringResponse {
         let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
         let top = iw * (defl.top - defl.zp_top);
         let bottom = iw * defl.zp_bottom;
+        let n = grid.len();
         let mut sums = LorentzSums::default();
         for (q, (&s, &w)) in grid.s.iter().zip(&grid.weights).enumerate() {
-            let row = &grid.cos_table[q * grid.modes..q * grid.modes + nm];
             let mut v = C64::new(0.0, 0.0);
-            for (vm, c) in v_modal.iter().zip(row) {
-                v += vm * c;
+            for (m, vm) in v_modal.iter().enumerate() {
+                v += vm * grid.cos_by_mode[m * n + q];
             }
             v += top * self.sinh_ratio(s) - bottom * self.sinh_ratio(self.length - s);
             sums.add(w, v);
