@@ -254,7 +254,6 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
     let mut points_checked = 0usize;
     for (method, seed, per_geometry, periods) in [("plain", 101u64, 1usize, 2usize), ("galerkin", 202, 100, 1)] {
         let started = std::time::Instant::now();
-        let mut solver = Solver::new();
         let mut r = Draw(seed + 1);
         let mut inputs = Vec::new();
         for base in extreme_inputs(seed, (cases / 2).div_ceil(per_geometry), method, periods) {
@@ -266,28 +265,52 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
             }
         }
         inputs.truncate(cases / 2);
+        // Split over the machine's cores (each part its own Solver and grid;
+        // parts hold whole geometries, so the per-geometry caches are reused
+        // as in one sequential pass): the same inputs and checks.
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 8);
+        let part = inputs.len().div_ceil(threads).div_ceil(per_geometry).max(1) * per_geometry;
+        let parts: Vec<_> = std::thread::scope(|scope| {
+            let handles: Vec<_> = inputs
+                .chunks(part)
+                .map(|chunk| {
+                    scope.spawn(move || {
+                        let mut solver = Solver::new();
+                        let (mut failures, mut not_converged, mut points_checked, mut in_check) = (Vec::new(), Vec::new(), 0usize, 0.0);
+                        let mut grid = None;
+                        for inp in chunk {
+                            let (g, d, periods) = inp.resolve().unwrap();
+                            let points = solver.curve(&g, &d, &periods).unwrap();
+                            let t0 = std::time::Instant::now();
+                            assert_eq!(points.len(), periods.len());
+                            let responses = solver.last_responses().to_vec();
+                            let fluid = solver.fluid(&g, &periods).unwrap().to_vec();
+                            for (f, p) in fluid.iter().zip(&responses) {
+                                points_checked += 1;
+                                if let DragOutcome::NotConverged { residual } = p.status {
+                                    not_converged.push(format!("{method} T = {} s: residual {residual:e} after {} evaluations\n  {inp:?}", p.period, p.iterations));
+                                    continue;
+                                }
+                                if let Err(e) = check_point(&g, &d, f, p, &mut grid) {
+                                    failures.push(format!("{method} T = {} s: {e}\n  {inp:?}", p.period));
+                                }
+                            }
+                            in_check += t0.elapsed().as_secs_f64();
+                        }
+                        (failures, not_converged, points_checked, in_check)
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().expect("a scale-test thread panicked")).collect()
+        });
         let mut in_check = 0.0;
-        let mut grid = None;
-        for inp in &inputs {
-            let (g, d, periods) = inp.resolve().unwrap();
-            let points = solver.curve(&g, &d, &periods).unwrap();
-            let t0 = std::time::Instant::now();
-            assert_eq!(points.len(), periods.len());
-            let responses = solver.last_responses().to_vec();
-            let fluid = solver.fluid(&g, &periods).unwrap().to_vec();
-            for (f, p) in fluid.iter().zip(&responses) {
-                points_checked += 1;
-                if let DragOutcome::NotConverged { residual } = p.status {
-                    not_converged.push(format!("{method} T = {} s: residual {residual:e} after {} evaluations\n  {inp:?}", p.period, p.iterations));
-                    continue;
-                }
-                if let Err(e) = check_point(&g, &d, f, p, &mut grid) {
-                    failures.push(format!("{method} T = {} s: {e}\n  {inp:?}", p.period));
-                }
-            }
-            in_check += t0.elapsed().as_secs_f64();
+        for (f, n, c, t) in parts {
+            failures.extend(f);
+            not_converged.extend(n);
+            points_checked += c;
+            in_check += t;
         }
-        eprintln!("{method}: {} inputs in {:.1} s ({in_check:.1} s in the checks)", inputs.len(), started.elapsed().as_secs_f64());
+        eprintln!("{method}: {} inputs in {:.1} s ({in_check:.1} s in the checks, summed over the threads)", inputs.len(), started.elapsed().as_secs_f64());
     }
     let shown: Vec<&String> = failures.iter().take(8).collect();
     assert!(failures.is_empty(), "{} of {points_checked} points fail:\n{shown:#?}", failures.len());
