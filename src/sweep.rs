@@ -167,8 +167,9 @@ pub enum Interpolation {
 /// 1.33-1.45x the exact plain curve at 200 periods).
 pub const INTERP_MIN_PERIODS: usize = 100;
 
-/// Largest number of f64 held by cached interpolated tether tables; longer
-/// sweeps combine each period's tables on the fly (no cache).
+/// Largest number of f64 held by a sweep's cached tether tables (64 MB);
+/// longer sweeps, or finer grids, build each period's tables on the fly
+/// (no cache: a dynamics-only change then rebuilds them).
 const TABLE_CACHE_F64: usize = 8_000_000;
 
 /// Σ c_j tables[j] (every table field is linear in the gap flow).
@@ -467,14 +468,17 @@ impl Solver {
                 self.fluid_solves += fit.solves() as u64;
                 // A check that gave up (`converged` false with the check on):
                 // every period exactly.
-                if fit.converged || !o.check {
+                // (An empty fit, possible only with the check off and a
+                // tiny budget, interpolates nothing: exact too.)
+                if (fit.converged || !o.check) && !fit.nodes.is_empty() {
                     // A period where the rational is near a pole (its
                     // Lebesgue sum past the bound, between the fit's probe
                     // points) is solved exactly and becomes a node.
                     self.weights = Vec::with_capacity(periods.len());
                     for &t in periods {
                         let omega = two_pi / t;
-                        if o.check && fit.lebesgue(omega) > FrequencyFit::MAX_LEBESGUE {
+                        let lebesgue = fit.lebesgue(omega);
+                        if o.check && (lebesgue.is_nan() || lebesgue > FrequencyFit::MAX_LEBESGUE) {
                             fit.nodes.push(problem.solve(t));
                             self.fluid_solves += 1;
                             self.weights.push(vec![(fit.nodes.len() - 1, 1.0)]);
@@ -559,6 +563,9 @@ impl Solver {
         // Interpolated sweeps: tables at the nodes, combined per period (and
         // cached while they fit in TABLE_CACHE_F64).
         let mut on_the_fly = false;
+        // Some(basis) when the exact path builds each period's tables in the
+        // loop (the sweep's tables would pass TABLE_CACHE_F64).
+        let mut fly_basis: Option<Option<BasisTables>> = None;
         if let (Some(fit), true) = (&self.fit, node_tables) {
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
                 self.node_prepared = tether_tables(&fit.nodes, dynamics.inset, grid);
@@ -572,8 +579,20 @@ impl Solver {
         } else if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
             // Galerkin: tables of the basis flows once, combined per period
             // (the same tables to rounding: they are linear in the flow).
-            self.prepared = tether_tables(&self.fluid, dynamics.inset, grid);
-            self.prepared_inset = Some(dynamics.inset);
+            // Past TABLE_CACHE_F64 for the whole sweep (long sweeps on fine
+            // grids: a capped-mode grid has up to ~6600 nodes, ~2 MB of
+            // tables per period) no per-period table is kept: each period's
+            // is built from the basis (or directly) in the loop below.
+            self.prepared.clear();
+            self.prepared_inset = None;
+            let basis = self.fluid.first().and_then(|f| BasisTables::new(f, dynamics.inset, grid));
+            let first = basis.as_ref().and_then(|t| t.tethers(&self.fluid[0])).unwrap_or_else(|| PreparedTethers::new(&self.fluid[0], dynamics.inset, grid));
+            if table_len(&first) * self.fluid.len() > TABLE_CACHE_F64 {
+                fly_basis = Some(basis);
+            } else {
+                self.prepared = std::iter::once(first).chain(self.fluid[1..].iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))).collect();
+                self.prepared_inset = Some(dynamics.inset);
+            }
         }
         let mut out = Vec::with_capacity(periods.len());
         self.last.clear();
@@ -590,6 +609,9 @@ impl Solver {
             let fly;
             let tables = if on_the_fly {
                 fly = combine_tables(&self.node_prepared, &self.weights[i]);
+                &fly
+            } else if let Some(basis) = &fly_basis {
+                fly = basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid));
                 &fly
             } else {
                 &self.prepared[i]
@@ -745,6 +767,12 @@ impl Solver {
     /// tail tables) built so far: one per geometry met in a row.
     pub fn problems_built(&self) -> u64 {
         self.planner.problems_built
+    }
+
+    /// Number of per-period tether tables the Solver holds for the cached
+    /// sweep (0 when a long sweep on a fine grid builds them on the fly).
+    pub fn cached_tether_tables(&self) -> usize {
+        self.prepared.len()
     }
 
     /// The full responses of the last [`Solver::curve`] call.

@@ -157,3 +157,38 @@ fn lean_galerkin_solutions_extend_to_the_full_solve_and_give_the_same_curve() {
     let view = s.fluid(&g, &periods).unwrap();
     assert!(view.iter().all(|f| f.gap_modes() == f.wanted_gap_modes(d.inset)));
 }
+
+/// A sweep whose tether tables would pass the Solver's 64 MB cache (a small
+/// inset: Galerkin at its gap-mode cap on a fine ripple grid) builds each
+/// period's tables on the fly and keeps none; its curve equals the same
+/// periods solved in short sweeps, whose tables are cached (the tables are
+/// the same, so only the rounding of the fixed point may differ: 1e-9).
+#[test]
+fn long_sweeps_on_fine_grids_build_tables_on_the_fly_with_the_same_curve() {
+    let inp = Inputs { inset: 0.02, points: 60.0, ..Inputs::default() };
+    let (g, d, periods) = inp.resolve().unwrap();
+    let mut long = Solver::new();
+    let all = long.curve(&g, &d, &periods).unwrap();
+    assert_eq!(long.cached_tether_tables(), 0, "60 periods at ε = 0.02 m should pass the table cache");
+    // A second call (a dynamics-only change) takes the same path.
+    let heavier = Dynamics { mass: d.mass * 1.1, ..d };
+    let all_heavier = long.curve(&g, &heavier, &periods).unwrap();
+    assert_eq!(long.cached_tether_tables(), 0);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
+    let mut worst = 0.0f64;
+    for (dyn_, curve) in [(d, &all), (heavier, &all_heavier)] {
+        for (chunk, got) in periods.chunks(3).zip(curve.chunks(3)) {
+            let mut short = Solver::new();
+            let want = short.curve(&g, &dyn_, chunk).unwrap();
+            assert_eq!(short.cached_tether_tables(), chunk.len(), "3 periods fit the cache");
+            for (a, b) in got.iter().zip(&want) {
+                assert!(a.response.is_some() && b.response.is_some(), "T = {} s did not converge", a.period);
+                for (x, y) in [(a.response.unwrap(), b.response.unwrap()), (a.reflection.unwrap(), b.reflection.unwrap()), (a.transmission.unwrap(), b.transmission.unwrap()), (a.response_no_drag, b.response_no_drag)] {
+                    worst = worst.max(rel(x, y));
+                }
+            }
+        }
+    }
+    eprintln!("on the fly vs cached tables: worst relative difference {worst:e}");
+    assert!(worst <= 1e-9, "on-the-fly tables differ from cached ones by {worst:e}");
+}

@@ -240,7 +240,7 @@ fn dense_residual(inp: &tlp_surge::inputs::Inputs, periods: &[f64]) -> (f64, usi
 /// smooth grid, 287 at ε = 0.4 m), plain matching with 15 and 40 modes,
 /// short and long periods (1.2 to 60 s). The full range (ε from 1e-3 b to
 /// 0.99 b, the mode cap, deep water, random inputs) is tests/quadrature.rs.
-/// Before the ripple rule of `TetherGrid::new` (session 9) the base case was
+/// Before the ripple rule of `TetherGrid::new` the base case was
 /// off by 2.6e-6..4.7e-6 and plain N = 15 at T = 2 s by 1.2e-9.
 #[test]
 fn rd_matches_a_dense_reference_over_insets_modes_and_periods() {

@@ -60,7 +60,7 @@
 //! Cost (measured, tests/interp.rs, Galerkin M = 9): 2–20 s 45 exact solves
 //! (checks included; 25 support nodes), 20–60 s 21, shallow 37, deep draft
 //! 45, 2–60 s 89, instead of 159 over 2–20 s for the Chebyshev panels in σ
-//! this replaced; the AAA steps, checks and probe cost about 20 solves.
+//! used before; the AAA steps, checks and probe cost about 20 solves.
 //!
 //! Known failure modes: a range with structure finer than the sample budget
 //! (0.5–2 s on the base case, the thin body: the Galerkin noise floor)
@@ -320,6 +320,8 @@ fn pole_free(support: &[(usize, f64, f64)], lo: f64, hi: f64) -> Option<f64> {
     for i in 0..=PROBE_POINTS {
         let x = lo + (hi - lo) * i as f64 / PROBE_POINTS as f64;
         let l = rational_coefficients(support, x).iter().map(|c| c.abs()).sum::<f64>();
+        // A non-finite sum counts as a pole.
+        let l = if l.is_nan() { f64::INFINITY } else { l };
         if l > worst.0 {
             worst = (l, x);
         }

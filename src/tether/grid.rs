@@ -148,7 +148,7 @@ pub const RIPPLE_TOLERANCE: f64 = 1e-14;
 pub const SMOOTH_COARSE: usize = 2;
 
 impl TetherGrid {
-    /// The session 9 grid for `modes` gap modes on a tether of length ℓ,
+    /// The former default grid (before `for_inset`) for `modes` gap modes on a tether of length ℓ,
     /// independent of the inset (the Solver uses [`TetherGrid::for_inset`];
     /// this one is kept for tests and as the cost reference of
     /// tests/quadrature.rs).
@@ -158,7 +158,7 @@ impl TetherGrid {
     /// λ ≈ λ_max = (N-1)π/ℓ. 8-point Gauss on a panel of length h
     /// integrates `e^{iλs}` with relative error about `2e-18 (λh/2)^16`
     /// while λh/2 < 8 and O(1) beyond (aliasing). With 16 equal panels for
-    /// 230 modes (λ_max h ≈ 45, the session 8 grid) that aliasing put Rd off
+    /// 230 modes (λ_max h ≈ 45, an earlier grid) that aliasing put Rd off
     /// by 2.6e-6..4.7e-6 against a dense reference (base case); with
     /// λ_max h ≤ [`RIPPLE_STEP`] = 12 it is 3e-10 there, but not where the
     /// ripple is as large as the flow ([`TetherGrid::ripple`] sizes the
@@ -177,7 +177,7 @@ impl TetherGrid {
         } else {
             let budget = MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
             let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
-            // Beyond the budget (plain matching above ~1300 modes) the rule
+            // Beyond the budget (plain matching above ~1950 modes) the rule
             // cannot be met: the ripple stays aliased whatever the panel
             // count, so take the fewest panels.
             let coarse = if wanted + 8 <= budget { wanted } else { MIN_PANELS };

@@ -149,7 +149,9 @@ impl LorentzSums {
         // errs by ≤ 4e-16 on |V|³ (≤ 5e-13 at 2, 4e-9 at 1 half-panel). A
         // skip at a factor 4 in |V|² left Rd off by 2e-8 on an 805 m tether
         // with 16 panels (plain N = 17, deep water).
-        if hi - lo <= SKIP_VARIATION * lo {
+        // A non-finite node value: no bisection (its tests would never
+        // pass); the non-finite sum reaches the caller's checks.
+        if !gauss.is_finite() || hi - lo <= SKIP_VARIATION * lo {
             self.cubic += gauss;
             return;
         }
