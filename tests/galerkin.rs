@@ -390,7 +390,9 @@ fn gap_flow_extension_is_consistent() {
     let g = base();
     let f = galerkin::solve(&g, 9, 6.0);
     assert_eq!(f.gap_modes(), f.wanted_gap_modes(0.1));
-    assert_eq!(f.wanted_gap_modes(0.1), (galerkin::GAP_TAIL_PHASE * g.gap() / (PI * 0.1)).ceil() as usize);
+    // ceil(20 ℓ/(π ε)) with ℓ = 18 m, ε = 0.1 m (docs/model.md §10): 1145.9 → 1146.
+    assert_eq!(f.wanted_gap_modes(0.1), 1146);
+    assert_eq!(galerkin::GAP_TAIL_PHASE, 20.0);
     assert_eq!(f.wanted_gap_modes(1e-6), 1200);
     assert_eq!(f.wanted_gap_modes(100.0), 16);
     let src = f.gap_source.clone().expect("Galerkin provides a gap source");
