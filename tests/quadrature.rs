@@ -9,8 +9,8 @@
 //! of the converged Rd in the dense Lorentz map G_dense. The Solver's Rd is
 //! a fixed point of its own map to 1e-12, so this is the quadrature error of
 //! one map evaluation at the converged point (the error model of
-//! src/tether/grid.rs bounds it by about 1e-10 wherever the gap series has at
-//! most 1200 modes; the test asks for issue 9's 1e-9).
+//! src/tether/grid.rs puts it below 1e-9 wherever the gap series has at most
+//! 1200 modes: measured worst 5.7e-10; the test asks for issue 9's 1e-9).
 //!
 //! The reference shares nothing with the Solver's quadrature: 20-point
 //! Gauss–Legendre on max(λ_max ℓ/2, 2|a|ℓ, 60) equal panels (λ_max h ≤ 2
@@ -189,7 +189,8 @@ fn cases() -> Vec<(String, Inputs, f64)> {
 }
 
 /// Every case within 1e-9 of the dense reference (issue 9). Measured at
-/// commit time: worst 3.5e-10 (b = 5 mm, ε = 1 mm, Galerkin at the cap);
+/// commit time: worst 5.7e-10 (a random draw, plain N = 17); 3.5e-10 at
+/// b = 5 mm, ε = 1 mm, Galerkin at the cap;
 /// before the ripple rule's table was widened 8.2e-7 there, and 1e-7 at
 /// ε = 1e-3 b in the base geometry.
 #[test]

@@ -36,7 +36,8 @@
 //! near the corner at distance ε from s = ℓ, so [`TetherGrid::smooth`]: 2
 //! equal panels, the top one halved down to ε (each panel at least its own
 //! length from the corner, ρ ≥ 5.8; an e^{k(s-ℓ)} profile weighs e^{-3kδ}
-//! on a panel at distance δ, so no k-dependent rule is needed); 32–88 nodes.
+//! on a panel at distance δ, so no k-dependent rule is needed); 8 nodes per panel, 16–80 before any
+//! end-layer refinement (72 in the base case).
 //! (2) truncated series (plain matching; Galerkin at the cap): the
 //! truncation ripple at λ_max of relative size r = e^{-λ_max ε} along the
 //! whole tether, [`TetherGrid::ripple`]: λ_max h ≤ 2(τ/(2e-18 r))^{1/16},
