@@ -41,7 +41,10 @@ test('page loads from the local server with no console error and no failed reque
   const dbg = await snapshot(page);
   assert.equal(dbg.mode, 'worker');
   checkPlotted(dbg);
-  assert.equal(dbg.fluid, 200, 'one fluid solve per period');
+  // At most one fluid solve per period (none twice). The converged default
+  // interpolates each worker's 100 periods in frequency (src/fluid/interp.rs:
+  // a few dozen exact solves each), so fewer than 200.
+  assert.ok(dbg.fluid >= 1 && dbg.fluid <= 200, `fluid solves ${dbg.fluid}: at most one per period`);
   assert.ok(dbg.profile && dbg.profile.z.length > 10, 'tether profile drawn');
   assert.deepEqual(problems, []);
   for (const u of requests) assert.ok(u.startsWith(env.server.url) || u.startsWith('data:') || u.startsWith('blob:'), `off-site request ${u}`);
