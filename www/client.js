@@ -2,8 +2,10 @@
 // cores - 1 on larger ones, at most four; `?workers=K` overrides), each solving
 // a contiguous part of the period list with its own fluid cache; the parts
 // are merged, so the page sees one curve. Or one solver on the main thread
-// (`?direct`). Every period is solved independently, so the
-// split changes no number. Interactive requests are coalesced: while one is
+// (`?direct`). Periods are solved independently (the split changes no
+// number) except in a Galerkin part of 100 periods or more, which the solver
+// interpolates in frequency over its own range: there the split moves the
+// numbers within the fit's 1e-8 (README, "Speed"). Interactive requests are coalesced: while one is
 // being solved only the newest waiting one is kept, so intermediate slider
 // positions may be skipped but the final one never is. Queued
 // (non-coalesced) requests, e.g. the curves of a preset, all run in order.
