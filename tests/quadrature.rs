@@ -2,15 +2,15 @@
 //! `TetherGrid::for_inset`, refined for the end layers) against an
 //! independent dense Gauss reference, over a fixed-seed set of inputs that
 //! spans the inset ε from 1e-3 b to 0.99 b, Galerkin (converged series and
-//! the 1200-mode cap) and plain matching (N = 15..100 and 1200), periods
+//! the 1200-mode cap) and plain matching (N = 15..100, 1200 and 2000), periods
 //! 0.8 to 60 s, shallow and deep water, all three tether materials.
 //!
 //! Measure: the relative residual max_j |G_dense(Rd)_j − Rd_j| / max_j |G_dense(Rd)_j|
 //! of the converged Rd in the dense Lorentz map G_dense. The Solver's Rd is
 //! a fixed point of its own map to 1e-12, so this is the quadrature error of
 //! one map evaluation at the converged point (the error model of
-//! src/tether/grid.rs puts it below 1e-9 wherever the gap series has at most
-//! 1200 modes: measured worst 5.7e-10; the test asks for issue 9's 1e-9).
+//! src/tether/grid.rs puts it below 1e-9: measured worst 5.7e-10; the test
+//! asks for issue 9's 1e-9).
 //!
 //! The reference shares nothing with the Solver's quadrature: 20-point
 //! Gauss–Legendre on max(λ_max ℓ/2, 2|a|ℓ, 60) equal panels (λ_max h ≤ 2
@@ -149,6 +149,11 @@ fn cases() -> Vec<(String, Inputs, f64)> {
         ("N = 15".into(), plain(15.0, base()), 2.0),
         // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
         ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
+        // Plain at 2000 modes (the most), ε = 1e-3 b in the base geometry
+        // (r ≈ 0.4): the ripple rule's grid is past the mode table, whose
+        // higher rows are evaluated on the fly (3e-6 when the grid stopped
+        // at the table).
+        ("N = 2000, ε = 1e-3 b".into(), plain(2000.0, Inputs { inset: 0.004, ..base() }), 8.0),
         // Soft, thin, heavily dragged tethers in deep water (end layers).
         ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
     ];

@@ -31,7 +31,9 @@
 //! Measured (tests/quadrature.rs, relative residual of the Solver's Rd in an
 //! independent dense map, 33 cases over ε = 1e-3 b..0.99 b, N up to 1200,
 //! T = 0.8..60 s, h = 2 m..3 km): ≤ 5.7e-10. Memory: one mode table of at
-//! most [`MAX_TABLE_ENTRIES`] f64.
+//! most [`MAX_TABLE_ENTRIES`] f64 (or the first [`LOW_ROWS`] modes); the
+//! rows past it are evaluated on the fly ([`TetherGrid::mode_row`]), so a
+//! grid's size is bounded by time ([`MAX_PANELS`]), not memory.
 
 use crate::waves;
 use std::f64::consts::PI;
@@ -55,9 +57,11 @@ pub struct TetherGrid {
     pub level_length: Vec<f64>,
     /// Gauss offsets as fractions of a panel, (ξ + 1)/2, symmetric about ½.
     pub fractions: Vec<f64>,
-    /// cos(λ_m s_q) mode-major (m * nodes + q), for loops over the nodes
-    /// that carry no dependency and vectorise (the only mode table: at most
-    /// [`MAX_TABLE_ENTRIES`] entries on the grids built here).
+    /// cos(λ_m s_q) mode-major (m * nodes + q) for the first
+    /// `cos_by_mode.len() / nodes` modes, for loops over the nodes that carry
+    /// no dependency and vectorise (the only mode table: at most
+    /// [`MAX_TABLE_ENTRIES`] entries, or all modes below [`LOW_ROWS`]); the
+    /// rows beyond are evaluated on the fly ([`TetherGrid::mode_row`]).
     pub cos_by_mode: Vec<f64>,
     /// The inset ε (m) a smooth grid ([`TetherGrid::smooth`]) was graded
     /// for; `None` for the ripple-resolving grids.
@@ -111,14 +115,31 @@ pub const GAUSS_ORDER: usize = 8;
 pub const LAYER_STEP: f64 = 0.5;
 
 /// Cap on the node × mode entries of a grid's mode table (memory: 8 bytes
-/// each, 64 MB at the cap; the grid has one table, mode-major). The ripple
-/// rule ([`TetherGrid::ripple`]) and the end-layer refinement
-/// ([`TetherGrid::refined`]) stop there: with Galerkin's 1200-mode cap the
-/// ripple rule fits (≤ 825 coarse panels, λ_max h ≥ 4.57); plain matching
-/// above about 1200 modes at an inset its modes do not resolve, and
-/// extremely stiff, long tethers with very many gap modes, are not fully
-/// resolved (docs/model.md §11.5).
+/// each, 64 MB at the cap; the grid has one table, mode-major). Rows past
+/// it are evaluated on the fly ([`TetherGrid::mode_row`]). With Galerkin's
+/// 1200-mode cap the ripple rule ([`TetherGrid::ripple`]) stops at the table
+/// (≤ 825 coarse panels, λ_max h ≤ 4.57 ≤ [`RIPPLE_ACCEPT_STEP`]); plain
+/// matching above about 1200 modes at an inset its modes do not resolve
+/// goes past it (docs/model.md §11.5).
 pub const MAX_TABLE_ENTRIES: usize = 8_000_000;
+
+/// The most panels of a grid is the larger of this and the panels whose
+/// full mode table fits [`MAX_TABLE_ENTRIES`] (a bound on time, not memory:
+/// past the table, the higher mode rows are evaluated on the fly). Plain
+/// matching with 2000 modes at an inset its modes do not resolve needs
+/// about 1850 panels (λ_max h ≈ 3.4); the end-layer refinement
+/// ([`TetherGrid::refined`]) stops here too.
+pub const MAX_PANELS: usize = 4096;
+
+/// Mode rows always tabulated (the prepared path reads the first
+/// `tether::prepared::LOW_MODES` rows at every drag iteration).
+pub const LOW_ROWS: usize = 32;
+const _: () = assert!(super::prepared::LOW_MODES <= LOW_ROWS);
+
+/// Largest number of panels for `modes` gap modes (see [`MAX_PANELS`]).
+pub fn panel_budget(modes: usize) -> usize {
+    (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).max(MAX_PANELS)
+}
 
 /// Above this many gap modes the grid is graded towards the platform.
 pub const GRADED_ABOVE: usize = 48;
@@ -143,6 +164,14 @@ pub const SMOOTH_TAIL_PHASE: f64 = crate::fluid::galerkin::GAP_TAIL_PHASE;
 
 /// Target relative error per panel of the ripple rule ([`TetherGrid::ripple`]).
 pub const RIPPLE_TOLERANCE: f64 = 1e-14;
+
+/// Longest ripple step λ_max h (rad) measured within 1e-9 of a dense
+/// reference where the ripple is as large as the flow (r ≈ 1: λ_max h = 4.7
+/// gave 3e-11..7e-10, see [`TetherGrid::ripple`]). Where the ripple rule's
+/// panels would not fit the full mode table, grids whose table-limited step
+/// is within this keep the table (cost); longer ones get the rule's panels
+/// with the higher mode rows evaluated on the fly.
+pub const RIPPLE_ACCEPT_STEP: f64 = 4.6;
 
 /// Equal panels of the smooth grid before the top one is graded.
 pub const SMOOTH_COARSE: usize = 2;
@@ -176,6 +205,7 @@ impl TetherGrid {
             Self::with_panels(gap_length, modes, panels)
         } else {
             let budget = MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
+            // (The former default: its budget is the full table.)
             let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
             // Beyond the budget (plain matching above ~1950 modes) the rule
             // cannot be met: the ripple stays aliased whatever the panel
@@ -219,16 +249,30 @@ impl TetherGrid {
     /// 2.2e-9 at τ = 1e-13 (λ_max h = 3.9), hence τ = 1e-14. At most
     /// [`MAX_TABLE_ENTRIES`] node × mode entries: Galerkin at its
     /// 1200-mode cap with r ≈ 1 gets λ_max h = 4.57 (≤ 3.5e-10 measured);
-    /// plain matching with more than 1200 modes at r ≈ 1 longer panels
-    /// still (N = 2000, ε = 1e-3 b: λ_max h = 12.8, 3e-6 measured).
+    /// plain matching with more than 1200 modes at r ≈ 1 would get
+    /// λ_max h = 12.8 from the table alone (N = 2000, ε = 1e-3 b: 3e-6
+    /// measured), so past [`RIPPLE_ACCEPT_STEP`] it gets the rule's panels,
+    /// up to [`MAX_PANELS`], with the mode rows past the table evaluated on
+    /// the fly ([`TetherGrid::mode_row`]).
     pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };
         let linear = 2.0 * (RIPPLE_TOLERANCE / (2e-18 * r)).powf(1.0 / 16.0);
         let cap = if modes <= GRADED_ABOVE { FEW_MODES_STEP } else { RIPPLE_STEP };
         let step = linear.min(cap);
-        let budget = (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).saturating_sub(8).max(MIN_PANELS);
-        let panels = ((phase / step).ceil() as usize).clamp(MIN_PANELS, budget);
+        let wanted = ((phase / step).ceil() as usize).max(MIN_PANELS);
+        // The rule's panels while the full mode table holds them; past the
+        // table, stop at it where its step is still within RIPPLE_ACCEPT_STEP
+        // (Galerkin at its 1200-mode cap), else go on with the higher rows
+        // evaluated on the fly (plain matching above ~1200 modes).
+        let table = (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).saturating_sub(8).max(MIN_PANELS);
+        let panels = if wanted <= table {
+            wanted
+        } else if phase / table as f64 <= RIPPLE_ACCEPT_STEP {
+            table
+        } else {
+            wanted.min(panel_budget(modes).saturating_sub(8))
+        };
         Self::graded(gap_length, modes, panels, 2.0 * gap_length / modes.max(1) as f64)
     }
 
@@ -302,12 +346,33 @@ impl TetherGrid {
                 weights.push(0.5 * len * wi);
             }
         }
-        let mut cos_by_mode = Vec::with_capacity(modes * s.len());
-        for m in 0..modes {
+        let rows = modes.min((MAX_TABLE_ENTRIES / s.len().max(1)).max(LOW_ROWS));
+        let mut cos_by_mode = Vec::with_capacity(rows * s.len());
+        for m in 0..rows {
             let lam = waves::gap_wavenumber(m, gap_length);
             cos_by_mode.extend(s.iter().map(|&sq| (lam * sq).cos()));
         }
         TetherGrid { s, weights, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
+    }
+
+    /// Modes whose rows are tabulated in [`TetherGrid::cos_by_mode`].
+    pub fn tabulated_modes(&self) -> usize {
+        self.cos_by_mode.len().checked_div(self.len()).unwrap_or(0)
+    }
+
+    /// cos(λ_m s_q) at every node q: the table's row while it holds mode m,
+    /// else evaluated into `scratch` (which is resized to the node count).
+    #[inline]
+    pub fn mode_row<'a>(&'a self, m: usize, scratch: &'a mut Vec<f64>) -> &'a [f64] {
+        let n = self.len();
+        if m < self.tabulated_modes() {
+            &self.cos_by_mode[m * n..(m + 1) * n]
+        } else {
+            let lam = waves::gap_wavenumber(m, self.length);
+            scratch.clear();
+            scratch.extend(self.s.iter().map(|&sq| (lam * sq).cos()));
+            scratch
+        }
     }
 
     /// Largest panel length allowed at distance `dist` (m) from the nearer
@@ -342,7 +407,7 @@ impl TetherGrid {
     pub fn refined(&self, a: num_complex::Complex64) -> TetherGrid {
         let mut level_length = self.level_length.clone();
         let mut panels = Vec::new();
-        let budget = (MAX_TABLE_ENTRIES / self.modes.max(1) / GAUSS_ORDER).max(self.panels.len());
+        let budget = panel_budget(self.modes).max(self.panels.len());
         let mut stack: Vec<(f64, usize)> = self.panels.iter().rev().copied().collect();
         while let Some((start, lev)) = stack.pop() {
             let len = level_length[lev];

@@ -41,19 +41,19 @@
 //! (2) truncated series (plain matching; Galerkin at the cap): the
 //! truncation ripple at λ_max of relative size r = e^{-λ_max ε} along the
 //! whole tether, [`TetherGrid::ripple`]: λ_max h ≤ 2(τ/(2e-18 r))^{1/16},
-//! τ = [`RIPPLE_TOLERANCE`] (3.41 at r = 1), at most [`MAX_TABLE_ENTRIES`]
-//! node × mode entries (at N = 1200, r = 1: λ_max h = 4.57).
+//! τ = [`RIPPLE_TOLERANCE`] (3.41 at r = 1); where that grid's full mode
+//! table would pass [`MAX_TABLE_ENTRIES`], the table's own step if it is
+//! within [`RIPPLE_ACCEPT_STEP`] (N = 1200, r = 1: λ_max h = 4.57), else
+//! the rule's grid with the higher mode rows evaluated on the fly (plain
+//! matching above about 1200 modes).
 //! (3) the end layers: [`LAYER_STEP`] (|a| h ≤ 0.5 near the ends).
 //! (4) branch points of |V|³ at the complex zeros of |V|² (near-zeros of
 //! V): adaptive per panel ([`LorentzSums`]).
-//! Measured by tests/quadrature.rs (33 cases: ε from 1e-3 b to 0.99 b,
-//! Galerkin smooth and at the cap, plain N = 15..100 and 1200, T = 0.8 to
-//! 60 s, h = 2 m to 3 km): all within 1e-9, worst 5.7e-10.
-//!
-//! Known limit: plain matching with more than about 1200 modes at an inset
-//! its modes do not resolve (λ_max ε ≲ 3) meets [`MAX_TABLE_ENTRIES`] before
-//! rule (2): N = 2000, ε = 1e-3 b in the base geometry is off by 3e-6
-//! (measured once; the plain solve alone takes about 20 s per period there).
+//! Measured by tests/quadrature.rs (34 cases: ε from 1e-3 b to 0.99 b,
+//! Galerkin smooth and at the cap, plain N = 15..100, 1200 and 2000,
+//! T = 0.8 to 60 s, h = 2 m to 3 km): all within 1e-9, worst 5.7e-10.
+//! Plain N = 2000 at ε = 1e-3 b (13 520 nodes, rows past 591 on the fly):
+//! 4.8e-13, where stopping at the table left 2.3e-6.
 //!
 //! Failure mode: a string resonance (undamped, `sinh aℓ = 0` or
 //! `λ_m² + a² = 0`) has no bounded solution; it is reported as
@@ -63,7 +63,7 @@ mod grid;
 mod lorentz;
 pub mod prepared;
 
-pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, GRADED_ABOVE, LAYER_STEP, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
+pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, GRADED_ABOVE, LAYER_STEP, MAX_PANELS, MAX_TABLE_ENTRIES, MIN_PANELS, RIPPLE_ACCEPT_STEP, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
 pub use lorentz::{LorentzSums, KINK_DEPTH, KINK_TOLERANCE, SKIP_VARIATION};
 
 use crate::params::{Dynamics, Geometry, Mooring};
@@ -295,9 +295,10 @@ impl StringResponse {
             heap_im.resize(n, 0.0);
             (&mut heap_re, &mut heap_im)
         };
+        let mut scratch = Vec::new();
         for (m, (um, am)) in u.iter().zip(&defl.alpha).take(nm).enumerate() {
             let vm = um + iw * am;
-            let row = &grid.cos_by_mode[m * n..(m + 1) * n];
+            let row = grid.mode_row(m, &mut scratch);
             for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
                 *r += vm.re * c;
                 *i += vm.im * c;
@@ -322,12 +323,11 @@ impl StringResponse {
         let v_modal: Vec<C64> = (0..nm).map(|m| u[m] + iw * defl.alpha[m]).collect();
         let top = iw * (defl.top - defl.zp_top);
         let bottom = iw * defl.zp_bottom;
-        let n = grid.len();
         let mut sums = LorentzSums::default();
-        for (q, (&s, &w)) in grid.s.iter().zip(&grid.weights).enumerate() {
+        for (&s, &w) in grid.s.iter().zip(&grid.weights) {
             let mut v = C64::new(0.0, 0.0);
             for (m, vm) in v_modal.iter().enumerate() {
-                v += vm * grid.cos_by_mode[m * n + q];
+                v += vm * (waves::gap_wavenumber(m, self.length) * s).cos();
             }
             v += top * self.sinh_ratio(s) - bottom * self.sinh_ratio(self.length - s);
             sums.add(w, v);

@@ -77,8 +77,9 @@ impl PreparedFlow {
         let lam_l2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { 1.0 };
         let scale: f64 = (low_n..nm).map(|m| u[m].norm() / waves::gap_wavenumber(m, grid.length).powi(2)).sum();
         // Mode by mode, all nodes at once: no dependency between nodes.
+        let mut scratch = Vec::new();
         for m in 0..nm {
-            let row = &grid.cos_by_mode[m * n..(m + 1) * n];
+            let row = grid.mode_row(m, &mut scratch);
             let [nr, ni] = &mut nodes;
             axpy(nr, ni, u[m], row);
             if m < low_n {
@@ -235,7 +236,7 @@ impl FastString {
             }
         }
         for (m, am) in alpha[..nl].iter().enumerate() {
-            axpy(vre, vim, *am, &grid.cos_by_mode[m * n..(m + 1) * n]);
+            axpy(vre, vim, *am, &grid.cos_by_mode[m * n..(m + 1) * n]); // m < LOW_MODES ≤ LOW_ROWS: tabulated
         }
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
