@@ -53,7 +53,12 @@
 //! k). Between nodes the quantities are interpolated (barycentric); the cheap
 //! dynamics (the narrow resonance, the strings) is evaluated exactly at any
 //! ω. The solved periods are cached by their bits, so changing Hs, Tp, γ or
-//! D never solves the fluid problem again.
+//! D never solves the fluid problem again. The Galerkin gap series here has
+//! at most `fluid::galerkin::TRUNCATED_GAP_MODES` = 1200 modes (the table
+//! holds every mode at every k node): at insets ε < 20ℓ/(1200π) (0.095 m
+//! at ℓ = 18 m) it is truncated at the tether, and σ_V², β are off by the
+//! truncation (about 2e-4 in Rd at ε = 0.01 m, h = 20 m) where the regular-wave
+//! curve, which takes up to 50 000 modes, is converged.
 //! The response integrals use composite 8-point Gauss–Legendre panels in ω
 //! over the support of S_η (S_η > 1e-12 of its peak) up to ω_b, bisected where
 //! a panel's estimate differs from that of its two halves by more than its
@@ -420,7 +425,12 @@ impl FluidTable {
                 *solves += 1;
                 planner.problem(geometry).solve(period)
             });
-            let want = *modes.get_or_insert_with(|| f.wanted_gap_modes(dynamics.inset));
+            // Galerkin: at most TRUNCATED_GAP_MODES here (this table holds
+            // the modal amplitudes at every k node; see the module header).
+            let want = *modes.get_or_insert_with(|| {
+                let w = f.wanted_gap_modes(dynamics.inset);
+                if f.gap_source.is_some() { w.min(crate::fluid::galerkin::TRUNCATED_GAP_MODES) } else { w }
+            });
             f.ensure_gap_modes(want);
             FluidAt::from_solution(f, positions)
         };

@@ -393,7 +393,12 @@ fn gap_flow_extension_is_consistent() {
     // ceil(20 ℓ/(π ε)) with ℓ = 18 m, ε = 0.1 m (docs/model.md §10): 1145.9 → 1146.
     assert_eq!(f.wanted_gap_modes(0.1), 1146);
     assert_eq!(galerkin::GAP_TAIL_PHASE, 20.0);
-    assert_eq!(f.wanted_gap_modes(1e-6), 1200);
+    // ε = 0.01 m (the page's smallest inset): 11 459.2 → 11 460, converged;
+    // below 20ℓ/(50 000π) = 2.3 mm the truncated 1200.
+    assert_eq!(f.wanted_gap_modes(0.01), 11460);
+    assert!(galerkin::gap_series_converged(g.gap(), 0.01));
+    assert_eq!(f.wanted_gap_modes(1e-6), galerkin::TRUNCATED_GAP_MODES);
+    assert!(!galerkin::gap_series_converged(g.gap(), 1e-6));
     assert_eq!(f.wanted_gap_modes(100.0), 16);
     let src = f.gap_source.clone().expect("Galerkin provides a gap source");
     let (s1, r1) = src.flows(50);
@@ -455,5 +460,33 @@ fn fast_band_agrees_with_exact_sums() {
             worst = worst.max(e);
         }
         eprintln!("h={} d={} b={} M={m}: fast vs exact sums {worst:e}", g.depth, g.draft, g.half_width);
+    }
+}
+
+/// The converged default's Rd does not move when the gap series is doubled,
+/// down to the page's smallest inset (ε = 0.01 m) at h = 20 and 60 m, where
+/// ceil(20ℓ/(πε)) is 11 460 and 36 924 modes (with the former 1200-mode cap
+/// Rd was off by 2e-4 and 2e-3 relative there). Solver (its own grid and
+/// tables) against the direct map with twice the modes on its own grid;
+/// tolerance 1e-9 relative.
+#[test]
+fn rd_is_converged_in_the_gap_mode_count_at_small_insets() {
+    use tlp_surge::sweep::Solver;
+    for (depth, period) in [(20.0, 8.0), (60.0, 4.0)] {
+        let g = Geometry { depth, ..base() };
+        let d = Dynamics { inset: 0.01, ..Dynamics::default() };
+        let mut solver = Solver::new();
+        solver.curve(&g, &d, &[period]).unwrap();
+        let p = solver.last_responses()[0].clone();
+        assert!(p.converged(), "{:?}", p.status);
+        let mut f = galerkin::solve(&g, 9, period);
+        let wanted = f.wanted_gap_modes(d.inset);
+        assert!(wanted > 10_000 && galerkin::gap_series_converged(g.gap(), d.inset));
+        f.ensure_gap_modes(2 * wanted);
+        let grid = TetherGrid::for_inset(g.gap(), 2 * wanted, d.inset);
+        let q = respond(&f, &DynamicSetup::new(&g, &d), &grid, None);
+        let rel = (p.rd[0] - q.rd[0]).abs().max((p.rd[1] - q.rd[1]).abs()) / q.rd[0].max(q.rd[1]);
+        eprintln!("h = {depth}: {wanted} modes, Rd {:?} vs {:?} with {}: {rel:.2e}", p.rd, q.rd, 2 * wanted);
+        assert!(rel < 1e-9, "h = {depth}: {rel:e}");
     }
 }

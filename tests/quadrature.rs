@@ -30,8 +30,26 @@ use tlp_surge::inputs::Inputs;
 use tlp_surge::platform::{coupled_at, DynamicSetup, TetherFlow};
 use tlp_surge::tether::{gauss_legendre, TetherGrid};
 
+/// Panels of the dense reference.
+#[derive(Clone, Copy, PartialEq)]
+enum Panels {
+    /// Equal panels with λ_max h ≤ 2 (any gap series, truncated or not).
+    Uniform,
+    /// For a series converged at the tether (|u_m| ≤ e^{-λ_m ε}, analytic in
+    /// a strip of half-width ~ε about the tether, singular only near the
+    /// corner, ε above s = ℓ): panels geometrically graded towards s = ℓ,
+    /// [ℓ − 2^{j+1} ε/4, ℓ − 2^j ε/4] (each at least its length from the
+    /// corner) and [ℓ − ε/4, ℓ] in four, with the equal panels of |a| h ≤ 0.5.
+    /// Cost nodes × modes independent of λ_max: used above
+    /// [`UNIFORM_MAX_MODES`], checked against `Uniform` at 2865 modes.
+    Graded,
+}
+
+/// Largest mode count for which the cases use the `Uniform` reference.
+const UNIFORM_MAX_MODES: usize = 4000;
+
 /// The dense Lorentz map at `rd` (see the module header).
-fn dense_rd(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] {
+fn dense_rd(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], kind: Panels) -> [f64; 2] {
     let flow = TetherFlow::new(f, setup);
     let c = coupled_at(f, setup, &flow, rd).unwrap();
     let l = setup.geometry.gap();
@@ -42,9 +60,19 @@ fn dense_rd(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] {
         let defl = &c.deflections[j];
         let nm = c.flow[j].len();
         let lam_max = tlp_surge::waves::gap_wavenumber(nm.saturating_sub(1), l);
-        let panels = ((0.5 * lam_max * l).max(2.0 * st.a.norm() * l).ceil() as usize).clamp(60, 400_000);
+        let ripple = if kind == Panels::Uniform { 0.5 * lam_max * l } else { 0.0 };
+        let panels = (ripple.max(2.0 * st.a.norm() * l).ceil() as usize).clamp(60, 400_000);
         let h = l / panels as f64;
         let mut edges: Vec<f64> = (0..=panels).map(|p| l * p as f64 / panels as f64).collect();
+        if kind == Panels::Graded {
+            let q = 0.25 * setup.dynamics.inset;
+            edges.extend((1..4).map(|i| l - 0.25 * q * i as f64));
+            let mut w = q;
+            while w < l {
+                edges.push(l - w);
+                w *= 2.0;
+            }
+        }
         let mut w = h;
         while w > 1e-7 * h {
             w *= 0.5;
@@ -219,7 +247,8 @@ fn rd_matches_a_dense_gauss_reference_over_insets_modes_and_periods() {
             failures.push(format!("{name}: {:?} ({inp:?})", p.status));
             continue;
         }
-        let image = dense_rd(&f, &setup, p.rd);
+        let reference = if modes > UNIFORM_MAX_MODES { Panels::Graded } else { Panels::Uniform };
+        let image = dense_rd(&f, &setup, p.rd, reference);
         let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].abs().max(image[1].abs());
         let line = format!(
             "{name:<34} {:<8} T = {period:<7.3} h = {:<8.3} b = {:<7.4} ε/b = {:<8.2e} N = {modes:<5} {kind} {nodes:>5} nodes: {res:.2e}",
@@ -237,4 +266,24 @@ fn rd_matches_a_dense_gauss_reference_over_insets_modes_and_periods() {
     let worst = rows.iter().copied().fold(0.0, f64::max);
     eprintln!("{} cases, worst relative residual {worst:.2e}", rows.len());
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The two references agree where both apply: a series converged at the
+/// tether with few enough modes for the uniform one (ε = 1e-2 b in the base
+/// geometry: 2865 modes, T = 14 s).
+#[test]
+fn graded_reference_matches_the_uniform_one() {
+    let inp = Inputs { inset: 0.04, periods: Some(vec![14.0]), ..Inputs::default() };
+    let (g, d, periods) = inp.resolve().unwrap();
+    let mut solver = tlp_surge::sweep::Solver::new();
+    solver.curve(&g, &d, &periods).unwrap();
+    let p = solver.last_responses()[0].clone();
+    let f = solver.fluid(&g, &periods).unwrap()[0].clone();
+    assert!(f.gap_modes() > 2000 && TetherGrid::converged_at(g.gap(), f.gap_modes(), d.inset), "{} modes", f.gap_modes());
+    let setup = DynamicSetup::new(&g, &d);
+    let u = dense_rd(&f, &setup, p.rd, Panels::Uniform);
+    let gr = dense_rd(&f, &setup, p.rd, Panels::Graded);
+    let diff = (u[0] - gr[0]).abs().max((u[1] - gr[1]).abs()) / u[0].abs().max(u[1].abs());
+    eprintln!("uniform {u:?} graded {gr:?}: {diff:.2e}");
+    assert!(diff < 1e-11, "{diff:e}");
 }

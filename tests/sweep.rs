@@ -158,18 +158,19 @@ fn lean_galerkin_solutions_extend_to_the_full_solve_and_give_the_same_curve() {
     assert!(view.iter().all(|f| f.gap_modes() == f.wanted_gap_modes(d.inset)));
 }
 
-/// A sweep whose tether tables would pass the Solver's 64 MB cache (a small
-/// inset: Galerkin at its gap-mode cap on a fine ripple grid) builds each
+/// A sweep whose tether tables would pass the Solver's 64 MB cache (a tiny
+/// inset, ε = 2 mm < 20ℓ/(50 000π): Galerkin's truncated 1200-mode series
+/// on a fine ripple grid) builds each
 /// period's tables on the fly and keeps none; its curve equals the same
 /// periods solved in short sweeps, whose tables are cached (the tables are
 /// the same, so only the rounding of the fixed point may differ: 1e-9).
 #[test]
 fn long_sweeps_on_fine_grids_build_tables_on_the_fly_with_the_same_curve() {
-    let inp = Inputs { inset: 0.02, points: 60.0, ..Inputs::default() };
+    let inp = Inputs { inset: 0.002, points: 60.0, ..Inputs::default() };
     let (g, d, periods) = inp.resolve().unwrap();
     let mut long = Solver::new();
     let all = long.curve(&g, &d, &periods).unwrap();
-    assert_eq!(long.cached_tether_tables(), 0, "60 periods at ε = 0.02 m should pass the table cache");
+    assert_eq!(long.cached_tether_tables(), 0, "60 periods at ε = 2 mm should pass the table cache");
     // A second call (a dynamics-only change) takes the same path.
     let heavier = Dynamics { mass: d.mass * 1.1, ..d };
     let all_heavier = long.curve(&g, &heavier, &periods).unwrap();

@@ -105,8 +105,20 @@ pub const DEFAULT_NSUM: usize = 50;
 /// Cap on the outer modes summed term by term per period and on the gap
 /// modes summed per geometry.
 pub const MAX_EXACT_MODES: usize = 200_000;
-/// Range of [`super::GapSource::wanted_modes`]: ceil(GAP_TAIL_PHASE ℓ/(πε)) clamped to this.
-pub const GAP_MODES_RANGE: (usize, usize) = (16, 1200);
+/// Fewest gap modes a tether is given ([`wanted_gap_modes`]).
+pub const MIN_GAP_MODES: usize = 16;
+/// Most gap modes of a series converged at the tether ([`wanted_gap_modes`]):
+/// the page's sliders need up to about 37 000 (h = 60 m, ε = 0.01 m). The
+/// cost is the tether tables, nodes × modes per basis flow once per geometry
+/// (≈ 110 nodes on the smooth grid), and the grid's mode table
+/// (`tether::MAX_TABLE_ENTRIES`: 50 000 modes × 160 nodes).
+pub const MAX_CONVERGED_GAP_MODES: usize = 50_000;
+/// Gap modes of a truncated series: where a converged one would need more
+/// than [`MAX_CONVERGED_GAP_MODES`] (ε < 20ℓ/(50 000π): tiny insets, deep
+/// water), and in the sea-state table (which interpolates the modal
+/// amplitudes in k, 4 × modes complex values per frequency node). The
+/// series is then not converged at the tether (`gap_series_converged`).
+pub const TRUNCATED_GAP_MODES: usize = 1200;
 /// λ_N ε of the first gap mode left out at a tether at inset ε
 /// ([`wanted_gap_modes`]): the omitted modes carry e^{-λ_m ε} ≤
 /// e^{-20} ≈ 2e-9 there, so Rd is converged in the mode count (the error is

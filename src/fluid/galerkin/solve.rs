@@ -95,7 +95,7 @@ impl GalerkinProblem {
         let outer_modes = (16 * nsum_outer).max((40.0 / theta_min).ceil() as usize).min(MAX_EXACT_MODES);
         let nsum_outer = if exact { outer_modes } else { nsum_outer.min(outer_modes) };
         let nsum_gap = nsum.max((2.0 * mu * mu / PI).ceil() as usize + 1);
-        let gap_exact = (16 * nsum_gap).max((20.0 * l / (PI * b)).ceil() as usize + 1).max(GAP_MODES_RANGE.1 + 1).min(MAX_EXACT_MODES);
+        let gap_exact = (16 * nsum_gap).max((20.0 * l / (PI * b)).ceil() as usize + 1).clamp(TRUNCATED_GAP_MODES + 1, MAX_EXACT_MODES);
         let nf = funcs.len();
         let table = gap_projection_table(&projector, l, gap_exact, bessel_table);
         let mut odd = DMatrix::<f64>::zeros(nf, nf);
@@ -655,12 +655,31 @@ impl GapSource for GalerkinGapFlow {
     }
 }
 
-/// Gap modes for a tether at inset ε: ceil(20ℓ/(πε)) ([`GAP_TAIL_PHASE`])
-/// in [16, 1200]. (Until session 9: ceil(4ℓ/(πε)), which left e^{-4} of the
-/// top flow in the omitted modes and Rd off by 1e-6..1e-5 relative.)
+/// Gap modes for a tether at inset ε: ceil(20ℓ/(πε)) ([`GAP_TAIL_PHASE`]),
+/// at least [`MIN_GAP_MODES`], while that is at most
+/// [`MAX_CONVERGED_GAP_MODES`]; beyond, the truncated
+/// [`TRUNCATED_GAP_MODES`] ([`gap_series_converged`] is then false).
+/// (Until session 9: ceil(4ℓ/(πε)), which left e^{-4} of the top flow in
+/// the omitted modes and Rd off by 1e-6..1e-5 relative; until session 11
+/// clamped to 1200, which left Rd off by 2e-4..2e-3 relative at the page's
+/// smallest inset, 0.01 m, at h = 20..60 m.)
 pub fn wanted_gap_modes(gap_length: f64, inset: f64) -> usize {
-    let n = if inset > 0.0 && inset.is_finite() { (GAP_TAIL_PHASE * gap_length / (PI * inset)).ceil() } else { GAP_MODES_RANGE.1 as f64 };
-    (n as usize).clamp(GAP_MODES_RANGE.0, GAP_MODES_RANGE.1)
+    match converged_gap_modes(gap_length, inset) {
+        Some(n) => n.max(MIN_GAP_MODES),
+        None => TRUNCATED_GAP_MODES,
+    }
+}
+
+/// ceil(20ℓ/(πε)) when it is at most [`MAX_CONVERGED_GAP_MODES`].
+fn converged_gap_modes(gap_length: f64, inset: f64) -> Option<usize> {
+    let n = GAP_TAIL_PHASE * gap_length / (PI * inset);
+    (inset > 0.0 && n.is_finite() && n <= MAX_CONVERGED_GAP_MODES as f64).then(|| n.ceil() as usize)
+}
+
+/// Whether [`wanted_gap_modes`] gives a Galerkin gap series converged at a
+/// tether at inset ε (the omitted modes carry at most e^{-20} there).
+pub fn gap_series_converged(gap_length: f64, inset: f64) -> bool {
+    converged_gap_modes(gap_length, inset).is_some()
 }
 
 /// Solves one period with M = `basis` functions per half problem, building
