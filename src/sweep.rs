@@ -60,6 +60,11 @@ pub struct CurvePoint {
     /// Relative residual of the reported Rd, max|G(Rd) - Rd|/max|G(Rd)|
     /// (G the Lorentz map); null at a tether resonance.
     pub residual: Option<f64>,
+    /// Whether the Galerkin gap series at the tethers is the truncated
+    /// `fluid::galerkin::TRUNCATED_GAP_MODES` (inset below 20ℓ/(50 000π)):
+    /// the drag results are then not converged in the mode count. Always
+    /// false for plain matching (its N modes are the paper's truncation).
+    pub gap_truncated: bool,
 }
 
 /// One point of `tlp hydro`.
@@ -102,7 +107,7 @@ pub struct Profile {
     pub surge: f64,
 }
 
-fn to_point(p: &PointResponse, a: f64) -> CurvePoint {
+fn to_point(p: &PointResponse, a: f64, gap_truncated: bool) -> CurvePoint {
     let ok = p.status != DragOutcome::TetherResonance;
     let opt = |v: f64| if ok && v.is_finite() { Some(v) } else { None };
     let phase = (p.surge / num_complex::Complex64::new(0.0, -a)).arg().to_degrees();
@@ -123,6 +128,7 @@ fn to_point(p: &PointResponse, a: f64) -> CurvePoint {
         converged: p.converged(),
         status: p.status.as_str(),
         residual: p.status.residual(),
+        gap_truncated,
     }
 }
 
@@ -595,6 +601,7 @@ impl Solver {
                 self.prepared_inset = Some(dynamics.inset);
             }
         }
+        let gap_truncated = self.fluid[0].gap_source.is_some() && !crate::fluid::galerkin::gap_series_converged(geometry.gap(), dynamics.inset);
         let mut out = Vec::with_capacity(periods.len());
         self.last.clear();
         for (i, f) in self.fluid.iter().enumerate() {
@@ -622,7 +629,7 @@ impl Solver {
                 self.warm_prev[i] = self.warm[i];
                 self.warm[i] = Some(p.rd);
             }
-            out.push(to_point(&p, dynamics.amplitude));
+            out.push(to_point(&p, dynamics.amplitude, gap_truncated));
             self.last.push(p);
         }
         Ok(out)

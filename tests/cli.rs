@@ -343,3 +343,23 @@ fn sea_flags_come_from_the_table_and_quote_its_range() {
         assert_eq!(v["sea"][k].as_f64(), Some(want), "{k}");
     }
 }
+
+/// A Galerkin inset below 20ℓ/(50 000π) (2.3 mm in the base geometry) gets
+/// the truncated gap series: every point says so and the CLI warns, naming
+/// the parameter; at the page's smallest inset (0.01 m) the series is
+/// converged and nothing is flagged.
+#[test]
+fn a_truncated_gap_series_is_flagged_and_warned_about() {
+    let (code, out, err) = tlp(&["curve", "--periods", "8", "--inset", "0.002"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["points"][0]["gap_truncated"], true);
+    assert!(err.starts_with("warning: inset: 0.002 m is below") && err.contains("1200 modes"), "{err}");
+    for args in [&["curve", "--periods", "8", "--inset", "0.01"][..], &["curve", "--periods", "8", "--inset", "0.002", "--method", "plain"][..]] {
+        let (code, out, err) = tlp(args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["points"][0]["gap_truncated"], false, "{args:?}");
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+}

@@ -28,9 +28,11 @@ const OUTPUT: &str = "\
 OUTPUT:
   --format json|csv    [json]
   curve JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"reflection\",\"transmission\",\"response\",\"phase\",
-    \"reflection_no_drag\",\"transmission_no_drag\",\"response_no_drag\",\"rd1\",\"rd2\",\"iterations\",\"converged\",\"status\",\"residual\"}]}
+    \"reflection_no_drag\",\"transmission_no_drag\",\"response_no_drag\",\"rd1\",\"rd2\",\"iterations\",\"converged\",\"status\",\"residual\",\"gap_truncated\"}]}
     response = |S|/A; phase of S in degrees relative to the incident elevation at x = 0; rd in m;
     *_no_drag drop the tether loads F_d1, F_d2 and keep the elastic K*.
+    gap_truncated: the Galerkin gap series at the tethers is truncated (inset below
+    20l/(50000 pi)), so the drag results are not converged in the mode count (also a warning).
   hydro JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"added_mass\",\"radiation_damping\",\"excitation_force\",
     \"fixed_reflection\",\"fixed_transmission\"}]}  (kg/m, N s/m^2, |F_exc|/A in N/m^2)
 
@@ -246,6 +248,14 @@ fn run(args: &[String]) -> Result<String, ParamError> {
         Command::Curve => {
             let (g, d, p) = inp.resolve()?;
             let points = solver.curve(&g, &d, &p)?;
+            if points.first().is_some_and(|p| p.gap_truncated) {
+                eprintln!(
+                    "warning: inset: {} m is below 20l/(50000 pi) = {:.4} m: the Galerkin gap series is truncated at {} modes at the tethers, so the drag results are not converged in the mode count (gap_truncated)",
+                    d.inset,
+                    tlp_surge::fluid::galerkin::GAP_TAIL_PHASE * g.gap() / (std::f64::consts::PI * tlp_surge::fluid::galerkin::MAX_CONVERGED_GAP_MODES as f64),
+                    tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES
+                );
+            }
             Ok(if csv { to_csv(&points) } else { serde_json::json!({ "method": g.method.name(), "points": points }).to_string() + "\n" })
         }
         Command::Hydro => {
