@@ -28,7 +28,11 @@
 //! Cost: the adaptive integration runs at every drag evaluation on the
 //! panels with a near-zero (plain N = 15 in the base case: one per tether
 //! at most periods); it makes a plain N = 15 200-period curve about 1.5x to
-//! 1.8x as long as without it (CLI, shared machine). Nodes must arrive panel by panel, n per panel, in
+//! 1.8x as long as without it (CLI, shared machine). The bisection
+//! evaluates p by Horner's rule on its monomial form (built once per kinked
+//! panel) instead of the barycentric formula: a 200-period dynamics-only
+//! change then takes 0.79 (plain N = 15) and 0.90 (Galerkin) of the former
+//! instruction count (callgrind, base case). Nodes must arrive panel by panel, n per panel, in
 //! order (as [`super::TetherGrid`] lists them).
 
 use super::grid::{gauss_legendre, GAUSS_ORDER};
@@ -49,14 +53,19 @@ pub const KINK_DEPTH: usize = 40;
 
 const N: usize = GAUSS_ORDER;
 
-/// Gauss nodes and weights on [-1, 1], barycentric weights of the nodes and
-/// the interpolation matrix from the nodes to the nodes of the two halves.
+/// Gauss nodes and weights on [-1, 1], the interpolation matrix from the
+/// nodes to the nodes of the two halves, and the map from node values to
+/// monomial coefficients.
 struct Rule {
     x: [f64; N],
     w: [f64; N],
-    bary: [f64; N],
     /// halves[k][j]: Lagrange basis j at node k of the halves (k < N left).
     halves: [[f64; N]; 2 * N],
+    /// monomial[k][j]: coefficient of t^k in Lagrange basis j (the inverse
+    /// Vandermonde matrix of the nodes; its entries are below 40 in size for
+    /// n = 8, so the interpolant evaluated by Horner's rule loses at most
+    /// about 1e-14 of max |V| on the panel, against the 1e-12 tolerances).
+    monomial: [[f64; N]; N],
 }
 
 fn rule() -> &'static Rule {
@@ -82,7 +91,28 @@ fn rule() -> &'static Rule {
             let t = if k < N { 0.5 * (x[k] - 1.0) } else { 0.5 * (x[k - N] + 1.0) };
             lagrange(&x, &bary, t, row);
         }
-        Rule { x, w, bary, halves }
+        // Basis j = Π_{k≠j} (t − x_k) · bary_j, expanded product by product.
+        let mut monomial = [[0.0; N]; N];
+        for j in 0..N {
+            let mut c = [0.0; N];
+            c[0] = bary[j];
+            let mut deg = 0;
+            for (k, &xk) in x.iter().enumerate() {
+                if k == j {
+                    continue;
+                }
+                // c(t) ← c(t) (t − x_k)
+                deg += 1;
+                for i in (1..=deg).rev() {
+                    c[i] = c[i - 1] - xk * c[i];
+                }
+                c[0] *= -xk;
+            }
+            for (k, ck) in c.iter().enumerate() {
+                monomial[k][j] = *ck;
+            }
+        }
+        Rule { x, w, halves, monomial }
     })
 }
 
@@ -165,11 +195,17 @@ impl LorentzSums {
             return;
         }
         self.kinked += 1;
-        let vals = self.values;
+        // p in monomial form once per panel, then Horner's rule at each
+        // point of the bisection (no divisions).
+        let mut coef = [C64::new(0.0, 0.0); N];
+        for (c, row) in coef.iter_mut().zip(&r.monomial) {
+            *c = self.values.iter().zip(row).map(|(v, m)| v * m).sum();
+        }
         let eval = |t: f64| -> f64 {
-            let mut l = [0.0; N];
-            lagrange(&r.x, &r.bary, t, &mut l);
-            let p: C64 = vals.iter().zip(&l).map(|(v, c)| v * c).sum();
+            let mut p = coef[N - 1];
+            for c in coef[..N - 1].iter().rev() {
+                p = p * t + c;
+            }
             let p2 = p.norm_sqr();
             p2 * p2.sqrt()
         };
