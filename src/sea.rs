@@ -673,6 +673,12 @@ pub struct SeaResponse {
     /// Estimated relative error of the significant amplitudes (quadrature
     /// and high-frequency tail; not the fluid interpolation, ≤ 1e-10).
     pub accuracy: f64,
+    /// Whether the Galerkin gap series at the tethers is truncated: this
+    /// table keeps at most `fluid::galerkin::TRUNCATED_GAP_MODES` modes, so
+    /// at insets below 20ℓ/(1200π) (0.095 m at ℓ = 18 m) β and the drag
+    /// statistics are not converged in the mode count (see the module
+    /// header). Always false for plain matching.
+    pub gap_truncated: bool,
     /// The response spectrum at the quadrature nodes.
     pub spectrum: Vec<SpectrumPoint>,
     /// The transfer at the requested periods (absent when none).
@@ -987,6 +993,10 @@ pub fn solve(
         status: outcome.as_str(),
         residual: outcome.residual().unwrap_or(f64::NAN),
         accuracy,
+        gap_truncated: matches!(geometry.method, crate::params::FluidMethod::Galerkin { .. }) && {
+            let (l, eps) = (geometry.gap(), setup.dynamics.inset);
+            !crate::fluid::galerkin::gap_series_converged(l, eps) || crate::fluid::galerkin::wanted_gap_modes(l, eps) > crate::fluid::galerkin::TRUNCATED_GAP_MODES
+        },
         spectrum: spec,
         transfer,
     })

@@ -363,3 +363,20 @@ fn a_truncated_gap_series_is_flagged_and_warned_about() {
         assert!(err.is_empty(), "{args:?}: {err}");
     }
 }
+
+/// The sea state's table keeps at most 1200 Galerkin gap modes: below
+/// 20ℓ/(1200π) (0.095 m in the base geometry) it says so and warns; at the
+/// default inset (0.1 m) it does not.
+#[test]
+fn the_sea_state_flags_its_truncated_gap_series() {
+    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8", "--inset", "0.05"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["gap_truncated"], true);
+    assert!(err.starts_with("warning: inset: 0.05 m is below"), "{err}");
+    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["gap_truncated"], false);
+    assert!(err.is_empty(), "{err}");
+}

@@ -292,11 +292,12 @@ function renderStats() {
   }
   box.appendChild(tbl);
   const ok = r.converged;
-  const line = el('p', { class: `caption live${ok ? '' : ' warn'}`, id: 'sea-status' });
+  const line = el('p', { class: `caption live${ok && !r.gap_truncated ? '' : ' warn'}`, id: 'sea-status' });
   line.textContent = `β₁ = ${fmt(r.beta[0], 5)} m/s, β₂ = ${fmt(r.beta[1], 5)} m/s (equivalent drag velocities); `
     + `${ok ? 'converged' : `NOT converged (${r.status.replace(/_/g, ' ')}, residual ${fmt(r.residual, 2)})`} after ${r.iterations} iterations; `
     + `wave Hs = 4√m0 = ${fmt(4 * Math.sqrt(r.sea.m0), 5)} m; quadrature accuracy ${fmt(r.accuracy, 2)} (relative); ${r.method}; `
-    + `${r.spectrum.length} frequencies.`;
+    + `${r.spectrum.length} frequencies.`
+    + (r.gap_truncated ? ' Inset below 20ℓ/(1200π): the sea state\'s tether flow is truncated at 1200 gap modes, so β and the drag statistics are not converged.' : '');
   box.appendChild(line);
 }
 

@@ -52,7 +52,7 @@ FIELD (the page's animated scene at one period; JSON only):
 
 SEA OUTPUT (tlp sea; the sea-state flags are under SEA above):
   sea JSON: {\"method\",\"sea\":{\"hs\",\"tp\",\"gamma\",\"m0\",\"duration\"},\"surge\":{\"m0\",\"m2\",\"significant_amplitude\",\"tz\",\"mpm\"},
-    \"surge_no_drag\":{same},\"beta\":[b1,b2],\"iterations\",\"converged\",\"status\",\"residual\",\"accuracy\",
+    \"surge_no_drag\":{same},\"beta\":[b1,b2],\"iterations\",\"converged\",\"status\",\"residual\",\"accuracy\",\"gap_truncated\",
     \"spectrum\":[{\"omega\",\"s_eta\",\"s_surge\",\"s_surge_no_drag\"}]}  (m^2 s, m, s, m/s); csv prints the spectrum.
     beta_j = sigma Rd_j: equivalent drag velocity of tether j, the same at every frequency (Rd_j = beta_j/omega).
 
@@ -275,6 +275,14 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let g = inp.geometry()?;
             let d = inp.dynamics(&g)?;
             let r = solver.sea(&g, &d, &field.sea, &[])?;
+            if r.gap_truncated {
+                eprintln!(
+                    "warning: inset: {} m is below 20l/(1200 pi) = {:.4} m: the sea state's Galerkin gap series is truncated at {} modes at the tethers, so beta and the drag statistics are not converged in the mode count (gap_truncated)",
+                    d.inset,
+                    tlp_surge::fluid::galerkin::GAP_TAIL_PHASE * g.gap() / (std::f64::consts::PI * tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES as f64),
+                    tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES
+                );
+            }
             Ok(if csv { to_csv(&r.spectrum) } else { serde_json::to_string(&r).expect("plain records serialise") + "\n" })
         }
     }
