@@ -123,13 +123,21 @@ pub const LAYER_STEP: f64 = 0.5;
 /// goes past it (docs/model.md §11.5).
 pub const MAX_TABLE_ENTRIES: usize = 8_000_000;
 
-/// The most panels of a grid is the larger of this and the panels whose
-/// full mode table fits [`MAX_TABLE_ENTRIES`] (a bound on time, not memory:
-/// past the table, the higher mode rows are evaluated on the fly). Plain
-/// matching with 2000 modes at an inset its modes do not resolve needs
-/// about 1850 panels (λ_max h ≈ 3.4); the end-layer refinement
+/// The most panels of a grid is the larger of the panels whose full mode
+/// table fits [`MAX_TABLE_ENTRIES`] and the smaller of this and the panels
+/// whose node × mode work fits [`MAX_WORK_ENTRIES`] (bounds on time, not
+/// memory: past the table, the higher mode rows are evaluated on the fly).
+/// Plain matching with 2000 modes at an inset its modes do not resolve
+/// needs about 1850 panels (λ_max h ≈ 3.4); the end-layer refinement
 /// ([`TetherGrid::refined`]) stops here too.
 pub const MAX_PANELS: usize = 4096;
+
+/// Node × mode entries one table of a grid past [`MAX_TABLE_ENTRIES`] may
+/// cost (each evaluated on the fly once per flow table: about 0.1 s
+/// natively per flow, and a Galerkin geometry has 2M + 1 = 19 basis flows).
+/// Bounds the end-layer refinement of the many-mode converged series
+/// (50 000 modes: at most 125 panels) so that no valid input hangs.
+pub const MAX_WORK_ENTRIES: usize = 50_000_000;
 
 /// Mode rows always tabulated (the prepared path reads the first
 /// `tether::prepared::LOW_MODES` rows at every drag iteration).
@@ -138,7 +146,8 @@ const _: () = assert!(super::prepared::LOW_MODES <= LOW_ROWS);
 
 /// Largest number of panels for `modes` gap modes (see [`MAX_PANELS`]).
 pub fn panel_budget(modes: usize) -> usize {
-    (MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER).max(MAX_PANELS)
+    let per_panel = modes.max(1) * GAUSS_ORDER;
+    (MAX_TABLE_ENTRIES / per_panel).max(MAX_PANELS.min(MAX_WORK_ENTRIES / per_panel))
 }
 
 /// Above this many gap modes the grid is graded towards the platform.
