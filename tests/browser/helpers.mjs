@@ -59,7 +59,9 @@ export async function serve(dir = WWW) {
   });
   await new Promise((r) => server.listen(0, '127.0.0.1', r));
   const { port } = server.address();
-  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.close(r)) };
+  // close() also drops the browser's keep-alive connections, so that the
+  // origin is unreachable at once (the offline test relies on it).
+  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => { server.close(r); server.closeAllConnections(); }) };
 }
 
 export async function launch() {

@@ -1,7 +1,7 @@
 // Projector mode, phones and tablets, offline after one visit.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser, open, idle, ensureOut } from './helpers.mjs';
+import { useBrowser, open, idle, ensureOut, serve } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -96,7 +96,12 @@ test('phone: a tap on a slider (touch input) sets the parameter and redraws', as
 });
 
 test('offline after the first visit: a reload with the network off draws the plots and the scene', async () => {
-  const { page, problems, context } = await open(env.browser, env.server.url);
+  // Its own server, stopped after the first visit: Playwright's offline
+  // emulation alone does not cover the service worker's own fetches in every
+  // Chromium (Debian's 148 passes them to the network), so the origin itself
+  // goes away.
+  const own = await serve();
+  const { page, problems, context } = await open(env.browser, own.url);
   // The service worker has installed (the shell is cached) and controls the page.
   await page.evaluate(async () => {
     await navigator.serviceWorker.ready;
@@ -114,21 +119,28 @@ test('offline after the first visit: a reload with the network off draws the plo
   const manifest = await page.evaluate(() => fetch(document.querySelector('link[rel=manifest]').href).then((r) => r.json()));
   assert.ok(manifest.icons.some((i) => i.sizes === '512x512') && manifest.start_url, 'installable manifest');
   await context.setOffline(true);
+  await own.close();
   problems.length = 0;
   await page.reload();
   await idle(page);
   await page.evaluate(() => tlpDebug.scene.settled());
   const dbg = await page.evaluate(() => ({
     error: tlpDebug.error, n: tlpDebug.lastPoints && tlpDebug.lastPoints.length,
-    series: tlpDebug.plots.response.data[1].length, field: !!tlpDebug.scene.field(), offline: !navigator.onLine,
+    series: tlpDebug.plots.response.data[1].length, field: !!tlpDebug.scene.field(),
   }));
+  // No network: a request the cache does not hold fails.
+  const seen = problems.length;
+  dbg.offline = await page.evaluate(() => fetch(`/offline-probe-${Date.now()}`).then(() => false, () => true));
+  // The probe's own failed request is the one console error expected here.
+  const probe = problems.splice(seen);
+  assert.ok(probe.every((m) => /^(console error: Failed to load resource: net::ERR_[A-Z_]+|request failed: \S*\/offline-probe-\d+ net::ERR_[A-Z_]+)$/.test(m)), probe.join('\n'));
   assert.equal(dbg.offline, true, 'the browser is offline');
   assert.equal(dbg.error, null);
   assert.equal(dbg.n, 200);
   assert.equal(dbg.series, 200);
   assert.ok(dbg.field, 'scene drawn offline');
   // A page state in the hash opens offline too.
-  await page.goto(`${env.server.url}?direct#draft=3`);
+  await page.goto(`${own.url}?direct#draft=3`);
   await idle(page);
   assert.equal(await page.evaluate(() => tlpDebug.lastInputs.draft), 3);
   assert.deepEqual(problems, []);
