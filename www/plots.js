@@ -260,7 +260,7 @@ function updateNotes() {
   if (nc) msgs.push(`${nc} point${nc > 1 ? 's' : ''} where the drag iteration did not converge (hollow red circles).`);
   if (res) msgs.push(`${res} tether string resonance point${res > 1 ? 's' : ''}: no bounded response without tether damping (black dots on the axis).`);
   if (bad) msgs.push(`${bad} point${bad > 1 ? 's' : ''} with no finite value (left as gaps).`);
-  if (pts.some((p) => p.gap_truncated)) msgs.push('Inset too small for the converged gap series (below 20ℓ/(50 000π)): the tether flow is truncated at 1200 modes, so the drag results are not converged.');
+  if (pts.some((p) => p.gap_truncated)) msgs.push('Drag results not converged in the gap modes: inset below 20ℓ/(50 000π), tether flow cut at 1200 modes.');
   const pr = cur.profile;
   const prof = $('#profile-caption');
   if (pr) {

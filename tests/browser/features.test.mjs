@@ -286,13 +286,13 @@ test('the material choice and its values are the solver\'s presets (materials(),
 test('a truncated gap series is named in the notes; the converged one is not', async () => {
   const { page, problems, context } = await open(env.browser, `${env.server.url}#points=12&inset=0.002`);
   const notes = () => page.evaluate(() => document.getElementById('point-notes').textContent);
-  assert.match(await notes(), /Inset too small for the converged gap series/);
+  assert.match(await notes(), /Drag results not converged in the gap modes: inset below/);
   assert.ok(await page.evaluate(() => tlpDebug.lastPoints.every((p) => p.gap_truncated === true)));
   assert.deepEqual(problems, []);
   await context.close();
   // The page's smallest inset on its slider: converged, no note.
   const b = await open(env.browser, `${env.server.url}#points=12&inset=0.01`);
-  assert.doesNotMatch(await b.page.evaluate(() => document.getElementById('point-notes').textContent), /Inset too small/);
+  assert.doesNotMatch(await b.page.evaluate(() => document.getElementById('point-notes').textContent), /not converged in the gap modes/);
   assert.ok(await b.page.evaluate(() => tlpDebug.lastPoints.every((p) => p.gap_truncated === false)));
   assert.deepEqual(b.problems, []);
   await b.context.close();
