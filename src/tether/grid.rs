@@ -468,10 +468,20 @@ impl TetherGrid {
             (&mut local_heap, &mut step_heap)
         };
         for (lev, &len) in self.level_length.iter().enumerate() {
-            for (i, fr) in self.fractions.iter().enumerate() {
-                local[lev * NF + i] = (-a * (fr * len)).exp();
+            let whole = (-a * len).exp();
+            step[lev] = whole;
+            // The offsets are symmetric (f_{n-1-i} = 1 - f_i): the upper half
+            // as e^{-a len}/e^{-a f_i len}, one division instead of an
+            // exponential, while neither underflows (Re(a) len ≤ 600).
+            let mirror = a.re * len <= 600.0;
+            for i in 0..NF.div_ceil(2) {
+                let lower = (-a * (self.fractions[i] * len)).exp();
+                local[lev * NF + i] = lower;
+                let j = NF - 1 - i;
+                if j != i {
+                    local[lev * NF + j] = if mirror { whole / lower } else { (-a * (self.fractions[j] * len)).exp() };
+                }
             }
-            step[lev] = (-a * len).exp();
         }
         let e_l = (-a * self.length).exp();
         // e^{-aℓ}/e^{-a end} is 0/0 once |e^{-a end}|² underflows (a stiff string
