@@ -5,7 +5,8 @@
 //! s = z + h is the height above the seabed (m), 0 ≤ s ≤ ℓ. Panels are
 //! listed bottom to top; each has a *level*, and all panels of one level have
 //! the same length, so `e^{-a s}` at the nodes needs one exponential per
-//! level offset (see `StringResponse::lorentz_rd`).
+//! level and lower-half offset (the upper half by division; see
+//! [`TetherGrid::for_each_node`]).
 //!
 //! [`TetherGrid::refined`] bisects panels until they resolve the strings' end
 //! layers for a given wavenumber a (error model at [`LAYER_STEP`]); where
@@ -447,8 +448,9 @@ impl TetherGrid {
     }
 
     /// Calls `f(q, e^{-a s_q}, e^{-a(ℓ - s_q)})` for every node q in order,
-    /// with one exponential per level and offset and products along the
-    /// panels (|·| ≤ 1 for Re a ≥ 0); no allocation for up to 16 levels.
+    /// with one exponential per level and per offset of the lower half (the
+    /// mirrored offsets by division) and products along the panels
+    /// (|·| ≤ 1 for Re a ≥ 0); no allocation for up to 16 levels.
     #[inline]
     pub fn for_each_node(&self, a: num_complex::Complex64, mut f: impl FnMut(usize, num_complex::Complex64, num_complex::Complex64)) {
         use num_complex::Complex64 as C64;
