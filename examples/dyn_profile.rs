@@ -1,7 +1,8 @@
 //! Dynamics-only changes (the mass slider) on a 200-period base-case curve,
 //! for profiling the Rd iteration: `cargo run --release --example
-//! dyn_profile -- REPS [plain|galerkin] [nofull]` prints the mean time of a
-//! dynamics-only change, of a full recompute (unless `nofull`), their ratio
+//! dyn_profile -- REPS [plain|galerkin] [nofull|full] [STEP]` prints the mean
+//! time of a dynamics-only change (mass steps of STEP kg/m, default 1, from
+//! 900 kg/m), of a full recompute (unless `nofull`), their ratio
 //! and the map evaluations per period. Under `valgrind --tool=callgrind`
 //! (with `nofull`) it gives the instruction counts quoted in
 //! src/tether/lorentz.rs.
@@ -14,12 +15,13 @@ fn main() {
     let plain = std::env::args().nth(2).is_none_or(|s| s == "plain");
     let gp = if plain { Geometry { modes: 15, method: FluidMethod::Plain, ..Geometry::default() } } else { Geometry::default() };
     let full = std::env::args().nth(3).is_none_or(|s| s != "nofull");
+    let step: f64 = std::env::args().nth(4).and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let mut sp = Solver::new();
     sp.curve(&gp, &d, &p).unwrap();
     let t0 = std::time::Instant::now();
     let mut evals = 0usize;
     for r in 0..reps {
-        let dd = Dynamics { mass: 900.0 + (r % 50) as f64, ..d };
+        let dd = Dynamics { mass: 900.0 + step * (r % 50) as f64, ..d };
         sp.curve(&gp, &dd, &p).unwrap();
         evals += sp.last_responses().iter().map(|x| x.iterations).sum::<usize>();
     }

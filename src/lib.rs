@@ -16,6 +16,7 @@ pub mod platform;
 pub mod sea;
 pub mod sweep;
 pub mod tether;
+pub mod warm_start;
 pub mod waves;
 
 #[cfg(target_arch = "wasm32")]

@@ -12,7 +12,9 @@
 //!
 //! The drag fixed point Rd = G(Rd) (Rd = (Rd1, Rd2) ≥ 0, G the Lorentz map
 //! of the coupled solution at fixed Rd) is solved by a safeguarded
-//! iteration (see [`iterate`]): it starts from the warm start when given,
+//! iteration (see [`iterate`]): it starts from the warm start when given
+//! (with a secant estimate of the map's Jacobian carried from the previous
+//! solve at the same period, [`DragJacobian`], for a quasi-Newton first step),
 //! else from the Lorentz Rd of the *no-drag* tether flow (docs/model.md §6.2: the
 //! tethers under the flow and top motion of the response without tether
 //! loads, strings solved at Rd = 0), so the first step is not thrown off by a
@@ -120,6 +122,10 @@ pub struct PointResponse {
     pub iterations: usize,
     /// Outcome of the iteration.
     pub status: DragOutcome,
+    /// Secant estimate of the drag map's Jacobian at the reported Rd (None
+    /// when the iteration learnt none): the next solve at this period uses
+    /// it for its first step ([`respond_prepared_warm`]).
+    pub jacobian: Option<DragJacobian>,
     /// Tether loads F_d1, F_d2 (N/m).
     pub tether_loads: [C64; 2],
     /// Wave force on the walls F_w (N/m).
@@ -386,6 +392,70 @@ struct Iteration {
     eval: Eval,
     evaluations: usize,
     outcome: DragOutcome,
+    jacobian: Option<DragJacobian>,
+}
+
+/// Quasi-Newton steps at most, on a carried Jacobian, before the
+/// safeguarded iteration ([`iterate_once`]).
+const SECANT_STEPS: usize = 6;
+
+/// ∂G_i/∂Rd_j of the drag map G (dimensionless), row i, column j.
+pub type DragJacobian = [[f64; 2]; 2];
+
+/// The secant (Broyden) estimate of the drag map's Jacobian, refined by
+/// every pair of successive evaluations: J += (Δg − J Δx) Δxᵀ / |Δx|², so
+/// it is exact along each observed step and unchanged across it. A step
+/// shorter than 1e-10 of |x| is skipped (its Δg would be mostly the map's
+/// round-off, about 1e-16 of |G|).
+#[derive(Clone, Copy)]
+struct Secant {
+    jacobian: DragJacobian,
+    learnt: bool,
+}
+
+impl Secant {
+    fn new(start: Option<DragJacobian>) -> Self {
+        Secant { jacobian: start.unwrap_or([[0.0; 2]; 2]), learnt: start.is_some() }
+    }
+
+    fn learn(&mut self, a: &Point, b: &Point) {
+        let dx = [b.x[0] - a.x[0], b.x[1] - a.x[1]];
+        let dg = [b.g[0] - a.g[0], b.g[1] - a.g[1]];
+        let n2 = dx[0] * dx[0] + dx[1] * dx[1];
+        let scale = a.x[0].abs().max(a.x[1].abs()).max(b.x[0].abs()).max(b.x[1].abs());
+        if !n2.is_finite() || n2.sqrt() <= 1e-10 * scale || !dg.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let j = &mut self.jacobian;
+        for i in 0..2 {
+            let miss = dg[i] - (j[i][0] * dx[0] + j[i][1] * dx[1]);
+            j[i][0] += miss * dx[0] / n2;
+            j[i][1] += miss * dx[1] / n2;
+        }
+        self.learnt = self.jacobian.iter().flatten().all(|v| v.is_finite());
+        if !self.learnt {
+            self.jacobian = [[0.0; 2]; 2];
+        }
+    }
+
+    fn estimate(&self) -> Option<DragJacobian> {
+        self.learnt.then_some(self.jacobian)
+    }
+
+    /// The quasi-Newton step x + (I − J)⁻¹ (G(x) − x) from `p` (kept ≥ 0),
+    /// or None when I − J is near singular (|det| < 0.1: the map is not
+    /// the contraction the step assumes).
+    fn step(&self, p: &Point) -> Option<[f64; 2]> {
+        let j = &self.jacobian;
+        let (a, b, c, d) = (1.0 - j[0][0], -j[0][1], -j[1][0], 1.0 - j[1][1]);
+        let det = a * d - b * c;
+        if !det.is_finite() || det.abs() < 0.1 {
+            return None;
+        }
+        let r = [p.g[0] - p.x[0], p.g[1] - p.x[1]];
+        let y = clamp([p.x[0] + (d * r[0] - b * r[1]) / det, p.x[1] + (a * r[1] - c * r[0]) / det]);
+        y.iter().all(|v| v.is_finite()).then_some(y)
+    }
 }
 
 /// `Ok(None)` when the map asked for a fallback (prepared path only).
@@ -436,8 +506,8 @@ pub const RAY_EVALUATIONS: usize = 1500;
 /// Not converged when no bracket polishes to a fixed point within
 /// [`RAY_EVALUATIONS`]: then the best iterate of the first attempt is
 /// reported.
-fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
-    let first = iterate_once(setup, start, MAX_ITERATIONS, &mut map)?;
+fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+    let first = iterate_once(setup, start, jacobian, MAX_ITERATIONS, &mut map)?;
     let Some(first) = first else { return Ok(None) };
     if !matches!(first.outcome, DragOutcome::NotConverged { .. }) {
         return Ok(Some(first));
@@ -505,7 +575,7 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
         // Newton polish on the 2-D residual from the ray point.
         for _ in 0..40 {
             if p.relative() <= RD_TOLERANCE {
-                return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() } }));
+                return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() }, jacobian: None }));
             }
             if used + 3 >= MAX_ITERATIONS + RAY_EVALUATIONS {
                 return Ok(Some(first));
@@ -549,7 +619,7 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
             }
         }
         if p.relative() <= RD_STALL_TOLERANCE {
-            return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() } }));
+            return Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations: used, outcome: DragOutcome::Converged { residual: p.relative() }, jacobian: None }));
         }
     }
     if wants_direct {
@@ -572,7 +642,17 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f
 /// r(x) = G(x) - x with a forward-difference Jacobian and a backtracking line
 /// search on |r| take over from the best iterate. Not converged only when the
 /// evaluation budget runs out; the best iterate is then reported.
-fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, budget: usize, map: &mut impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+///
+/// With `jacobian` (the estimate [`Secant`] learnt by the previous solve at
+/// this period), the first moves from the start are quasi-Newton steps
+/// x + (I − J)⁻¹ (G(x) − x), J refined by each: on a warm start during a
+/// slider drag the first lands within round-off where the relaxed step
+/// gains only the map's contraction (about 1e-3 on the base case), saving
+/// one evaluation. They go on while each at least halves the residual (at
+/// most [`SECANT_STEPS`]); the safeguarded iteration then starts from the
+/// best point. Every evaluation refines the estimate returned with the
+/// result.
+fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, budget: usize, map: &mut impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
     let cd = setup.dynamics.cd;
     let mut x0 = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
     if cd == 0.0 {
@@ -597,11 +677,14 @@ fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, budget: usize, ma
         }
     };
     if cd == 0.0 {
-        return Ok(Some(Iteration { rd: best.g, eval: best.eval, evaluations, outcome: DragOutcome::Converged { residual: 0.0 } }));
+        return Ok(Some(Iteration { rd: best.g, eval: best.eval, evaluations, outcome: DragOutcome::Converged { residual: 0.0 }, jacobian: None }));
     }
+    // The secant estimate, refined by each evaluation against the one before.
+    let secant = std::cell::Cell::new(Secant::new(jacobian));
+    let last = std::cell::Cell::new(best);
     let done = |p: Point, evaluations: usize| {
         let residual = p.relative();
-        Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations, outcome: DragOutcome::Converged { residual } }))
+        Ok(Some(Iteration { rd: p.x, eval: p.eval, evaluations, outcome: DragOutcome::Converged { residual }, jacobian: secant.get().estimate() }))
     };
     if best.relative() <= RD_TOLERANCE {
         return done(best, evaluations);
@@ -611,11 +694,39 @@ fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, budget: usize, ma
     let mut eval_at = |y: [f64; 2], evaluations: &mut usize| -> Result<Option<Point>, ()> {
         *evaluations += 1;
         match map(y) {
-            Ok(Some((g, eval))) if g.iter().all(|v| v.is_finite()) => Ok(Some(Point { x: y, g, eval })),
+            Ok(Some((g, eval))) if g.iter().all(|v| v.is_finite()) => {
+                let p = Point { x: y, g, eval };
+                let mut s = secant.get();
+                s.learn(&last.get(), &p);
+                secant.set(s);
+                last.set(p);
+                Ok(Some(p))
+            }
             Ok(Some(_)) | Err(_) => Ok(None),
             Ok(None) => Err(()),
         }
     };
+    // Quasi-Newton steps on the carried Jacobian (refined by each step), while
+    // each at least halves the residual; then the safeguarded iteration.
+    if jacobian.is_some() {
+        for _ in 0..SECANT_STEPS {
+            let Some(y) = secant.get().step(&best) else { break };
+            match eval_at(y, &mut evaluations) {
+                Err(()) => return Ok(None),
+                Ok(Some(p)) if p.relative() <= RD_TOLERANCE => return done(p, evaluations),
+                Ok(Some(p)) => {
+                    let fast = p.norm() < 0.5 * best.norm();
+                    if p.norm() < best.norm() {
+                        best = p;
+                    }
+                    if !fast {
+                        break;
+                    }
+                }
+                Ok(None) => break,
+            }
+        }
+    }
     let mut omega = 1.0f64;
     let mut hist_x: Vec<[f64; 2]> = Vec::with_capacity(4);
     let mut hist_g: Vec<[f64; 2]> = Vec::with_capacity(4);
@@ -697,7 +808,7 @@ fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, budget: usize, ma
     }
     let residual = best.relative();
     let outcome = if residual <= RD_STALL_TOLERANCE { DragOutcome::Converged { residual } } else { DragOutcome::NotConverged { residual } };
-    Ok(Some(Iteration { rd: best.x, eval: best.eval, evaluations, outcome }))
+    Ok(Some(Iteration { rd: best.x, eval: best.eval, evaluations, outcome, jacobian: secant.get().estimate() }))
 }
 
 /// Newton steps on r(x) = G(x) - x from `best` (forward-difference 2x2
@@ -770,6 +881,7 @@ fn no_drag_response(fluid: &FluidSolution, setup: &DynamicSetup) -> PointRespons
         rd: [f64::NAN; 2],
         iterations: 0,
         status: DragOutcome::TetherResonance,
+        jacobian: None,
         tether_loads: [nan; 2],
         wave_force: nan,
     }
@@ -784,6 +896,7 @@ fn finish(fluid: &FluidSolution, setup: &DynamicSetup, mut out: PointResponse, i
     out.rd = it.rd;
     out.iterations = it.evaluations;
     out.status = it.outcome;
+    out.jacobian = it.jacobian;
     out.tether_loads = it.eval.loads;
     out.wave_force = (fluid.excitation * a + fluid.radiation * s) * setup.dynamics.water_density;
     out
@@ -880,7 +993,7 @@ fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
     let flow = TetherFlow::new(fluid, setup);
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_direct(fluid, setup, &flow, grid));
-    match iterate(setup, start, |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
+    match iterate(setup, start, None, |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
         Ok(Some(it)) => finish(fluid, setup, out, it),
         _ => out,
     }
@@ -900,6 +1013,14 @@ pub fn respond_prepared(fluid: &FluidSolution, setup: &DynamicSetup, grid: &Teth
 /// `modes` ([`FluidSolution::ensure_gap_modes`]), so the result is the one
 /// of the whole solution.
 pub fn respond_prepared_extending(fluid: &FluidSolution, modes: usize, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
+    respond_prepared_warm(fluid, modes, setup, grid, tables, start, None)
+}
+
+/// [`respond_prepared_extending`] with the drag map's Jacobian estimate of
+/// the previous solve at this period ([`PointResponse::jacobian`]) for the
+/// iteration's first step; the fixed point (and its tolerance) is the same
+/// with or without it, only the evaluations needed differ.
+pub fn respond_prepared_warm(fluid: &FluidSolution, modes: usize, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>) -> PointResponse {
     let full = || -> std::borrow::Cow<'_, FluidSolution> {
         if fluid.gap_modes() == modes || fluid.gap_source.is_none() {
             std::borrow::Cow::Borrowed(fluid)
@@ -911,7 +1032,7 @@ pub fn respond_prepared_extending(fluid: &FluidSolution, modes: usize, setup: &D
     };
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_prepared(fluid, setup, tables, grid));
-    match iterate(setup, start, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
+    match iterate(setup, start, jacobian, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
         Ok(Some(it)) => with_resolved_layers(fluid, &full, setup, grid, finish(fluid, setup, out, it)),
         Ok(None) => respond(&full(), setup, grid, start),
         Err(_) => out,
@@ -935,7 +1056,7 @@ pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &Point
 /// the first evaluation from 0 is nudged once as in [`iterate`].
 pub fn iterate_drag_map(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<[f64; 2], TetherError>) -> Result<([f64; 2], usize, DragOutcome), TetherError> {
     let zero = C64::new(0.0, 0.0);
-    let it = iterate(setup, start, |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
+    let it = iterate(setup, start, None, |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
     match it {
         Some(it) => Ok((it.rd, it.evaluations, it.outcome)),
         None => Err(TetherError::StringResonance { omega: 0.0 }),

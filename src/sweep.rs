@@ -5,7 +5,9 @@
 //! cheap platform/tether dynamics; a change of [`Geometry`] or the periods
 //! re-solves the fluid problem. `fluid_solves` counts the periods actually
 //! solved, so callers (the page's debug state, tests) can see the cache work.
-//! The drag iteration is warm-started from the previous Rd at each period.
+//! The drag iteration is warm-started at each period from the earlier
+//! curves' Rd ([`WarmStart`]: extrapolated along a dragged slider, with the
+//! drag map's Jacobian for a quasi-Newton first step).
 //! The Solver owns every cache beneath it too (a [`FluidPlanner`]: the
 //! Galerkin problem of the last geometry, keyed by the whole [`Geometry`],
 //! and the gap-Bessel table); nothing is shared between two Solvers, and
@@ -20,8 +22,9 @@ use crate::fluid::{FluidPlanner, FluidSolution};
 use crate::params::FluidMethod;
 use crate::tether::prepared::PreparedFlow;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{respond, respond_prepared, respond_prepared_extending, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
+use crate::platform::{respond, respond_prepared, respond_prepared_warm, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
 use crate::tether::TetherGrid;
+use crate::warm_start::WarmStart;
 use serde::Serialize;
 
 /// One point of `tlp curve` (response = |S|/A).
@@ -399,9 +402,9 @@ pub struct Solver {
     periods: Vec<f64>,
     fluid: Vec<FluidSolution>,
     grid: Option<TetherGrid>,
-    warm: Vec<Option<[f64; 2]>>,
-    /// The Rd before `warm` at each period (for a linear predictor).
-    warm_prev: Vec<Option<[f64; 2]>>,
+    /// Per period: the last converged Rd, with their inputs, and the drag
+    /// map's Jacobian estimate ([`WarmStart`]).
+    warm: Vec<WarmStart>,
     /// Tether tables per period and the inset they were built for.
     prepared: Vec<PreparedTethers>,
     prepared_inset: Option<f64>,
@@ -508,8 +511,7 @@ impl Solver {
             }
             self.geometry = Some(*geometry);
             self.periods = periods.to_vec();
-            self.warm = vec![None; periods.len()];
-            self.warm_prev = vec![None; periods.len()];
+            self.warm = vec![WarmStart::default(); periods.len()];
             self.prepared.clear();
             self.prepared_inset = None;
         }
@@ -605,15 +607,9 @@ impl Solver {
         let mut out = Vec::with_capacity(periods.len());
         self.last.clear();
         for (i, f) in self.fluid.iter().enumerate() {
-            // Warm start: the previous Rd, or the linear extrapolation of the
-            // last two when the inputs move steadily (a dragged slider).
-            let start = match (self.warm[i], self.warm_prev[i]) {
-                (Some(a), Some(b)) => {
-                    let x = [2.0 * a[0] - b[0], 2.0 * a[1] - b[1]];
-                    Some(if x[0] > 0.0 && x[1] > 0.0 { x } else { a })
-                }
-                (a, _) => a,
-            };
+            // Warm start: the previous Rd, extrapolated along the inputs'
+            // line when they move on one (a dragged slider).
+            let start = self.warm[i].predict(dynamics);
             let fly;
             let tables = if on_the_fly {
                 fly = combine_tables(&self.node_prepared, &self.weights[i]);
@@ -624,10 +620,9 @@ impl Solver {
             } else {
                 &self.prepared[i]
             };
-            let p = respond_prepared_extending(f, modes, &setup, grid, tables, start);
+            let p = respond_prepared_warm(f, modes, &setup, grid, tables, start, self.warm[i].jacobian);
             if p.converged() {
-                self.warm_prev[i] = self.warm[i];
-                self.warm[i] = Some(p.rd);
+                self.warm[i].record(dynamics, p.rd, p.jacobian);
             }
             out.push(to_point(&p, dynamics.amplitude, gap_truncated));
             self.last.push(p);
@@ -680,7 +675,7 @@ impl Solver {
                 &own
             }
         };
-        let start = if idx < periods.len() { self.warm.get(idx).copied().flatten() } else { None };
+        let start = if idx < periods.len() { self.warm.get(idx).and_then(WarmStart::last) } else { None };
         let p = respond(&fluid, &setup, grid, start);
         let n = points.clamp(2, 10_000);
         let (h, d) = (geometry.depth, geometry.draft);
@@ -723,10 +718,10 @@ impl Solver {
         // solver's outer amplitudes), warm-started from the curve's Rd.
         let exact = idx.and_then(|i| self.exact_cached(i));
         let (mut fluid, start) = match (idx, exact) {
-            (Some(i), Some(f)) => (f, self.warm.get(i).copied().flatten()),
+            (Some(i), Some(f)) => (f, self.warm.get(i).and_then(WarmStart::last)),
             (Some(i), None) => {
                 self.fluid_solves += 1;
-                (self.planner.problem(geometry).solve(period), self.warm.get(i).copied().flatten())
+                (self.planner.problem(geometry).solve(period), self.warm.get(i).and_then(WarmStart::last))
             }
             (None, _) => {
                 self.fluid_solves += 1;

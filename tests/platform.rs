@@ -216,3 +216,45 @@ fn prepared_fast_path_equals_the_direct_path() {
         }
     }
 }
+
+#[test]
+fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
+    use tlp_surge::params::Geometry;
+    // A solve at mass M leaves Rd and the drag map's Jacobian estimate; the
+    // solve at M + 1 % from that Rd with that Jacobian must reach the same
+    // fixed point as the one without it (and as a cold start), to the
+    // iteration's tolerance, in no more evaluations. A wrong Jacobian
+    // (a far-off guess) must still reach it: the quasi-Newton steps are
+    // kept only while they halve the residual.
+    let mut saved = 0i64;
+    for g in [geometry(20.0, 2.0, 4.0, 15), Geometry::default()] {
+        let d0 = nylon();
+        let d1 = Dynamics { mass: d0.mass * 1.01, ..d0 };
+        for &t in &[2.0, 5.0, 9.5, 16.0] {
+            let mut f = tlp_surge::fluid::solve(&g, t);
+            f.ensure_gap_modes(f.wanted_gap_modes(d0.inset));
+            let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d0.inset);
+            let tables = PreparedTethers::new(&f, d0.inset, &grid);
+            let modes = f.gap_modes();
+            let first = respond_prepared(&f, &DynamicSetup::new(&g, &d0), &grid, &tables, None);
+            assert!(first.converged());
+            let jac = first.jacobian.expect("a converged solve learns a Jacobian");
+            assert!(jac.iter().flatten().all(|v| v.is_finite()));
+            let setup = DynamicSetup::new(&g, &d1);
+            let cold = respond_prepared(&f, &setup, &grid, &tables, None);
+            let plain = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), None);
+            let carried = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some(jac));
+            let wrong = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some([[0.9, -0.5], [0.7, 0.8]]));
+            for (name, p) in [("plain warm", &plain), ("carried", &carried), ("wrong", &wrong)] {
+                assert!(p.converged(), "{name} T={t}");
+                for j in 0..2 {
+                    assert!(rel(p.rd[j], cold.rd[j]) < 1e-11, "{name} T={t}: Rd {:?} vs {:?}", p.rd, cold.rd);
+                }
+                assert!((p.surge - cold.surge).norm() < 1e-10 * cold.surge.norm(), "{name} T={t}");
+            }
+            assert!(carried.iterations <= plain.iterations, "T={t}: {} > {}", carried.iterations, plain.iterations);
+            saved += plain.iterations as i64 - carried.iterations as i64;
+        }
+    }
+    assert!(saved >= 4, "the carried Jacobian saved only {saved} evaluations over 8 points");
+}
