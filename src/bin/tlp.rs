@@ -249,12 +249,7 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let (g, d, p) = inp.resolve()?;
             let points = solver.curve(&g, &d, &p)?;
             if points.first().is_some_and(|p| p.gap_truncated) {
-                eprintln!(
-                    "warning: inset: {} m is below 20l/(50000 pi) = {:.4} m: the Galerkin gap series is truncated at {} modes at the tethers, so the drag results are not converged in the mode count (gap_truncated)",
-                    d.inset,
-                    tlp_surge::fluid::galerkin::GAP_TAIL_PHASE * g.gap() / (std::f64::consts::PI * tlp_surge::fluid::galerkin::MAX_CONVERGED_GAP_MODES as f64),
-                    tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES
-                );
+                truncation_warning("the Galerkin gap series", "the drag results are", d.inset, g.gap(), tlp_surge::fluid::galerkin::MAX_CONVERGED_GAP_MODES);
             }
             Ok(if csv { to_csv(&points) } else { serde_json::json!({ "method": g.method.name(), "points": points }).to_string() + "\n" })
         }
@@ -276,16 +271,21 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let d = inp.dynamics(&g)?;
             let r = solver.sea(&g, &d, &field.sea, &[])?;
             if r.gap_truncated {
-                eprintln!(
-                    "warning: inset: {} m is below 20l/(1200 pi) = {:.4} m: the sea state's Galerkin gap series is truncated at {} modes at the tethers, so beta and the drag statistics are not converged in the mode count (gap_truncated)",
-                    d.inset,
-                    tlp_surge::fluid::galerkin::GAP_TAIL_PHASE * g.gap() / (std::f64::consts::PI * tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES as f64),
-                    tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES
-                );
+                truncation_warning("the sea state's Galerkin gap series", "beta and the drag statistics are", d.inset, g.gap(), tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES);
             }
             Ok(if csv { to_csv(&r.spectrum) } else { serde_json::to_string(&r).expect("plain records serialise") + "\n" })
         }
     }
+}
+
+/// The stderr warning of a truncated gap series (`gap_truncated`): `series`
+/// is truncated below the inset 20ℓ/(`modes` π) (m) of gap length `gap`.
+fn truncation_warning(series: &str, results: &str, inset: f64, gap: f64, modes: usize) {
+    use tlp_surge::fluid::galerkin::{GAP_TAIL_PHASE, TRUNCATED_GAP_MODES};
+    eprintln!(
+        "warning: inset: {inset} m is below 20l/({modes} pi) = {:.4} m: {series} is truncated at {TRUNCATED_GAP_MODES} modes at the tethers, so {results} not converged in the mode count (gap_truncated)",
+        GAP_TAIL_PHASE * gap / (std::f64::consts::PI * modes as f64)
+    );
 }
 
 fn main() -> ExitCode {
