@@ -37,7 +37,7 @@
 
 use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, Mooring};
-use crate::tether::prepared::{FastString, PreparedFlow};
+use crate::tether::prepared::{FastString, PreparedFlow, LOW_MODES, TAIL_RATIO};
 use crate::tether::{Deflection, StringResponse, TetherError, TetherGrid, TetherModel};
 use num_complex::Complex64 as C64;
 
@@ -294,14 +294,20 @@ pub struct PreparedTethers {
 impl PreparedTethers {
     /// Tabulates the gap flow of `fluid` at both tethers.
     pub fn new(fluid: &FluidSolution, inset: f64, grid: &TetherGrid) -> Self {
+        Self::with_low_modes(fluid, inset, grid, LOW_MODES)
+    }
+
+    /// [`PreparedTethers::new`] with the first `low` modes exact
+    /// ([`PreparedFlow::with_low_modes`]).
+    pub fn with_low_modes(fluid: &FluidSolution, inset: f64, grid: &TetherGrid, low: usize) -> Self {
         let b = fluid.geometry.half_width;
         let (s1, r1) = fluid.gap_velocity(-b + inset);
         let (s2, r2) = fluid.gap_velocity(b - inset);
-        let rad1 = PreparedFlow::new(grid, &r1);
+        let rad1 = PreparedFlow::with_low_modes(grid, &r1, low);
         // Surge radiation is odd in x, so its flow ∂ψ/∂x is even: the same
         // at both tethers (bitwise, for solvers that store it symmetrically).
-        let rad2 = if r1 == r2 { rad1.clone() } else { PreparedFlow::new(grid, &r2) };
-        PreparedTethers { flows: [[PreparedFlow::new(grid, &s1), rad1], [PreparedFlow::new(grid, &s2), rad2]] }
+        let rad2 = if r1 == r2 { rad1.clone() } else { PreparedFlow::with_low_modes(grid, &r2, low) };
+        PreparedTethers { flows: [[PreparedFlow::with_low_modes(grid, &s1, low), rad1], [PreparedFlow::with_low_modes(grid, &s2, low), rad2]] }
     }
 }
 
@@ -956,7 +962,9 @@ pub fn layer_grid(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 /// point on `layer_grid(grid, rd)`.
 /// `full` gives the solution with its whole gap flow (`fluid` may be lean,
 /// [`respond_prepared_extending`]; only `fluid.omega` is read from it).
-fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::borrow::Cow<'a, FluidSolution>, setup: &DynamicSetup, grid: &TetherGrid, mut p: PointResponse) -> PointResponse {
+/// `solve` re-solves on the refined grid: [`respond_direct`] for the
+/// reference path, [`respond_tabulated`] for the fast one.
+fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::borrow::Cow<'a, FluidSolution>, setup: &DynamicSetup, grid: &TetherGrid, solve: Resolver, mut p: PointResponse) -> PointResponse {
     let mut used: Option<TetherGrid> = None;
     let mut whole: Option<std::borrow::Cow<'a, FluidSolution>> = None;
     for _ in 0..6 {
@@ -973,7 +981,7 @@ fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::bo
             return p;
         }
         let f = whole.get_or_insert_with(full);
-        p = respond_direct(f, setup, next.as_ref().unwrap_or(grid), Some(p.rd));
+        p = solve(f, setup, next.as_ref().unwrap_or(grid), Some(p.rd));
         used = next;
     }
     p
@@ -986,7 +994,7 @@ fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::bo
 /// layers of the strings at the converged Rd, the point is re-solved on a
 /// refined grid ([`layer_grid`]).
 pub fn respond(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
-    with_resolved_layers(fluid, &|| std::borrow::Cow::Borrowed(fluid), setup, grid, respond_direct(fluid, setup, grid, start))
+    with_resolved_layers(fluid, &|| std::borrow::Cow::Borrowed(fluid), setup, grid, respond_direct, respond_direct(fluid, setup, grid, start))
 }
 
 fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
@@ -1033,9 +1041,55 @@ pub fn respond_prepared_warm(fluid: &FluidSolution, modes: usize, setup: &Dynami
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_prepared(fluid, setup, tables, grid));
     match iterate(setup, start, jacobian, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
-        Ok(Some(it)) => with_resolved_layers(fluid, &full, setup, grid, finish(fluid, setup, out, it)),
-        Ok(None) => respond(&full(), setup, grid, start),
+        Ok(Some(it)) => with_resolved_layers(fluid, &full, setup, grid, respond_tabulated, finish(fluid, setup, out, it)),
+        Ok(None) => {
+            let f = full();
+            with_resolved_layers(&f, &|| std::borrow::Cow::Borrowed(&*f), setup, grid, respond_tabulated, respond_tabulated(&f, setup, grid, start))
+        }
         Err(_) => out,
+    }
+}
+
+/// A solve of one period on a given grid from a start (the re-solve of
+/// [`with_resolved_layers`]).
+type Resolver = fn(&FluidSolution, &DynamicSetup, &TetherGrid, Option<[f64; 2]>) -> PointResponse;
+
+/// Exact modes the mode expansion needs for a string of wavenumber `a`
+/// (1/m) on a gap of length `length` (m): λ_L ≥ |a| / √[`TAIL_RATIO`],
+/// with a factor 2 of margin for the Rd still to come.
+fn low_modes_for(a: C64, length: f64) -> usize {
+    let need = 2.0 * a.norm() * length / (std::f64::consts::PI * TAIL_RATIO.sqrt());
+    if need.is_finite() { (need.ceil() as usize).max(LOW_MODES) } else { usize::MAX }
+}
+
+/// Solves one period on tables tabulated for it (`fluid` must hold all its
+/// gap modes) with as many exact modes as the strings' a needs
+/// ([`low_modes_for`], from the start's Rd, four times more whenever the
+/// iteration's Rd carries a beyond them), so a drag evaluation costs
+/// nodes × (L + tail) instead of the direct path's nodes × modes; the direct
+/// path ([`respond`] without its layer refinement) once L would reach the
+/// gap modes. The same map to the expansion's 1e-16, hence the same fixed
+/// point (tests/platform.rs `prepared_fast_path_equals_the_direct_path`).
+fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
+    let modes = fluid.gap_modes().min(grid.modes);
+    let start = start.or_else(|| no_drag_start_direct(fluid, setup, &TetherFlow::new(fluid, setup), grid));
+    let mut low = LOW_MODES;
+    for r in start.unwrap_or([0.0; 2]) {
+        if let Ok(string) = StringResponse::new(&setup.tether, fluid.omega, r, 0) {
+            low = low.max(low_modes_for(string.a, grid.length));
+        }
+    }
+    loop {
+        if low >= modes {
+            return respond_direct(fluid, setup, grid, start);
+        }
+        let tables = PreparedTethers::with_low_modes(fluid, setup.dynamics.inset, grid, low);
+        let out = no_drag_response(fluid, setup);
+        match iterate(setup, start, None, |rd| prepared_map(fluid, setup, &tables, grid, rd)) {
+            Ok(Some(it)) => return finish(fluid, setup, out, it),
+            Ok(None) => low = low.saturating_mul(4),
+            Err(_) => return out,
+        }
     }
 }
 

@@ -193,8 +193,11 @@ fn prepared_fast_path_equals_the_direct_path() {
         (Geometry::default(), nylon()),
         (Geometry::default(), Dynamics { inset: 0.4, damping: 20.0, ..with_material("gfrp") }),
         (Geometry { depth: 10.0, draft: 1.0, half_width: 2.0, ..Geometry::default() }, Dynamics { amplitude: 0.5, ..with_material("polyethylene") }),
-        // Heavy structural damping: |a²| beyond the expansion's range, so the
-        // prepared path must fall back to the direct one.
+        // Heavy structural damping: |a²| beyond the expansion's range of
+        // the default tables, so the prepared path must tabulate again with
+        // more exact modes (2e4: about 500 of the 1146 gap modes) or fall
+        // back to the direct one (2e6: more than all of them).
+        (Geometry::default(), Dynamics { damping: 2e4, ..nylon() }),
         (Geometry::default(), Dynamics { damping: 2e6, ..nylon() }),
     ];
     for (g, d) in cases {
@@ -204,7 +207,7 @@ fn prepared_fast_path_equals_the_direct_path() {
             f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
             let grid = TetherGrid::new(g.gap(), f.gap_modes());
             let tables = PreparedTethers::new(&f, d.inset, &grid);
-            if d.damping > 1e5 {
+            if d.damping > 1e4 {
                 let fs = tlp_surge::tether::prepared::FastString::new(&setup.tether, f.omega, 0.0, &tables.flows[0][0]).unwrap();
                 assert!(fs.is_none(), "expansion should be refused at T={t}");
             }

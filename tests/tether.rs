@@ -172,6 +172,39 @@ fn fast_lorentz_quadrature_equals_the_direct_one() {
     }
 }
 
+#[test]
+fn the_expansion_with_more_exact_modes_equals_the_direct_sum() {
+    // Where the string's a is beyond the reach of LOW_MODES (heavy damping),
+    // the flow tabulated with more exact modes (PreparedFlow::with_low_modes)
+    // gives the direct path's Rd: the same sum up to the expansion's 1e-16.
+    use tlp_surge::params::Geometry;
+    use tlp_surge::tether::prepared::{FastString, PreparedFlow};
+    let g = Geometry::default();
+    let d = Dynamics { damping: 2e4, ..nylon() };
+    let m = TetherModel::new(&g, &d, &d.mooring(&g));
+    for &t in &[3.0, 8.0, 15.0] {
+        let mut f = tlp_surge::fluid::solve(&g, t);
+        f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
+        let (s1, r1) = f.gap_velocity(-g.half_width + d.inset);
+        let (amp, surge) = (C64::new(0.5, 0.0), C64::new(0.3, -0.2));
+        for &rd in &[0.0, 0.05, 0.5] {
+            let default = PreparedFlow::new(&grid, &s1);
+            assert!(FastString::new(&m, f.omega, rd, &default).unwrap().is_none(), "T={t} rd={rd}: the default tables should not reach this a");
+            let low = f.gap_modes() / 2;
+            let (sc, rad) = (PreparedFlow::with_low_modes(&grid, &s1, low), PreparedFlow::with_low_modes(&grid, &r1, low));
+            let fs = FastString::new(&m, f.omega, rd, &sc).unwrap().expect("half the modes exact reach this a");
+            let (es, er) = (fs.ends(&sc), fs.ends(&rad));
+            let fast = fs.lorentz_rd(d.cd, &grid, &sc, &es, amp, &rad, &er, surge, surge);
+            let st = StringResponse::new(&m, f.omega, rd, s1.len()).unwrap();
+            let total: Vec<C64> = s1.iter().zip(&r1).map(|(a, b)| a * amp + b * surge).collect();
+            let defl = st.solve(&total, surge);
+            let direct = st.lorentz_rd(d.cd, &grid, &total, &defl);
+            assert!(rel(fast, direct) < 1e-12, "T={t} rd={rd} L={low}: {fast} vs {direct}");
+        }
+    }
+}
+
 /// Rd = (4 Cd/(3πσ)) ∫|V|³/∫|V|² of both tethers at fixed `rd` by an
 /// independent dense quadrature: 20-point Gauss–Legendre on max(λ_max ℓ/2,
 /// ℓ |a|, 60) equal panels (λ_max h ≤ 2: 20 points integrate e^{iλs} to

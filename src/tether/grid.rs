@@ -34,7 +34,9 @@
 //! T = 0.8..60 s, h = 2 m..3 km): ≤ 5.7e-10. Memory: one mode table of at
 //! most [`MAX_TABLE_ENTRIES`] f64 (or the first [`LOW_ROWS`] modes); the
 //! rows past it are evaluated on the fly ([`TetherGrid::mode_row`]), so a
-//! grid's size is bounded by time ([`MAX_PANELS`]), not memory.
+//! grid's size is bounded by time ([`MAX_PANELS`]), not memory. The table is
+//! filled by rotation (`cos_table`, re-evaluated every [`COS_RESYNC`]
+//! modes: within 1e-14 of a libm cos per entry, about a fifth of its cost).
 
 use crate::waves;
 use std::f64::consts::PI;
@@ -357,11 +359,7 @@ impl TetherGrid {
             }
         }
         let rows = modes.min((MAX_TABLE_ENTRIES / s.len().max(1)).max(LOW_ROWS));
-        let mut cos_by_mode = Vec::with_capacity(rows * s.len());
-        for m in 0..rows {
-            let lam = waves::gap_wavenumber(m, gap_length);
-            cos_by_mode.extend(s.iter().map(|&sq| (lam * sq).cos()));
-        }
+        let cos_by_mode = cos_table(&s, gap_length, rows);
         TetherGrid { s, weights, modes, length: gap_length, panels, level_length, fractions, cos_by_mode, smooth_inset: None }
     }
 
@@ -514,4 +512,38 @@ impl TetherGrid {
         });
         (x, y)
     }
+}
+
+/// Rows between two directly evaluated rows of [`cos_table`].
+pub const COS_RESYNC: usize = 32;
+
+/// cos(λ_m s_q) for m < `rows`, mode-major (m · nodes + q): e^{iλ_m s} by
+/// rotation, e^{iλ_{m+1} s} = e^{iλ_m s} e^{iλ_1 s} (one complex product per
+/// entry instead of a libm cos; about a fifth of the cost), re-evaluated
+/// directly as cos/sin(λ_m s) every [`COS_RESYNC`] rows, so the rounding of
+/// the rotation grows over at most 31 products (≤ 1e-14; the direct cos of
+/// the rounded argument λ_m s is itself off by about 1e-16 · λ_m s).
+fn cos_table(s: &[f64], gap_length: f64, rows: usize) -> Vec<f64> {
+    let n = s.len();
+    let mut table = vec![0.0; rows * n];
+    let lam1 = waves::gap_wavenumber(1, gap_length);
+    let (zr, zi): (Vec<f64>, Vec<f64>) = s.iter().map(|&sq| { let (si, co) = (lam1 * sq).sin_cos(); (co, si) }).unzip();
+    let (mut wr, mut wi) = (vec![1.0; n], vec![0.0; n]);
+    for (m, row) in table.chunks_exact_mut(n.max(1)).enumerate().take(rows) {
+        if m % COS_RESYNC == 0 {
+            let lam = waves::gap_wavenumber(m, gap_length);
+            for ((r, i), &sq) in wr.iter_mut().zip(wi.iter_mut()).zip(s) {
+                let (si, co) = (lam * sq).sin_cos();
+                *r = co;
+                *i = si;
+            }
+        }
+        row.copy_from_slice(&wr);
+        for q in 0..n {
+            let r = wr[q] * zr[q] - wi[q] * zi[q];
+            wi[q] = wr[q] * zi[q] + wi[q] * zr[q];
+            wr[q] = r;
+        }
+    }
+    table
 }

@@ -12,7 +12,9 @@
 //!
 //! Validity: the expansion is used only while `|a²| / λ_L² ≤` [`TAIL_RATIO`]
 //! (truncation ≤ ratio^TAIL_TERMS = 1e-16 relative); otherwise
-//! [`FastString::new`] returns `Ok(None)` and the caller uses the direct path
+//! [`FastString::new`] returns `Ok(None)` and the caller tabulates again
+//! with more exact modes ([`PreparedFlow::with_low_modes`], L up to
+//! 100 |a| ℓ/π), or, when that would be all of them, uses the direct path
 //! ([`super::StringResponse`]). Everything is linear in the flow, so tables are
 //! built per unit incident amplitude (scattering) and per unit surge
 //! (radiation) and scaled at use.
@@ -59,10 +61,20 @@ fn axpy(re: &mut [f64], im: &mut [f64], c: C64, row: &[f64]) {
 }
 
 impl PreparedFlow {
-    /// Tabulates `u` (all its modes, at most `grid.modes`) on `grid`.
+    /// Tabulates `u` (all its modes, at most `grid.modes`) on `grid`, the
+    /// first [`LOW_MODES`] exact.
     pub fn new(grid: &TetherGrid, u: &[C64]) -> Self {
+        Self::with_low_modes(grid, u, LOW_MODES)
+    }
+
+    /// [`PreparedFlow::new`] with the first `low` (≥ 1) modes exact: the
+    /// expansion then holds up to |a| = √[`TAIL_RATIO`] λ_low, for strings
+    /// whose a is beyond the reach of [`LOW_MODES`] (heavy damping or drag,
+    /// short periods on long tethers), at nodes × (low + [`TAIL_TERMS`])
+    /// per drag iteration.
+    pub fn with_low_modes(grid: &TetherGrid, u: &[C64], low: usize) -> Self {
         let nm = u.len().min(grid.modes);
-        let low_n = nm.min(LOW_MODES);
+        let low_n = nm.min(low.max(1));
         let n = grid.len();
         let zero = C64::new(0.0, 0.0);
         let has_tail = nm > low_n;
@@ -182,7 +194,14 @@ impl FastString {
         let s = &self.exact;
         let iw = C64::new(0.0, s.omega);
         let nl = sc.low.len().min(rad.low.len());
-        let mut alpha = [C64::new(0.0, 0.0); LOW_MODES];
+        let mut alpha_stack = [C64::new(0.0, 0.0); LOW_MODES];
+        let mut alpha_heap = Vec::new();
+        let alpha: &mut [C64] = if nl <= LOW_MODES {
+            &mut alpha_stack[..nl]
+        } else {
+            alpha_heap.resize(nl, C64::new(0.0, 0.0));
+            &mut alpha_heap
+        };
         for m in 0..nl {
             alpha[m] = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
         }
@@ -235,8 +254,9 @@ impl FastString {
                 }
             }
         }
-        for (m, am) in alpha[..nl].iter().enumerate() {
-            axpy(vre, vim, *am, &grid.cos_by_mode[m * n..(m + 1) * n]); // m < LOW_MODES ≤ LOW_ROWS: tabulated
+        let mut scratch = Vec::new();
+        for (m, am) in alpha.iter().enumerate() {
+            axpy(vre, vim, *am, grid.mode_row(m, &mut scratch)); // tabulated for m < LOW_ROWS at least
         }
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
