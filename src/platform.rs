@@ -467,6 +467,13 @@ impl Secant {
 /// `Ok(None)` when the map asked for a fallback (prepared path only).
 type Iterated = Result<Option<Iteration>, TetherError>;
 
+/// One evaluation of a drag map: Rd → (G(Rd), what the evaluation
+/// reports), `Ok(None)` when the prepared tables do not hold at this Rd.
+/// Passed as a trait object: the iteration is one function in the binary
+/// whatever the map (the wasm module carries one copy, not one per caller;
+/// the indirect call is nothing beside an evaluation).
+type DragMap<'a> = dyn FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError> + 'a;
+
 /// One evaluated iterate: x, G(x) and the evaluation.
 #[derive(Clone, Copy)]
 struct Point {
@@ -512,8 +519,8 @@ pub const RAY_EVALUATIONS: usize = 1500;
 /// Not converged when no bracket polishes to a fixed point within
 /// [`RAY_EVALUATIONS`]: then the best iterate of the first attempt is
 /// reported.
-fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, mut map: impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
-    let first = iterate_once(setup, start, jacobian, MAX_ITERATIONS, &mut map)?;
+fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, map: &mut DragMap) -> Iterated {
+    let first = iterate_once(setup, start, jacobian, MAX_ITERATIONS, map)?;
     let Some(first) = first else { return Ok(None) };
     if !matches!(first.outcome, DragOutcome::NotConverged { .. }) {
         return Ok(Some(first));
@@ -658,7 +665,7 @@ fn iterate(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJ
 /// most [`SECANT_STEPS`]); the safeguarded iteration then starts from the
 /// best point. Every evaluation refines the estimate returned with the
 /// result.
-fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, budget: usize, map: &mut impl FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+fn iterate_once(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, budget: usize, map: &mut DragMap) -> Iterated {
     let cd = setup.dynamics.cd;
     let mut x0 = start.filter(|r| r.iter().all(|v| v.is_finite() && *v >= 0.0)).unwrap_or([0.0, 0.0]);
     if cd == 0.0 {
@@ -1001,7 +1008,7 @@ fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
     let flow = TetherFlow::new(fluid, setup);
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_direct(fluid, setup, &flow, grid));
-    match iterate(setup, start, None, |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
+    match iterate(setup, start, None, &mut |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
         Ok(Some(it)) => finish(fluid, setup, out, it),
         _ => out,
     }
@@ -1040,7 +1047,7 @@ pub fn respond_prepared_warm(fluid: &FluidSolution, modes: usize, setup: &Dynami
     };
     let out = no_drag_response(fluid, setup);
     let start = start.or_else(|| no_drag_start_prepared(fluid, setup, tables, grid));
-    match iterate(setup, start, jacobian, |rd| prepared_map(fluid, setup, tables, grid, rd)) {
+    match iterate(setup, start, jacobian, &mut |rd| prepared_map(fluid, setup, tables, grid, rd)) {
         Ok(Some(it)) => with_resolved_layers(fluid, &full, setup, grid, respond_tabulated, finish(fluid, setup, out, it)),
         Ok(None) => {
             let f = full();
@@ -1085,7 +1092,7 @@ fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherG
         }
         let tables = PreparedTethers::with_low_modes(fluid, setup.dynamics.inset, grid, low);
         let out = no_drag_response(fluid, setup);
-        match iterate(setup, start, None, |rd| prepared_map(fluid, setup, &tables, grid, rd)) {
+        match iterate(setup, start, None, &mut |rd| prepared_map(fluid, setup, &tables, grid, rd)) {
             Ok(Some(it)) => return finish(fluid, setup, out, it),
             Ok(None) => low = low.saturating_mul(4),
             Err(_) => return out,
@@ -1110,7 +1117,7 @@ pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &Point
 /// the first evaluation from 0 is nudged once as in [`iterate`].
 pub fn iterate_drag_map(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<[f64; 2], TetherError>) -> Result<([f64; 2], usize, DragOutcome), TetherError> {
     let zero = C64::new(0.0, 0.0);
-    let it = iterate(setup, start, None, |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
+    let it = iterate(setup, start, None, &mut |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
     match it {
         Some(it) => Ok((it.rd, it.evaluations, it.outcome)),
         None => Err(TetherError::StringResonance { omega: 0.0 }),
