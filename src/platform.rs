@@ -968,7 +968,7 @@ pub fn layer_grid(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 /// one it was solved on (a depends on Rd), so the reported Rd is a fixed
 /// point on `layer_grid(grid, rd)`.
 /// `full` gives the solution with its whole gap flow (`fluid` may be lean,
-/// [`respond_prepared_extending`]; only `fluid.omega` is read from it).
+/// [`respond_prepared_warm`]; only `fluid.omega` is read from it).
 /// `solve` re-solves on the refined grid: [`respond_direct`] for the
 /// reference path, [`respond_tabulated`] for the fast one.
 fn with_resolved_layers<'a>(fluid: &'a FluidSolution, full: &dyn Fn() -> std::borrow::Cow<'a, FluidSolution>, setup: &DynamicSetup, grid: &TetherGrid, solve: Resolver, mut p: PointResponse) -> PointResponse {
@@ -1017,24 +1017,19 @@ fn respond_direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 /// Solves the response at one period on prepared tether tables (fast path;
 /// falls back to [`respond`] where the mode expansion is not valid).
 pub fn respond_prepared(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
-    respond_prepared_extending(fluid, fluid.gap_modes(), setup, grid, tables, start)
+    respond_prepared_warm(fluid, fluid.gap_modes(), setup, grid, tables, start, None)
 }
 
 /// [`respond_prepared`] for a solution that may hold fewer gap modes than
 /// the `modes` its tables were built with (a lean Galerkin solution,
-/// [`crate::fluid::FluidProblem::solve_lean`]): the prepared path reads
-/// only the tables and the solution's scalars; the direct fallbacks (mode
-/// expansion invalid, end layers unresolved) run on a copy extended to
-/// `modes` ([`FluidSolution::ensure_gap_modes`]), so the result is the one
-/// of the whole solution.
-pub fn respond_prepared_extending(fluid: &FluidSolution, modes: usize, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>) -> PointResponse {
-    respond_prepared_warm(fluid, modes, setup, grid, tables, start, None)
-}
-
-/// [`respond_prepared_extending`] with the drag map's Jacobian estimate of
-/// the previous solve at this period ([`PointResponse::jacobian`]) for the
-/// iteration's first step; the fixed point (and its tolerance) is the same
-/// with or without it, only the evaluations needed differ.
+/// [`crate::fluid::FluidProblem::solve_lean`]), and with the drag map's
+/// Jacobian estimate of the previous solve at this period
+/// ([`PointResponse::jacobian`]) for the iteration's first steps. The
+/// prepared path reads only the tables and the solution's scalars; the
+/// fallbacks (mode expansion invalid, end layers unresolved) run on a copy
+/// extended to `modes` ([`FluidSolution::ensure_gap_modes`]), so the result
+/// is the one of the whole solution. The fixed point (and its tolerance) is
+/// the same with or without `jacobian`; only the evaluations needed differ.
 pub fn respond_prepared_warm(fluid: &FluidSolution, modes: usize, setup: &DynamicSetup, grid: &TetherGrid, tables: &PreparedTethers, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>) -> PointResponse {
     let full = || -> std::borrow::Cow<'_, FluidSolution> {
         if fluid.gap_modes() == modes || fluid.gap_source.is_none() {

@@ -539,7 +539,7 @@ impl Solver {
         // Galerkin (exact or interpolated): the solutions stay lean; the
         // first one holds the wanted modes (the basis tables and the grid
         // are sized by it), the others are extended only where a direct
-        // path needs them (respond_prepared_extending).
+        // path needs them (respond_prepared_warm).
         let lean = self.fluid[0].gap_source.is_some();
         if let (Some(fit), true) = (&mut self.fit, node_tables) {
             // Extend the nodes, then interpolate again (the weights stay).

@@ -9,6 +9,15 @@ fn rd_of(m: f64) -> [f64; 2] {
     [0.01 + 2e-5 * m + 3e-9 * m * m, 0.02 - 1e-6 * m + 5e-10 * m * m]
 }
 
+/// A history of converged solves at these masses (the rest the defaults).
+fn along_mass(masses: &[f64]) -> WarmStart {
+    let mut w = WarmStart::default();
+    for &m in masses {
+        w.record(&Dynamics { mass: m, ..Dynamics::default() }, rd_of(m), None);
+    }
+    w
+}
+
 fn close(a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
     (0..2).all(|j| (a[j] - b[j]).abs() <= tol * b[j].abs())
 }
@@ -17,10 +26,7 @@ fn close(a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
 fn three_points_on_a_line_predict_a_quadratic_exactly_at_any_spacing() {
     let d = Dynamics::default();
     for masses in [[900.0, 910.0, 920.0, 930.0], [900.0, 905.0, 930.0, 940.0], [1000.0, 990.0, 960.0, 950.0]] {
-        let mut w = WarmStart::default();
-        for &m in &masses[..3] {
-            w.record(&Dynamics { mass: m, ..d }, rd_of(m), None);
-        }
+        let w = along_mass(&masses[..3]);
         let want = rd_of(masses[3]);
         let got = w.predict(&Dynamics { mass: masses[3], ..d }).unwrap();
         assert!(close(got, want, 1e-12), "{masses:?}: {got:?} vs {want:?}");
@@ -32,10 +38,7 @@ fn three_points_on_a_line_predict_a_quadratic_exactly_at_any_spacing() {
 #[test]
 fn a_move_off_the_line_starts_from_the_last_rd() {
     let d = Dynamics::default();
-    let mut w = WarmStart::default();
-    for m in [900.0, 910.0, 920.0] {
-        w.record(&Dynamics { mass: m, ..d }, rd_of(m), None);
-    }
+    let w = along_mass(&[900.0, 910.0, 920.0]);
     // Another slider: the history is not on the new line.
     let other = Dynamics { mass: 920.0, amplitude: d.amplitude * 1.1, ..d };
     assert_eq!(w.predict(&other), Some(rd_of(920.0)));
@@ -54,10 +57,7 @@ fn a_move_off_the_line_starts_from_the_last_rd() {
 #[test]
 fn far_extrapolation_from_close_history_drops_to_a_lower_degree() {
     let d = Dynamics::default();
-    let mut w = WarmStart::default();
-    for m in [900.0, 900.1, 900.2] {
-        w.record(&Dynamics { mass: m, ..d }, rd_of(m), None);
-    }
+    let w = along_mass(&[900.0, 900.1, 900.2]);
     // 100 steps beyond: quadratic weights sum to ~2e4 and linear to ~2e3 (> 8),
     // so the last Rd is used.
     assert_eq!(w.predict(&Dynamics { mass: 910.2, ..d }), Some(rd_of(900.2)));

@@ -529,7 +529,7 @@ fn cos_table(s: &[f64], gap_length: f64, rows: usize) -> Vec<f64> {
     let lam1 = waves::gap_wavenumber(1, gap_length);
     let (zr, zi): (Vec<f64>, Vec<f64>) = s.iter().map(|&sq| { let (si, co) = (lam1 * sq).sin_cos(); (co, si) }).unzip();
     let (mut wr, mut wi) = (vec![1.0; n], vec![0.0; n]);
-    for (m, row) in table.chunks_exact_mut(n.max(1)).enumerate().take(rows) {
+    for (m, row) in table.chunks_exact_mut(n.max(1)).enumerate() {
         if m % COS_RESYNC == 0 {
             let lam = waves::gap_wavenumber(m, gap_length);
             for ((r, i), &sq) in wr.iter_mut().zip(wi.iter_mut()).zip(s) {

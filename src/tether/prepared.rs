@@ -13,8 +13,9 @@
 //! Validity: the expansion is used only while `|a²| / λ_L² ≤` [`TAIL_RATIO`]
 //! (truncation ≤ ratio^TAIL_TERMS = 1e-16 relative); otherwise
 //! [`FastString::new`] returns `Ok(None)` and the caller tabulates again
-//! with more exact modes ([`PreparedFlow::with_low_modes`], L up to
-//! 100 |a| ℓ/π), or, when that would be all of them, uses the direct path
+//! with more exact modes ([`PreparedFlow::with_low_modes`], L about
+//! 200 |a| ℓ/π: twice the bound's 100 |a| ℓ/π), or, when that would be all
+//! of them, uses the direct path
 //! ([`super::StringResponse`]). Everything is linear in the flow, so tables are
 //! built per unit incident amplitude (scattering) and per unit surge
 //! (radiation) and scaled at use.
@@ -194,17 +195,6 @@ impl FastString {
         let s = &self.exact;
         let iw = C64::new(0.0, s.omega);
         let nl = sc.low.len().min(rad.low.len());
-        let mut alpha_stack = [C64::new(0.0, 0.0); LOW_MODES];
-        let mut alpha_heap = Vec::new();
-        let alpha: &mut [C64] = if nl <= LOW_MODES {
-            &mut alpha_stack[..nl]
-        } else {
-            alpha_heap.resize(nl, C64::new(0.0, 0.0));
-            &mut alpha_heap
-        };
-        for m in 0..nl {
-            alpha[m] = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
-        }
         let has_tail = !sc.tail_nodes[0].is_empty() && !rad.tail_nodes[0].is_empty();
         let mut cs = [C64::new(0.0, 0.0); TAIL_TERMS];
         let mut cr = [C64::new(0.0, 0.0); TAIL_TERMS];
@@ -254,9 +244,11 @@ impl FastString {
                 }
             }
         }
+        // The exact low modes: α_m = iσ f g_m (u_sc,m ks + u_rad,m kr).
         let mut scratch = Vec::new();
-        for (m, am) in alpha.iter().enumerate() {
-            axpy(vre, vim, *am, grid.mode_row(m, &mut scratch)); // tabulated for m < LOW_ROWS at least
+        for m in 0..nl {
+            let am = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
+            axpy(vre, vim, am, grid.mode_row(m, &mut scratch)); // tabulated for m < LOW_ROWS at least
         }
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
