@@ -288,15 +288,23 @@ fn truncation_warning(series: &str, results: &str, inset: f64, gap: f64, modes: 
     );
 }
 
+/// Writes `text` to stdout; a closed pipe (`tlp curve | head`) ends the
+/// output quietly instead of panicking as `print!` does.
+fn write_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.iter().any(|a| a == "--help" || a == "-h") || args.is_empty() {
-        print!("{}", help());
+        write_stdout(&help());
         return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };
     }
     match run(&args) {
         Ok(out) => {
-            print!("{out}");
+            write_stdout(&out);
             ExitCode::SUCCESS
         }
         Err(e) => {
