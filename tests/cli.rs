@@ -27,14 +27,19 @@ fn default_method_is_the_converged_galerkin_solver() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["method"], "galerkin");
-    // docs/model.md §13 converged table at T = 10 s: |S|/A = 12.270298, R = 0.705827.
+    // REFERENCE.md's converged table at T = 10 s: |S|/A = 12.270298, R =
+    // 0.705827, and the added mass 5795.334 at T = 4 s (M = 12); measured
+    // 1.2e-7, 1.0e-7 and 6.5e-8 relative.
     let p = &v["points"][0];
-    assert!((p["response"].as_f64().unwrap() - 12.270298).abs() < 1e-4 * 12.270298);
-    assert!((p["reflection"].as_f64().unwrap() - 0.705827).abs() < 1e-5);
+    let e_s = (p["response"].as_f64().unwrap() - 12.270298).abs() / 12.270298;
+    let e_r = (p["reflection"].as_f64().unwrap() - 0.705827).abs() / 0.705827;
     let (code, out, _) = tlp(&["hydro", "--periods", "4", "--basis", "12"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!((v["points"][0]["added_mass"].as_f64().unwrap() - 5795.334).abs() < 1e-5 * 5795.334);
+    let e_mu = (v["points"][0]["added_mass"].as_f64().unwrap() - 5795.334).abs() / 5795.334;
+    eprintln!("against REFERENCE.md: |S|/A {e_s:.1e}, R {e_r:.1e}, added mass (M = 12) {e_mu:.1e}");
+    assert!(e_s < 3e-7 && e_r < 3e-7, "|S|/A {e_s:e}, R {e_r:e}");
+    assert!(e_mu < 2e-7, "added mass {e_mu:e}");
 }
 
 #[test]
@@ -379,4 +384,58 @@ fn the_sea_state_flags_its_truncated_gap_series() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["gap_truncated"], false);
     assert!(err.is_empty(), "{err}");
+}
+
+/// `tlp hydro --format csv`: a header naming the JSON fields, one row per
+/// period, and every value equal to the JSON output's (the two formats print
+/// the same records); the added mass is REFERENCE.md's (N = 15, T = 4 s).
+#[test]
+fn hydro_csv_equals_the_json_records() {
+    let args = ["hydro", "--periods", "4,8", "--modes", "15", "--method", "plain"];
+    let (code, csv, err) = tlp(&[&args[..], &["--format", "csv"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (code, json, _) = tlp(&args);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let pts = v["points"].as_array().unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + pts.len(), "{csv}");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    assert!(header.contains(&"added_mass") && header.contains(&"period"), "{}", lines[0]);
+    for (row, p) in lines[1..].iter().zip(pts) {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells.len(), header.len(), "{row}");
+        for (name, cell) in header.iter().zip(&cells) {
+            let want = &p[*name];
+            match want.as_f64() {
+                // serde_json's default float parser may be one ulp off the
+                // correctly rounded value that str::parse gives.
+                Some(x) => assert!((cell.parse::<f64>().unwrap() - x).abs() <= 2.0 * f64::EPSILON * x.abs(), "{name}: csv {cell} vs json {want}"),
+                None if want.is_null() => assert_eq!(*cell, "", "{name}"),
+                None => assert_eq!(*cell, want.as_str().map_or(want.to_string(), str::to_string), "{name}"),
+            }
+        }
+    }
+    let added_mass: f64 = lines[1].split(',').nth(header.iter().position(|h| *h == "added_mass").unwrap()).unwrap().parse().unwrap();
+    let e = (added_mass - 5655.965).abs() / 5655.965;
+    eprintln!("hydro csv added mass at T = 4 s: {added_mass} (relative error against REFERENCE.md {e:.1e})");
+    // Measured 3.0e-8 (the table's 7 digits round by up to 8.8e-8).
+    assert!(e < 9e-8, "{e:e}");
+}
+
+/// An unknown command and no arguments: a clear message, exit code 2, no
+/// panic and no output on stdout for the error.
+#[test]
+fn unknown_command_and_no_arguments_exit_2() {
+    let (code, out, err) = tlp(&["curvee", "--periods", "4"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(out.is_empty(), "{out}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("command:") && err.contains("'curvee' is unknown") && err.contains("curve, hydro, field, sea, fields"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // No arguments: the usage (on stdout) and a non-zero exit.
+    let (code, out, err) = tlp(&[]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(out.contains("tlp curve") && out.contains("tlp hydro") && out.contains("tlp sea"), "{out}");
+    assert!(!err.contains("panicked"), "{err}");
 }

@@ -274,9 +274,12 @@ fn agrees_with_plain_matching_extrapolated_in_n() {
 
 #[test]
 fn converged_reference_table() {
-    // docs/model.md §13, second table, Galerkin M = 9 with the tether gap modes
-    // wanted at ε = 0.1 m: hydrodynamics 1e-5 relative (rounding of the
-    // table: 6 significant digits), dragged |S|/A and Rd 1e-4.
+    // REFERENCE.md's converged table (docs/model.md §13), Galerkin M = 9 with
+    // the tether gap modes wanted at ε = 0.1 m, the Solver's grid. Relative
+    // tolerances about 2-3x the worst measured errors (printed).
+    const HYDRO_TOL: f64 = 2e-6;
+    // Measured 7.7e-7 (|F_exc| at T = 8 s) and 2.8e-6 (R at T = 6 s).
+    const DRAG_TOL: f64 = 7e-6;
     // Columns: T, R, T, |S|/A drag, no drag, Rd1, Rd2, μa, λr, |F_exc|/A, fixed R.
     let table = [
         [4.0, 0.133292, 0.988806, 1.126829, 1.130388, 3.335668e-02, 3.519349e-02, 5795.334, 17311.545, 32984.266, 0.971465],
@@ -293,7 +296,7 @@ fn converged_reference_table() {
     for row in table {
         let mut f = galerkin::solve(&g, 9, row[0]);
         f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
-        let grid = TetherGrid::new(g.gap(), f.gap_modes());
+        let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
         let p = respond(&f, &setup, &grid, None);
         assert!(p.converged(), "T={}: drag iteration {:?}", row[0], p.status);
         let hydro = [
@@ -306,13 +309,15 @@ fn converged_reference_table() {
         for (i, (want, got)) in hydro.iter().enumerate() {
             let e = ((got - want) / want).abs();
             worst_hydro = worst_hydro.max(e);
-            assert!(e < 1e-5, "T={} hydro column {i}: {got} vs {want} ({e:e})", row[0]);
+            eprintln!("T={} hydro column {i}: {e:.1e}", row[0]);
+            assert!(e < HYDRO_TOL, "T={} hydro column {i}: {got} vs {want} ({e:e})", row[0]);
         }
         let drag = [(row[1], p.reflected.norm() / a), (row[2], p.transmitted.norm() / a), (row[3], p.surge.norm() / a), (row[5], p.rd[0]), (row[6], p.rd[1])];
         for (i, (want, got)) in drag.iter().enumerate() {
             let e = ((got - want) / want).abs();
             worst_drag = worst_drag.max(e);
-            assert!(e < 1e-4, "T={} drag column {i}: {got} vs {want} ({e:e})", row[0]);
+            eprintln!("T={} drag column {i}: {e:.1e}", row[0]);
+            assert!(e < DRAG_TOL, "T={} drag column {i}: {got} vs {want} ({e:e})", row[0]);
         }
     }
     eprintln!("worst relative error: hydrodynamic {worst_hydro:e}, with drag {worst_drag:e}");
@@ -489,4 +494,39 @@ fn rd_is_converged_in_the_gap_mode_count_at_small_insets() {
         eprintln!("h = {depth}: {wanted} modes, Rd {:?} vs {:?} with {}: {rel:.2e}", p.rd, q.rd, 2 * wanted);
         assert!(rel < 1e-9, "h = {depth}: {rel:e}");
     }
+}
+
+/// `with_nsum_exact` (the exact-sum reference at an explicit Nsum): at the
+/// default Nsum it is `with_exact_sums`; at Nsum = 25 and 100 it sums every
+/// outer mode exactly and agrees with the fast band at the same Nsum, and
+/// (with the closed-form tail) with itself across Nsum (base case, M = 6,
+/// T = 2, 4, 10 s; errors as in `max_error`). Tolerances about 2.5x the
+/// measured errors (printed).
+#[test]
+fn exact_sums_at_an_explicit_nsum_agree_with_the_fast_band() {
+    let g = base();
+    let m = 6;
+    let periods = [2.0, 4.0, 10.0];
+    let default = GalerkinProblem::with_nsum_exact(&g, m, galerkin::DEFAULT_NSUM);
+    let named = GalerkinProblem::with_exact_sums(&g, m);
+    for &t in &periods {
+        assert_eq!(quantities(&default.solve(t)), quantities(&named.solve(t)), "T = {t}");
+    }
+    let (mut band, mut across): (f64, f64) = (0.0, 0.0);
+    let reference = GalerkinProblem::with_nsum_exact(&g, m, 100);
+    for nsum in [25usize, 100] {
+        let exact = GalerkinProblem::with_nsum_exact(&g, m, nsum);
+        let fast = GalerkinProblem::with_nsum(&g, m, nsum);
+        assert_eq!(exact.exact_modes().0, exact.outer_modes(), "Nsum = {nsum}: every outer mode summed exactly");
+        assert!(fast.exact_modes().0 < fast.outer_modes());
+        for &t in &periods {
+            let q = quantities(&exact.solve(t));
+            band = band.max(max_error(&quantities(&fast.solve(t)), &q));
+            across = across.max(max_error(&q, &quantities(&reference.solve(t))));
+        }
+    }
+    eprintln!("exact sums at explicit Nsum: fast band vs exact {band:.1e}; exact Nsum = 25 vs 100 {across:.1e}");
+    // Measured 2.0e-11 and 5.0e-12.
+    assert!(band < 5e-11, "fast band vs exact sums {band:e}");
+    assert!(across < 1.5e-11, "exact sums across Nsum {across:e}");
 }

@@ -2,7 +2,7 @@
 //! `TetherGrid::for_inset`, refined for the end layers) against an
 //! independent dense Gauss reference, over a fixed-seed set of inputs that
 //! spans the inset ε from 1e-3 b to 0.99 b, Galerkin (converged series and
-//! the 1200-mode cap) and plain matching (N = 15..100, 1200 and 2000), periods
+//! the 1200-mode cap) and plain matching (N = 15..100, 1200, and 1205: the fewest modes whose grid goes past the mode table), periods
 //! 0.8 to 60 s, shallow and deep water, all three tether materials.
 //!
 //! Measure: the relative residual max_j |G_dense(Rd)_j − Rd_j| / max_j |G_dense(Rd)_j|
@@ -44,6 +44,9 @@ enum Panels {
     /// [`UNIFORM_MAX_MODES`], checked against `Uniform` at 2865 modes.
     Graded,
 }
+
+/// The case whose grid evaluates mode rows past the table.
+const PAST_THE_TABLE: &str = "N = 1205, ε = 1e-3 b (past the table)";
 
 /// Largest mode count for which the cases use the `Uniform` reference.
 const UNIFORM_MAX_MODES: usize = 4000;
@@ -177,11 +180,13 @@ fn cases() -> Vec<(String, Inputs, f64)> {
         ("N = 15".into(), plain(15.0, base()), 2.0),
         // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
         ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
-        // Plain at 2000 modes (the most), ε = 1e-3 b in the base geometry
-        // (r ≈ 0.4): the ripple rule's grid is past the mode table, whose
-        // higher rows are evaluated on the fly (3e-6 when the grid stopped
+        // Plain matching past the mode table, ε = 1e-3 b in the base
+        // geometry (r ≈ 0.43): at N = 1205, the fewest modes for which the
+        // ripple rule's grid goes past the table (its table-limited step
+        // would exceed RIPPLE_ACCEPT_STEP), the higher rows are evaluated on
+        // the fly (asserted below; 3e-6 at N = 2000 when the grid stopped
         // at the table).
-        ("N = 2000, ε = 1e-3 b".into(), plain(2000.0, Inputs { inset: 0.004, ..base() }), 8.0),
+        (PAST_THE_TABLE.into(), plain(1205.0, Inputs { inset: 0.004, ..base() }), 8.0),
         // Soft, thin, heavily dragged tethers in deep water (end layers).
         ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
     ];
@@ -242,6 +247,12 @@ fn rd_matches_a_dense_gauss_reference_over_insets_modes_and_periods() {
         let modes = f.gap_modes();
         let grid = TetherGrid::for_inset(l, modes, d.inset);
         let kind = if TetherGrid::converged_at(l, modes, d.inset) { "smooth" } else { "ripple" };
+        if name == PAST_THE_TABLE {
+            // The fewest modes past the table: one mode less stops at it.
+            assert!(grid.tabulated_modes() < modes, "{name}: {} of {modes} rows tabulated", grid.tabulated_modes());
+            let fewer = TetherGrid::for_inset(l, modes - 1, d.inset);
+            assert_eq!(fewer.tabulated_modes(), modes - 1, "{name}: one mode less is within the table");
+        }
         let nodes = tlp_surge::platform::layer_grid(&f, &setup, &grid, p.rd).map_or(grid.len(), |g| g.len());
         if !p.converged() {
             failures.push(format!("{name}: {:?} ({inp:?})", p.status));
@@ -286,4 +297,84 @@ fn graded_reference_matches_the_uniform_one() {
     let diff = (u[0] - gr[0]).abs().max((u[1] - gr[1]).abs()) / u[0].abs().max(u[1].abs());
     eprintln!("uniform {u:?} graded {gr:?}: {diff:.2e}");
     assert!(diff < 1e-11, "{diff:e}");
+}
+
+/// `LorentzSums` integrates |V|³ across a zero of V inside a panel
+/// adaptively and counts the panel (`kinked_panels`): V(s) = s − s₀ on one
+/// 8-point panel [0, 1] (Gauss alone errs by ~1e-4 on the kink of |s − s₀|³;
+/// ∫|V|³ = (s₀⁴ + (1 − s₀)⁴)/4, ∫|V|² = (s₀³ + (1 − s₀)³)/3 in closed
+/// form), then a panel [1, 2] with no zero (not counted).
+#[test]
+fn lorentz_sums_integrate_a_kink_adaptively_and_count_it() {
+    use tlp_surge::tether::LorentzSums;
+    let (x, w) = gauss_legendre(tlp_surge::tether::GAUSS_ORDER);
+    let s0: f64 = 0.3;
+    let add_panel = |sums: &mut LorentzSums, a: f64| {
+        for (xi, wi) in x.iter().zip(&w) {
+            let s = a + 0.5 * (xi + 1.0);
+            sums.add(0.5 * wi, C64::new(s - s0, 0.0));
+        }
+    };
+    // cd = 3π/4 and σ = 1 make Rd = ∫|V|³ / ∫|V|².
+    let rd = |sums: &LorentzSums| sums.rd(0.75 * PI, 1.0);
+    let mut sums = LorentzSums::default();
+    add_panel(&mut sums, 0.0);
+    let want = ((s0.powi(4) + (1.0 - s0).powi(4)) / 4.0) / ((s0.powi(3) + (1.0 - s0).powi(3)) / 3.0);
+    let gauss_only: f64 = x.iter().zip(&w).map(|(xi, wi)| 0.5 * wi * (0.5 * (xi + 1.0) - s0).abs().powi(3)).sum::<f64>() / ((s0.powi(3) + (1.0 - s0).powi(3)) / 3.0);
+    let e = (rd(&sums) - want).abs() / want;
+    eprintln!("kinked panel: Rd error {e:.1e} (Gauss alone {:.1e}), {} kinked", (gauss_only - want).abs() / want, sums.kinked_panels());
+    assert_eq!(sums.kinked_panels(), 1);
+    // Measured 1.5e-15 and 1.7e-16 (rounding).
+    assert!(e < 5e-15, "{e:e}");
+    assert!((gauss_only - want).abs() / want > 1e-6, "the kink is visible to the plain rule");
+    // A second panel, V from 0.7 to 1.7: no zero, not counted.
+    add_panel(&mut sums, 1.0);
+    let want2 = ((s0.powi(4) + (2.0 - s0).powi(4)) / 4.0) / ((s0.powi(3) + (2.0 - s0).powi(3)) / 3.0);
+    let e2 = (rd(&sums) - want2).abs() / want2;
+    eprintln!("with a smooth panel: Rd error {e2:.1e}, {} kinked", sums.kinked_panels());
+    assert_eq!(sums.kinked_panels(), 1);
+    assert!(e2 < 5e-15, "{e2:e}");
+}
+
+/// `MAX_WORK_ENTRIES` bounds the end-layer refinement of a many-mode grid:
+/// a 50 000-mode smooth grid refined for an oscillating string of |a| =
+/// 1000/m (which would want ~36 000 panels) keeps node × mode work within
+/// the bound, no more panels than `panel_budget` and a quadrature of the
+/// whole tether (weights summing to ℓ). Where the budget allows (15 modes),
+/// the refinement resolves the layer: ∫ e^{-2αs} cos²(βs) ds on the refined
+/// grid matches its closed form to 1e-14 (the unrefined grid does not).
+#[test]
+fn refinement_stays_within_max_work_entries_and_resolves_within_budget() {
+    use tlp_surge::tether::{GAUSS_ORDER, MAX_PANELS, MAX_TABLE_ENTRIES, MAX_WORK_ENTRIES};
+    let l = 18.0;
+    let many = 50_000;
+    let grid = TetherGrid::smooth(l, many, 0.01);
+    let a = C64::new(0.0, 1000.0);
+    assert!(!grid.resolves(a));
+    let refined = grid.refined(a);
+    let panels = refined.panels.len();
+    let work = refined.len() * many;
+    // The documented budget (MAX_PANELS): the panels whose full table fits,
+    // or up to MAX_PANELS whose work fits MAX_WORK_ENTRIES.
+    let per_panel = many * GAUSS_ORDER;
+    let budget = (MAX_TABLE_ENTRIES / per_panel).max(MAX_PANELS.min(MAX_WORK_ENTRIES / per_panel));
+    eprintln!("{many} modes: {} -> {panels} panels (budget {budget}), {work} node-mode entries (bound {MAX_WORK_ENTRIES})", grid.panels.len());
+    assert!(panels > grid.panels.len(), "the refinement refines");
+    assert!(panels <= budget && work <= MAX_WORK_ENTRIES.max(MAX_TABLE_ENTRIES), "{panels} panels, {work} entries");
+    let total: f64 = refined.weights.iter().sum();
+    assert!((total - l).abs() < 1e-12 * l, "weights sum to {total}");
+    // Within the budget the layer is resolved.
+    let (alpha, beta) = (50.0, 30.0);
+    let a = C64::new(alpha, beta);
+    let few = TetherGrid::smooth(l, 15, 0.1);
+    let fine = few.refined(a);
+    assert!(fine.resolves(a) && !few.resolves(a));
+    let c = C64::new(2.0 * alpha, -2.0 * beta);
+    let exact = (1.0 - (-2.0 * alpha * l).exp()) / (4.0 * alpha) + 0.5 * ((1.0 - (-c * l).exp()) / c).re;
+    let integral = |g: &TetherGrid| g.s.iter().zip(&g.weights).map(|(&s, &w)| w * (-2.0 * alpha * s).exp() * (beta * s).cos().powi(2)).sum::<f64>();
+    let (e_fine, e_coarse) = ((integral(&fine) - exact).abs() / exact, (integral(&few) - exact).abs() / exact);
+    eprintln!("end layer |a| = {:.1}/m: refined grid ({} panels) error {e_fine:.1e}, unrefined ({} panels) {e_coarse:.1e}", a.norm(), fine.panels.len(), few.panels.len());
+    // Measured 0 (to the last bit): the rounding floor.
+    assert!(e_fine < 1e-14, "{e_fine:e}");
+    assert!(e_coarse > 1e-6, "{e_coarse:e}");
 }

@@ -410,14 +410,17 @@ fn dense_map(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] 
     })
 }
 
-/// The solver's Rd is a fixed point of the dense-quadrature map (relative
-/// residual below 5e-7; see the assertion) where the strings have thin end layers: the issue 9 example
-/// (|a| ≈ 3/m on a 406 m tether, which the default grid does not resolve)
-/// and stiff, long or heavily damped tethers under the base case's flow.
+/// The Solver's Rd (its own grid, `TetherGrid::for_inset` refined for the
+/// end layers, and its own tables) is a fixed point of the dense-quadrature
+/// map where the strings have thin end layers: the issue 9 example (|a| ≈ 3/m
+/// on a 406 m tether, which the unrefined grid does not resolve) and stiff,
+/// long or heavily damped tethers under the base case's flow. Every point
+/// must converge and be compared (19 points); the tolerance is about 2-3x the
+/// measured worst residual (printed).
 #[test]
 fn rd_matches_a_dense_quadrature_reference() {
     let (g, d) = issue_example();
-    let mut cases: Vec<(Geometry, Dynamics, Vec<f64>)> = vec![(g, d, vec![6.5463, 0.5, 30.0])];
+    let mut cases: Vec<(Geometry, Dynamics, Vec<f64>)> = vec![(g, d, vec![0.5, 6.5463, 30.0])];
     // Stiff, long or heavily damped strings (thin end layers) under the base
     // case's smooth gap flow (N = 15, inset 0.1 m from a 4 m half-width).
     for (depth, damping, diameter, cd) in [(3000.0, 1e4, 0.5, 5.0), (400.0, 7000.0, 0.4, 4.0), (20.0, 1e4, 1.0, 10.0), (1000.0, 0.0, 0.05, 1.0)] {
@@ -425,31 +428,37 @@ fn rd_matches_a_dense_quadrature_reference() {
         let (g, d, _) = inp.resolve().unwrap();
         cases.push((g, d, vec![2.0, 6.0, 12.0, 20.0]));
     }
+    let expected: usize = cases.iter().map(|c| c.2.len()).sum();
     let mut worst = (0.0f64, String::new());
+    let mut compared = 0usize;
+    let mut failures = Vec::new();
     for (g, d, periods) in &cases {
+        assert!(d.cd > 0.0, "every case has drag");
         let setup = DynamicSetup::new(g, d);
-        for &t in periods {
-            let f = fluid::solve(g, t);
-            let grid = TetherGrid::new(g.gap(), f.gap_modes());
-            let p = respond(&f, &setup, &grid, None);
-            if !p.converged() || d.cd == 0.0 {
+        let mut solver = Solver::new();
+        solver.curve(g, d, periods).unwrap();
+        let responses = solver.last_responses().to_vec();
+        let fluid = solver.fluid(g, periods).unwrap().to_vec();
+        assert_eq!(responses.len(), periods.len());
+        for (f, p) in fluid.iter().zip(&responses) {
+            if !p.converged() {
+                failures.push(format!("T = {}: {:?} ({g:?} {d:?})", p.period, p.status));
                 continue;
             }
-            let image = dense_map(&f, &setup, p.rd);
+            compared += 1;
+            let image = dense_map(f, &setup, p.rd);
             let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].abs().max(image[1].abs());
-            if res > worst.0 {
+            eprintln!("h = {:<7} C = {:<6} D = {:<5} Cd = {:<7.4} T = {:<7.4}: relative residual {res:.2e}", g.depth, d.damping, d.diameter, d.cd, p.period);
+            if res.is_nan() || res > worst.0 {
                 let a: Vec<_> = p.rd.iter().map(|&r| tlp_surge::tether::StringResponse::new(&setup.tether, f.omega, r, 0).unwrap().a).collect();
-                worst = (res, format!("T = {t}: Rd {:?} dense image {image:?}; a = {a:?}, {} base panels; {g:?} {d:?}", p.rd, grid.panels.len()));
+                worst = (if res.is_nan() { f64::INFINITY } else { res }, format!("T = {}: Rd {:?} dense image {image:?}; a = {a:?}; {g:?} {d:?}", p.period, p.rd));
             }
         }
     }
-    eprintln!("largest relative residual against the dense map: {:e}", worst.0);
-    // Before the end layers were refined the issue 9 example was off by 0.7
-    // (relative). What remains (2.4e-7 there, ≤ 1.5e-8 elsewhere) is the
-    // error of the fixed mode panels, not of the layers: issue 9's 1e-9 is
-    // not reached for every input yet.
-    assert!(worst.0 < 5e-7, "{}", worst.1);
+    eprintln!("{compared} of {expected} points compared; largest relative residual against the dense map: {:.2e}", worst.0);
+    assert!(failures.is_empty(), "points not converged: {failures:#?}");
+    assert_eq!(compared, expected, "every point is compared");
+    // Measured worst 1.25e-12 (the issue 9 example at T = 6.5463 s; the
+    // inset-blind `TetherGrid::new` gives 2.4e-7 there).
+    assert!(worst.0 < 3e-12, "{}", worst.1);
 }
-
-
-

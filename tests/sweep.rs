@@ -3,6 +3,10 @@ use tlp_surge::inputs::Inputs;
 use tlp_surge::params::Dynamics;
 use tlp_surge::sweep::{curve, Solver};
 
+/// Relative tolerance of |S|/A against REFERENCE.md's converged table
+/// (measured 3.0e-7 at T = 4 s, 1.2e-7 at 10 s).
+const DRAG_TOL: f64 = 8e-7;
+
 #[test]
 fn dynamic_changes_reuse_the_fluid_solution_and_match_a_fresh_solve() {
     let (g, d, p) = Inputs { method: "plain".into(), ..Inputs::default() }.resolve().unwrap();
@@ -55,9 +59,10 @@ fn galerkin_is_the_default_and_inset_changes_extend_gap_modes_without_a_fluid_so
     assert_eq!(g.method.name(), "galerkin");
     let mut s = Solver::new();
     let c = s.curve(&g, &d, &p).unwrap();
-    // docs/model.md §13 converged table: |S|/A with drag at T = 4 and 10 s.
-    assert!((c[0].response.unwrap() - 1.126829).abs() < 1e-4 * 1.126829, "{:?}", c[0].response);
-    assert!((c[1].response.unwrap() - 12.270298).abs() < 1e-4 * 12.270298, "{:?}", c[1].response);
+    // REFERENCE.md's converged table: |S|/A with drag at T = 4 and 10 s.
+    let errors = [(c[0].response.unwrap() - 1.126829).abs() / 1.126829, (c[1].response.unwrap() - 12.270298).abs() / 12.270298];
+    eprintln!("|S|/A against the converged reference at T = 4, 10 s: {:.1e}, {:.1e}", errors[0], errors[1]);
+    assert!(errors.iter().all(|&e| e < DRAG_TOL), "{errors:?}: {:?} {:?}", c[0].response, c[1].response);
     let solves = s.fluid_solves;
     let c2 = s.curve(&g, &Dynamics { inset: 0.3, ..d }, &p).unwrap();
     assert_eq!(s.fluid_solves, solves, "an inset change must not re-solve the fluid problem");
@@ -160,17 +165,18 @@ fn lean_galerkin_solutions_extend_to_the_full_solve_and_give_the_same_curve() {
 
 /// A sweep whose tether tables would pass the Solver's 64 MB cache (a tiny
 /// inset, ε = 2 mm < 20ℓ/(50 000π): Galerkin's truncated 1200-mode series
-/// on a fine ripple grid) builds each
+/// on a fine ripple grid, 264 128 f64 of tables per period, so 31 periods
+/// are the fewest that pass the 8e6-f64 cache) builds each
 /// period's tables on the fly and keeps none; its curve equals the same
 /// periods solved in short sweeps, whose tables are cached (the tables are
 /// the same, so only the rounding of the fixed point may differ: 1e-9).
 #[test]
 fn long_sweeps_on_fine_grids_build_tables_on_the_fly_with_the_same_curve() {
-    let inp = Inputs { inset: 0.002, points: 60.0, ..Inputs::default() };
+    let inp = Inputs { inset: 0.002, points: 31.0, ..Inputs::default() };
     let (g, d, periods) = inp.resolve().unwrap();
     let mut long = Solver::new();
     let all = long.curve(&g, &d, &periods).unwrap();
-    assert_eq!(long.cached_tether_tables(), 0, "60 periods at ε = 2 mm should pass the table cache");
+    assert_eq!(long.cached_tether_tables(), 0, "31 periods at ε = 2 mm should pass the table cache");
     // A second call (a dynamics-only change) takes the same path.
     let heavier = Dynamics { mass: d.mass * 1.1, ..d };
     let all_heavier = long.curve(&g, &heavier, &periods).unwrap();

@@ -24,27 +24,68 @@ fn points(v: &JsValue) -> Array {
     get(v, "points").dyn_into::<Array>().expect("points array")
 }
 
+/// REFERENCE.md (/work/shared), the base case: T, R, T, |S|/A with and
+/// without drag, Rd1, Rd2; plain matching N = 15, then the converged model.
+const REFERENCE_N15: [[f64; 7]; 4] = [
+    [4.0, 0.124993, 0.989777, 1.137797, 1.141532, 3.425274e-02, 3.603551e-02],
+    [6.0, 0.078078, 0.993766, 2.149030, 2.159664, 7.532237e-02, 7.776305e-02],
+    [8.0, 0.154776, 0.967200, 5.383602, 5.533757, 2.348598e-01, 2.264472e-01],
+    [10.0, 0.691242, 0.501399, 11.623619, 13.870137, 6.178035e-01, 5.777972e-01],
+];
+const REFERENCE_CONVERGED: [[f64; 7]; 4] = [
+    [4.0, 0.133292, 0.988806, 1.126829, 1.130388, 3.335668e-02, 3.519349e-02],
+    [6.0, 0.085574, 0.993395, 2.112112, 2.121862, 7.244411e-02, 7.514770e-02],
+    [8.0, 0.135050, 0.973074, 5.177098, 5.302660, 2.210639e-01, 2.136414e-01],
+    [10.0, 0.705827, 0.440283, 12.270298, 15.178339, 6.394268e-01, 5.978337e-01],
+];
+
+/// Every documented field finite, converged, energy conserved without drag
+/// (R² + T² = 1; with drag the tether loads may add or absorb energy, so no
+/// bound holds there), and the reference values of the base case at the
+/// tolerances of the native tests: plain N = 15 (tests/platform.rs: 1e-6 in
+/// R, T and |S|/A, 2e-6 in Rd) and the converged default (tests/galerkin.rs,
+/// relative: NO_DRAG_TOL in |S|/A without drag, DRAG_TOL in the drag columns).
 #[wasm_bindgen_test]
-fn curve_has_the_documented_fields_and_sane_values() {
+fn curve_has_the_documented_fields_and_the_reference_values() {
+    const NO_DRAG_TOL: f64 = 2e-6;
+    const DRAG_TOL: f64 = 7e-6;
     let mut s = TlpSolver::new();
-    let r = s.curve(obj(r#"{"periods":[4,8,12]}"#)).expect("base case solves");
-    let pts = points(&r);
-    assert_eq!(pts.length(), 3);
-    for p in pts.iter() {
-        for key in ["period", "omega", "k", "reflection", "transmission", "response", "phase", "reflection_no_drag",
-            "transmission_no_drag", "response_no_drag", "rd1", "rd2", "iterations"] {
-            let v = num(&p, key);
-            assert!(v.is_finite(), "{key} = {v}");
+    for (method, table) in [("plain", &REFERENCE_N15), ("galerkin", &REFERENCE_CONVERGED)] {
+        let r = s.curve(obj(&format!(r#"{{"method":"{method}","periods":[4,6,8,10]}}"#))).expect("base case solves");
+        let pts = points(&r);
+        assert_eq!(pts.length(), 4);
+        let mut worst: f64 = 0.0;
+        for (p, row) in pts.iter().zip(table.iter()) {
+            for key in ["period", "omega", "k", "reflection", "transmission", "response", "phase", "reflection_no_drag",
+                "transmission_no_drag", "response_no_drag", "rd1", "rd2", "iterations"] {
+                let v = num(&p, key);
+                assert!(v.is_finite(), "{key} = {v}");
+            }
+            assert_eq!(get(&p, "status").as_string().as_deref(), Some("converged"));
+            assert_eq!(get(&p, "converged").as_bool(), Some(true));
+            assert_eq!(num(&p, "period"), row[0]);
+            let (r0, t0) = (num(&p, "reflection_no_drag"), num(&p, "transmission_no_drag"));
+            assert!((r0 * r0 + t0 * t0 - 1.0).abs() < 1e-8, "energy without drag: R²+T² = {}", r0 * r0 + t0 * t0);
+            let got = [num(&p, "reflection"), num(&p, "transmission"), num(&p, "response"), num(&p, "response_no_drag"), num(&p, "rd1"), num(&p, "rd2")];
+            for (i, (g, want)) in got.iter().zip(&row[1..]).enumerate() {
+                let (e, tol) = match (method, i) {
+                    ("plain", 0 | 1) => ((g - want).abs(), 1e-6),
+                    ("plain", 2 | 3) => ((g - want).abs() / want, 1e-6),
+                    ("plain", _) => ((g - want).abs() / want, 2e-6),
+                    (_, 3) => ((g - want).abs() / want, NO_DRAG_TOL),
+                    _ => ((g - want).abs() / want, DRAG_TOL),
+                };
+                worst = worst.max(e / tol);
+                assert!(e < tol, "{method} T = {}: column {i} {g} vs {want} ({e:e})", row[0]);
+            }
         }
-        assert_eq!(get(&p, "status").as_string().as_deref(), Some("converged"));
-        assert_eq!(get(&p, "converged").as_bool(), Some(true));
-        let (r, t) = (num(&p, "reflection_no_drag"), num(&p, "transmission_no_drag"));
-        assert!((r * r + t * t - 1.0).abs() < 1e-8, "energy without drag: R²+T² = {}", r * r + t * t);
-        let (r, t) = (num(&p, "reflection"), num(&p, "transmission"));
-        assert!(r * r + t * t <= 1.0 + 1e-9, "drag absorbs energy");
+        log_line(&format!("{method}: worst error against REFERENCE.md {worst:.2} of the tolerance"));
     }
-    assert_eq!(num(&r, "fluid_solves"), 3.0);
-    assert_eq!(s.fluid_solves(), 3.0);
+    assert_eq!(s.fluid_solves(), 8.0);
+}
+
+fn log_line(msg: &str) {
+    wasm_bindgen_test::console_log!("{}", msg);
 }
 
 #[wasm_bindgen_test]
@@ -446,15 +487,64 @@ fn sea_returns_the_contract_fields_and_reuses_the_fluid_cache() {
     let solves = num(&r, "fluid_solves");
     assert!(solves > 0.0);
     assert_eq!(get(&r, "status").as_string().as_deref(), Some("converged"));
-    let surge = get(&r, "surge");
-    let m0 = num(&surge, "m0");
-    assert!((num(&surge, "significant_amplitude") - 2.0 * m0.sqrt()).abs() < 1e-15);
-    assert!((4.0 * num(&get(&r, "sea"), "m0").sqrt() - 0.2).abs() < 1e-12, "4√m0 = Hs");
     assert_eq!(num(&get(&r, "sea"), "duration"), 10800.0, "duration defaults to 3 h");
-    // m0 is the quadrature of the returned spectrum.
+    // (The statistics from m0, such as the significant amplitude 2√m0, are
+    // definitions the code evaluates; re-evaluating them here would check
+    // nothing. What they are computed from is checked instead.)
+    // Checked against an independent JONSWAP (not the code's formulas):
+    // S_η(ω) = α g² ω⁻⁵ exp(-5/4 (ω_p/ω)⁴) γ^r, σ = 0.07 / 0.09, α from
+    // 4√m0 = Hs with m0 integrated here by Simpson's rule in x = ω_p/ω.
+    let (hs, tp, gamma, g) = (0.2, 9.6, 3.3, 9.81);
+    let wp = 2.0 * std::f64::consts::PI / tp;
+    let shape = |om: f64| -> f64 {
+        let sig = if om <= wp { 0.07 } else { 0.09 };
+        let r = (-(om - wp).powi(2) / (2.0 * sig * sig * wp * wp)).exp();
+        om.powi(-5) * (-1.25 * (wp / om).powi(4)).exp() * gamma.powf(r)
+    };
+    // ∫₀^∞ shape dω = ∫₀^∞ shape(ω_p/x) ω_p/x² dx; negligible past x = 4.
+    let n = 40_000;
+    let h = 4.0 / n as f64;
+    let integral: f64 = (1..n)
+        .map(|i| {
+            let x = i as f64 * h;
+            (if i % 2 == 1 { 4.0 } else { 2.0 }) * shape(wp / x) * wp / (x * x)
+        })
+        .sum::<f64>()
+        * h
+        / 3.0;
+    let alpha = hs * hs / 16.0 / (g * g * integral);
     let spec = get(&r, "spectrum").dyn_into::<Array>().expect("spectrum");
-    let sum: f64 = spec.iter().map(|p| num(&p, "weight") * num(&p, "s_surge")).sum();
-    assert!((sum - m0).abs() < 1e-12 * m0, "{sum} vs {m0}");
+    let (mut worst_eta, mut m0_eta): (f64, f64) = (0.0, 0.0);
+    for p in spec.iter() {
+        let (om, s_eta) = (num(&p, "omega"), num(&p, "s_eta"));
+        let want = alpha * g * g * shape(om);
+        worst_eta = worst_eta.max((s_eta - want).abs() / want.max(1e-12 * alpha * g * g * shape(wp)));
+        m0_eta += num(&p, "weight") * s_eta;
+    }
+    // The weights integrate the spectrum: Σ w S_η against Hs²/16.
+    let e_m0 = (m0_eta - hs * hs / 16.0).abs() / (hs * hs / 16.0);
+    log_line(&format!("sea: S_η against an independent JONSWAP {worst_eta:.1e}; Σ w S_η against Hs²/16 {e_m0:.1e}"));
+    assert!(worst_eta < 1e-9, "S_η off by {worst_eta:e}");
+    assert!(e_m0 < 1e-6, "Σ w S_η off by {e_m0:e}");
+    // The no-drag response spectrum is |S/A|² S_η with |S/A| of the
+    // regular-wave curve at the same period (another code path), at eight
+    // nodes across the spectrum.
+    let step = (spec.length() / 8).max(1);
+    let nodes: Vec<JsValue> = (0..spec.length()).step_by(step as usize).map(|i| spec.get(i)).collect();
+    let list = Array::new();
+    for p in &nodes {
+        list.push(&JsValue::from_f64(2.0 * std::f64::consts::PI / num(p, "omega")));
+    }
+    let mut check_curve = TlpSolver::new();
+    let regular = points(&check_curve.curve(obj(&format!(r#"{{"method":"plain","periods":{}}}"#, JSON::stringify(&list).unwrap().as_string().unwrap()))).expect("curve at the nodes"));
+    let mut worst_h: f64 = 0.0;
+    for (p, c) in nodes.iter().zip(regular.iter()) {
+        let h2 = num(p, "s_surge_no_drag") / num(p, "s_eta");
+        let want = num(&c, "response_no_drag").powi(2);
+        worst_h = worst_h.max((h2 - want).abs() / want);
+    }
+    log_line(&format!("sea: |S/A|² without drag against the curve at {} nodes {worst_h:.1e}", nodes.len()));
+    assert!(worst_h < 1e-7, "no-drag transfer off by {worst_h:e}");
     let transfer = get(&r, "transfer").dyn_into::<Array>().expect("transfer");
     assert_eq!(transfer.length(), 3);
     // The no-drag transfer equals the regular-wave curve's (same model, no drag).
@@ -561,5 +651,23 @@ fn sea_errors_carry_the_tables_range() {
         let msg = get(&e, "message").as_string().unwrap();
         assert!(msg.ends_with(&format!("valid range is {}", f.range)), "{msg}");
     }
+    assert_eq!(s.fluid_solves(), 0.0, "refused before any solve");
+}
+
+/// A period list longer than the sea's cap (`params::MAX_POINTS`) is refused
+/// with an error naming `periods` and the cap, before any fluid solve.
+#[wasm_bindgen_test]
+fn sea_with_more_periods_than_its_cap_is_a_named_error() {
+    let cap = tlp_surge::params::MAX_POINTS;
+    let mut s = TlpSolver::new();
+    let over = Array::new();
+    for i in 0..=cap {
+        over.push(&JsValue::from_f64(2.0 + 18.0 * i as f64 / cap as f64));
+    }
+    let e = s.sea(obj(r#"{"method":"plain"}"#), obj(r#"{"hs":0.2,"tp":9.6}"#), over.into()).expect_err("more periods than the cap");
+    assert!(e.is_instance_of::<js_sys::Error>());
+    assert_eq!(get(&e, "parameter").as_string().as_deref(), Some("periods"));
+    let msg = get(&e, "message").as_string().unwrap();
+    assert!(msg.contains(&format!("{} periods exceed the cap of {cap}", cap + 1)) && msg.contains("valid range"), "{msg}");
     assert_eq!(s.fluid_solves(), 0.0, "refused before any solve");
 }
