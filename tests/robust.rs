@@ -238,6 +238,18 @@ fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse,
     Ok(())
 }
 
+/// CPU seconds (user + system) of this process so far, from /proc/self/stat
+/// (Linux; None elsewhere): the scale test's cost on a shared machine.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the
+    // 14th and 15th fields of the line, in clock ticks (100 per second).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 /// 10⁴ random valid inputs over the extreme ranges, half plain matching (two
 /// periods each) and half Galerkin (one period each): every point finite,
 /// energy-conserving without drag (1e-8), energy-consistent with drag
@@ -254,6 +266,7 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
     let mut points_checked = 0usize;
     for (method, seed, per_geometry, periods) in [("plain", 101u64, 1usize, 2usize), ("galerkin", 202, 100, 1)] {
         let started = std::time::Instant::now();
+        let cpu_started = process_cpu_seconds();
         let mut r = Draw(seed + 1);
         let mut inputs = Vec::new();
         for base in extreme_inputs(seed, (cases / 2).div_ceil(per_geometry), method, periods) {
@@ -310,7 +323,11 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
             points_checked += c;
             in_check += t;
         }
-        eprintln!("{method}: {} inputs in {:.1} s ({in_check:.1} s in the checks, summed over the threads)", inputs.len(), started.elapsed().as_secs_f64());
+        let cpu = match (cpu_started, process_cpu_seconds()) {
+            (Some(a), Some(b)) => format!(", {:.1} s CPU", b - a),
+            _ => String::new(),
+        };
+        eprintln!("{method}: {} inputs in {:.1} s wall{cpu} ({in_check:.1} s wall in the checks, summed over the threads)", inputs.len(), started.elapsed().as_secs_f64());
     }
     let shown: Vec<&String> = failures.iter().take(8).collect();
     assert!(failures.is_empty(), "{} of {points_checked} points fail:\n{shown:#?}", failures.len());
