@@ -134,17 +134,76 @@ cmd_serve() {
 cmd_dist() { build_page; build_dist; }
 
 FAILED_STAGES=()
+# CPU seconds (user + sys) of this shell's finished child processes.
+children_cpu() {
+    local out
+    out="$(mktemp)"
+    times >"$out"
+    awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); sub("s", "", p[2]); t += 60 * p[1] + p[2] } printf "%.1f", t }' "$out"
+    rm -f "$out"
+}
+
 # Runs one test stage; a failure is recorded and the next stages still run,
 # so one run reports every failing suite. cmd_test exits non-zero at the end.
+# Each stage's wall clock and CPU time are logged and listed at the end.
+STAGE_TIMES=()
 stage() {
     local name="$1"; shift
     log "stage: $name"
-    if "$@"; then
-        log "stage passed: $name"
+    local t0 c0 rc=0
+    t0=$(date +%s)
+    c0=$(children_cpu)
+    "$@" || rc=$?
+    local took cpu
+    took=$(( $(date +%s) - t0 ))
+    cpu=$(awk -v a="$(children_cpu)" -v b="$c0" 'BEGIN { printf "%.0f", a - b }')
+    STAGE_TIMES+=("${took} s wall, ${cpu} s CPU: $name")
+    if [ "$rc" -eq 0 ]; then
+        log "stage passed (${took} s wall, ${cpu} s CPU user+sys): $name"
     else
-        log "STAGE FAILED: $name"
+        log "STAGE FAILED (${took} s wall, ${cpu} s CPU user+sys): $name"
         FAILED_STAGES+=("$name")
     fi
+}
+
+# The native tests in the `ci` profile (release optimisation without full
+# LTO: the ~20 test binaries link in seconds; the results are bit-identical
+# to --release). cargo-nextest runs the tests of all binaries in parallel,
+# one process per test; without it, cargo test runs the binaries one after
+# another. The ignored tests (the 10^4-case scale test, the plain-matching
+# extrapolation) are not run here: `slow_tests_start` runs them niced in the
+# background while the wasm and browser stages leave a core idle.
+native_tests() {
+    if command -v cargo-nextest >/dev/null 2>&1; then
+        cargo nextest run --cargo-profile ci --no-fail-fast
+    else
+        cargo test --profile ci --no-fail-fast
+    fi
+}
+
+SLOW_PID=""
+SLOW_LOG=""
+SLOW_T0=0
+slow_tests_start() {
+    SLOW_LOG="$(mktemp)"
+    SLOW_T0=$(date +%s)
+    log "ignored native tests (scale test) started in the background (log: $SLOW_LOG)"
+    if command -v cargo-nextest >/dev/null 2>&1; then
+        nice -n 19 cargo nextest run --cargo-profile ci --no-fail-fast --run-ignored ignored-only >"$SLOW_LOG" 2>&1 &
+    else
+        nice -n 19 cargo test --profile ci --no-fail-fast -- --ignored >"$SLOW_LOG" 2>&1 &
+    fi
+    SLOW_PID=$!
+}
+
+# Waits for the background ignored tests; their output, then their status.
+slow_tests_wait() {
+    local rc=0
+    wait "$SLOW_PID" || rc=$?
+    cat "$SLOW_LOG" >&2
+    rm -f "$SLOW_LOG"
+    log "ignored native tests: $(( $(date +%s) - SLOW_T0 )) s wall since their start"
+    return "$rc"
 }
 
 wasm_tests() {
@@ -156,10 +215,12 @@ browser_tests() {
     # The build runs as its own process: `set -e` is off inside a stage
     # (an `if` condition), and a failed build must not test stale output.
     "$ROOT/build.sh" dist || return 1
-    log "cargo build --release --bin tlp (reference numbers for the browser tests)"
-    cargo build --release --bin tlp || return 1
+    # The CLI of the native stage (ci profile, bit-identical to --release):
+    # no second, fully link-time-optimised build.
+    log "cargo build --profile ci --bin tlp (reference numbers for the browser tests)"
+    cargo build --profile ci --bin tlp || return 1
     mkdir -p test-output
-    TLP_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+    TLP_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/ci/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
 }
 
 ensure_clippy() {
@@ -178,11 +239,19 @@ cmd_test() {
     ensure_build_tools
     ensure_chromium
     ensure_clippy
+    local t0
+    t0=$(date +%s)
     stage "clippy (native all targets, wasm lib; -D warnings)" clippy_checks
-    stage "native tests (cargo test --release -- --include-ignored)" \
-        cargo test --release --no-fail-fast -- --include-ignored
+    stage "native tests (ci profile; the ignored ones follow in the background)" native_tests
+    slow_tests_start
     stage "wasm tests (wasm-bindgen-test-runner, node)" wasm_tests
     stage "browser tests (node --test tests/browser/)" browser_tests
+    stage "ignored native tests (10^4-case scale test; waited for here, CPU counted here)" slow_tests_wait
+    log "stage times:"
+    for line in "${STAGE_TIMES[@]}"; do
+        log "  $line"
+    done
+    log "  $(( $(date +%s) - t0 )) s wall in all"
     if [ "${#FAILED_STAGES[@]}" -ne 0 ]; then
         log "FAILED: ${FAILED_STAGES[*]}"
         exit 1
