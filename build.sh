@@ -134,12 +134,15 @@ cmd_serve() {
 cmd_dist() { build_page; build_dist; }
 
 FAILED_STAGES=()
-# CPU seconds (user + sys) of this shell's finished child processes.
+# Sets CPU_NOW to the CPU seconds (user + sys) of this shell's finished child
+# processes (`times` runs in this shell: a command substitution would report
+# its own subshell's children).
+CPU_NOW=0
 children_cpu() {
     local out
     out="$(mktemp)"
     times >"$out"
-    awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); sub("s", "", p[2]); t += 60 * p[1] + p[2] } printf "%.1f", t }' "$out"
+    CPU_NOW=$(awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); sub("s", "", p[2]); t += 60 * p[1] + p[2] } printf "%.1f", t }' "$out")
     rm -f "$out"
 }
 
@@ -152,11 +155,13 @@ stage() {
     log "stage: $name"
     local t0 c0 rc=0
     t0=$(date +%s)
-    c0=$(children_cpu)
+    children_cpu
+    c0=$CPU_NOW
     "$@" || rc=$?
     local took cpu
     took=$(( $(date +%s) - t0 ))
-    cpu=$(awk -v a="$(children_cpu)" -v b="$c0" 'BEGIN { printf "%.0f", a - b }')
+    children_cpu
+    cpu=$(awk -v a="$CPU_NOW" -v b="$c0" 'BEGIN { printf "%.0f", a - b }')
     STAGE_TIMES+=("${took} s wall, ${cpu} s CPU: $name")
     if [ "$rc" -eq 0 ]; then
         log "stage passed (${took} s wall, ${cpu} s CPU user+sys): $name"
