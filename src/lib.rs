@@ -8,6 +8,8 @@
 
 pub mod bessel;
 pub mod field;
+pub mod fields;
+pub mod fixed_point;
 pub mod fluid;
 pub mod inputs;
 pub mod monolithic;

@@ -10,27 +10,7 @@
 //! bounds are deliberately wide; they exist to keep the numerics meaningful
 //! (e.g. `d > d0`: tethers must be in tension).
 
-use std::fmt;
-
-/// An input outside its valid range. `parameter` is the field name of
-/// [`crate::inputs::FIELDS`] (`half_width`, `mass`, `inset`), or the name of
-/// a call's own argument (`period`, `x`, `z`); the CLI shows the flag
-/// (`half-width`), the page and the bindings the field name.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// The offending parameter's name.
-    pub parameter: &'static str,
-    /// Human-readable explanation with the valid range.
-    pub message: String,
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.parameter, self.message)
-    }
-}
-
-impl std::error::Error for ParamError {}
+pub use crate::fields::{ParamError, DEFAULT_BASIS, MAX_BASIS, MAX_MODES, MAX_POINTS};
 
 fn err(parameter: &'static str, message: String) -> ParamError {
     ParamError { parameter, message }
@@ -57,18 +37,14 @@ fn check_range(
     Ok(())
 }
 
-/// The row `name` of the table of fields ([`crate::inputs::FIELDS`]), for
-/// a check against its fixed bounds ([`crate::inputs::FieldSpec::check`]:
+/// The row `name` of the table of fields ([`crate::fields::FIELDS`]), for
+/// a check against its fixed bounds ([`crate::fields::FieldSpec::check`]:
 /// the range is written once, in the table, and the error quotes it).
-fn fixed(name: &str) -> &'static crate::inputs::FieldSpec {
-    crate::inputs::field(name).unwrap_or_else(|| panic!("FIELDS has a row `{name}`"))
+fn fixed(name: &str) -> &'static crate::fields::FieldSpec {
+    crate::fields::field(name).unwrap_or_else(|| panic!("FIELDS has a row `{name}`"))
 }
 
-/// Largest number of modes accepted for plain matching.
-pub const MAX_MODES: usize = 2000;
 
-/// Largest number of periods in a `period_min..period_max` range (`points`).
-pub const MAX_POINTS: usize = 100_000;
 
 /// Which fluid solver computes the per-period [`crate::fluid::FluidSolution`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,10 +60,6 @@ pub enum FluidMethod {
     },
 }
 
-/// Default Galerkin basis size M.
-pub const DEFAULT_BASIS: usize = 9;
-/// Largest Galerkin basis size accepted.
-pub const MAX_BASIS: usize = 24;
 
 impl Default for FluidMethod {
     fn default() -> Self {
@@ -120,14 +92,6 @@ pub struct Geometry {
     pub modes: usize,
     /// Fluid solver.
     pub method: FluidMethod,
-}
-
-/// The paper's base case: the defaults of the table of fields
-/// ([`crate::inputs::FIELDS`], their one source), resolved.
-impl Default for Geometry {
-    fn default() -> Self {
-        crate::inputs::Inputs::default().geometry().expect("the table's defaults are a valid geometry")
-    }
 }
 
 impl Geometry {
@@ -220,15 +184,6 @@ pub struct Dynamics {
     pub inset: f64,
     /// Water density ρw (kg/m³).
     pub water_density: f64,
-}
-
-/// The paper's base case (nylon tethers): the defaults of the table of
-/// fields ([`crate::inputs::FIELDS`], their one source), resolved.
-impl Default for Dynamics {
-    fn default() -> Self {
-        let inputs = crate::inputs::Inputs::default();
-        inputs.dynamics(&Geometry::default()).expect("the table's defaults are valid dynamics")
-    }
 }
 
 /// Derived mooring quantities (eqs 37-38).

@@ -20,9 +20,9 @@ use crate::field::{Field, FieldRequest};
 use crate::fluid::interp::{FrequencyFit, InterpOptions};
 use crate::fluid::{FluidPlanner, FluidSolution};
 use crate::params::FluidMethod;
-use crate::tether::prepared::PreparedFlow;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{respond, respond_prepared, respond_prepared_warm, tether_profile, DragOutcome, DynamicSetup, PointResponse, PreparedTethers};
+use crate::platform::{respond, respond_with, tether_profile, DragOutcome, DynamicSetup, PointResponse, Reuse};
+use crate::tether::tables::{combine_tables, table_len, tether_tables, BasisTables, PreparedTethers};
 use crate::tether::TetherGrid;
 use crate::warm_start::WarmStart;
 use serde::Serialize;
@@ -182,217 +182,18 @@ pub const INTERP_MIN_PERIODS: usize = 100;
 /// (no cache: a dynamics-only change then rebuilds them).
 const TABLE_CACHE_F64: usize = 8_000_000;
 
-/// Σ c_j tables[j] (every table field is linear in the gap flow).
-fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
-    let mix = |pick: &dyn Fn(&PreparedTethers) -> &PreparedFlow| -> PreparedFlow {
-        let first = pick(&tables[w[0].0]);
-        let zero = num_complex::Complex64::new(0.0, 0.0);
-        let mut out = PreparedFlow {
-            low: vec![zero; first.low.len()],
-            nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
-            tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
-            tail_bottom: [zero; crate::tether::prepared::TAIL_TERMS],
-            tail_top: [zero; crate::tether::prepared::TAIL_TERMS],
-            first_tail_lambda2: first.first_tail_lambda2,
-        };
-        for &(j, c) in w {
-            let f = pick(&tables[j]);
-            for (o, v) in out.low.iter_mut().zip(&f.low) {
-                *o += v * c;
-            }
-            for r in 0..2 {
-                for (o, v) in out.nodes[r].iter_mut().zip(&f.nodes[r]) {
-                    *o += v * c;
-                }
-                for (o, v) in out.tail_nodes[r].iter_mut().zip(&f.tail_nodes[r]) {
-                    *o += v * c;
-                }
-            }
-            for p in 0..crate::tether::prepared::TAIL_TERMS {
-                out.tail_bottom[p] += f.tail_bottom[p] * c;
-                out.tail_top[p] += f.tail_top[p] * c;
-            }
-        }
-        out
-    };
-    let rad = mix(&|t| &t.flows[0][1]);
-    let shared = tables.iter().all(|t| t.flows[0][1].nodes == t.flows[1][1].nodes && t.flows[0][1].low == t.flows[1][1].low);
-    let rad2 = if shared { rad.clone() } else { mix(&|t| &t.flows[1][1]) };
-    PreparedTethers { flows: [[mix(&|t| &t.flows[0][0]), rad], [mix(&|t| &t.flows[1][0]), rad2]] }
-}
-
-/// Σ_i c_i tables[i] with complex c_i (zero terms skipped).
-fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedFlow {
-    use crate::tether::prepared::TAIL_TERMS;
-    let first = &tables[0];
-    let zero = num_complex::Complex64::new(0.0, 0.0);
-    let mut out = PreparedFlow {
-        low: vec![zero; first.low.len()],
-        nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
-        tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
-        tail_bottom: [zero; TAIL_TERMS],
-        tail_top: [zero; TAIL_TERMS],
-        first_tail_lambda2: first.first_tail_lambda2,
-    };
-    for (f, &w) in tables.iter().zip(c) {
-        if w == zero {
-            continue;
-        }
-        for (o, v) in out.low.iter_mut().zip(&f.low) {
-            *o += v * w;
-        }
-        for (src, dst) in [(&f.nodes, &mut out.nodes), (&f.tail_nodes, &mut out.tail_nodes)] {
-            let [dr, di] = dst;
-            for (((r, i), x), y) in dr.iter_mut().zip(di.iter_mut()).zip(&src[0]).zip(&src[1]) {
-                *r += w.re * x - w.im * y;
-                *i += w.re * y + w.im * x;
-            }
-        }
-        for p in 0..TAIL_TERMS {
-            out.tail_bottom[p] += f.tail_bottom[p] * w;
-            out.tail_top[p] += f.tail_top[p] * w;
-        }
-    }
-    out
-}
-
-/// a + sign·b for tables on the same grid (sign ±1).
-fn add_flows(a: &PreparedFlow, b: &PreparedFlow, sign: f64) -> PreparedFlow {
-    let mut out = a.clone();
-    for (o, v) in out.low.iter_mut().zip(&b.low) {
-        *o += v * sign;
-    }
-    for r in 0..2 {
-        for (o, v) in out.nodes[r].iter_mut().zip(&b.nodes[r]) {
-            *o += v * sign;
-        }
-        for (o, v) in out.tail_nodes[r].iter_mut().zip(&b.tail_nodes[r]) {
-            *o += v * sign;
-        }
-    }
-    for p in 0..crate::tether::prepared::TAIL_TERMS {
-        out.tail_bottom[p] += b.tail_bottom[p] * sign;
-        out.tail_top[p] += b.tail_top[p] * sign;
-    }
-    out
-}
-
-/// -t (bitwise: tabulation is linear and rounding is symmetric).
-fn negated(t: &PreparedFlow) -> PreparedFlow {
-    let mut out = t.clone();
-    out.low.iter_mut().for_each(|v| *v = -*v);
-    for r in 0..2 {
-        out.nodes[r].iter_mut().for_each(|v| *v = -*v);
-        out.tail_nodes[r].iter_mut().for_each(|v| *v = -*v);
-    }
-    out.tail_bottom.iter_mut().chain(out.tail_top.iter_mut()).for_each(|v| *v = -*v);
-    out
-}
-
-/// Tether tables of each basis flow of a Galerkin geometry
-/// ([`crate::fluid::GapSource::basis_flows`]) at both tethers; per period
-/// the tables are Σ (-g/σ) s_i (table i), radiation likewise with r_i.
-///
-/// The tethers sit symmetrically (x = ∓(b - ε)) and each basis flow is even
-/// or odd in x, so its ∂ψ/∂x modes at the second tether are bitwise ± those
-/// at the first (checked, `signs`): the second tether's basis tables are
-/// then ± the first's, and per period the flows are P ± Q with P (Q) the
-/// mix over the basis flows of sign + (-): one pass over the basis tables
-/// for both tethers instead of two.
-struct BasisTables {
-    /// [tether][basis function].
-    tables: [Vec<PreparedFlow>; 2],
-    /// Whether the radiation tables agree bitwise at both tethers.
-    radiation_shared: bool,
-    /// Sign of each basis flow's tables at the second tether against the
-    /// first, when every one is ±1 bitwise.
-    signs: Option<Vec<f64>>,
-}
-
-impl BasisTables {
-    fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
-        let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
-        let (b, l) = (f.geometry.half_width, f.geometry.gap());
-        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
-        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(b - inset, b, l)).collect();
-        let signs: Option<Vec<f64>> = d1
-            .iter()
-            .zip(&d2)
-            .map(|(p, q)| {
-                if p == q {
-                    Some(1.0)
-                } else if p.iter().zip(q).all(|(x, y)| *x == -*y) {
-                    Some(-1.0)
-                } else {
-                    None
-                }
-            })
-            .collect();
-        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::new(grid, u)).collect();
-        let t2: Vec<PreparedFlow> = match &signs {
-            Some(sg) => t1.iter().zip(sg).map(|(t, &s)| if s > 0.0 { t.clone() } else { negated(t) }).collect(),
-            None => d2.iter().map(|u| PreparedFlow::new(grid, u)).collect(),
-        };
-        let tables = [t1, t2];
-        let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
-        let radiation_shared = tables[0].iter().zip(&tables[1]).zip(&r).all(|((p, q), c)| c.norm() == 0.0 || (p.nodes == q.nodes && p.tail_nodes == q.tail_nodes && p.low == q.low));
-        Some(BasisTables { tables, radiation_shared, signs })
-    }
-
-    /// Both tethers' flows for coefficients `c` (see the type's header).
-    fn pair(&self, c: &[num_complex::Complex64], shared: bool) -> (PreparedFlow, PreparedFlow) {
-        let zero = num_complex::Complex64::new(0.0, 0.0);
-        match &self.signs {
-            Some(sg) if !shared => {
-                let plus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s > 0.0 { v } else { zero }).collect();
-                let minus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s < 0.0 { v } else { zero }).collect();
-                let (any_p, any_m) = (plus.iter().any(|v| *v != zero), minus.iter().any(|v| *v != zero));
-                match (any_p, any_m) {
-                    (_, false) => {
-                        let p = mix_flows(&self.tables[0], &plus);
-                        (p.clone(), p)
-                    }
-                    (false, true) => {
-                        let q = mix_flows(&self.tables[0], &minus);
-                        let n = negated(&q);
-                        (q, n)
-                    }
-                    (true, true) => {
-                        let p = mix_flows(&self.tables[0], &plus);
-                        let q = mix_flows(&self.tables[0], &minus);
-                        (add_flows(&p, &q, 1.0), add_flows(&p, &q, -1.0))
-                    }
-                }
-            }
-            _ => {
-                let one = mix_flows(&self.tables[0], c);
-                let two = if shared { one.clone() } else { mix_flows(&self.tables[1], c) };
-                (one, two)
-            }
-        }
-    }
-
-    fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
-        let (s, r) = f.gap_source.as_ref()?.basis_coefficients()?;
-        let scale = -f.geometry.gravity / f.omega;
-        let s: Vec<_> = s.iter().map(|c| c * scale).collect();
-        let r: Vec<_> = r.iter().map(|c| c * scale).collect();
-        let (rad1, rad2) = self.pair(&r, self.radiation_shared);
-        let (sc1, sc2) = self.pair(&s, false);
-        Some(PreparedTethers { flows: [[sc1, rad1], [sc2, rad2]] })
-    }
-}
-
-/// Tether tables of every solution in `fluid`: from the Galerkin basis
-/// tables when the solutions have them (built once, combined per solution),
-/// else tabulated per solution.
-fn tether_tables(fluid: &[FluidSolution], inset: f64, grid: &TetherGrid) -> Vec<PreparedTethers> {
-    let basis = fluid.first().and_then(|f| BasisTables::new(f, inset, grid));
-    fluid.iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, inset, grid))).collect()
-}
-
-fn table_len(t: &PreparedTethers) -> usize {
-    t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
+/// Where [`Solver::solve_period`] takes each period's tether tables from
+/// ([`Solver::prepare_tables`]).
+struct TablePlan {
+    /// Gap modes of the whole solutions.
+    modes: usize,
+    /// The tethers' inset (m).
+    inset: f64,
+    /// Interpolated sweep past the cache: combine the nodes' tables per period.
+    on_the_fly: bool,
+    /// Exact sweep past the cache: each period's tables from the basis
+    /// tables (or tabulated directly when `Some(None)`).
+    fly_basis: Option<Option<BasisTables>>,
 }
 
 /// A stateful solver that caches the fluid solutions of the last geometry.
@@ -409,6 +210,8 @@ pub struct Solver {
     prepared: Vec<PreparedTethers>,
     prepared_inset: Option<f64>,
     last: Vec<PointResponse>,
+    /// The inputs of the last curve (`last`), for [`Solver::solution_at`].
+    last_inputs: Option<(Geometry, Dynamics)>,
     /// Which periods are interpolated in frequency ([`Interpolation`]).
     pub interpolation: Interpolation,
     /// The frequency fit of the cached sweep, when it is interpolated; then
@@ -521,7 +324,7 @@ impl Solver {
     /// Hydrodynamic coefficients at `periods`.
     pub fn hydro(&mut self, geometry: &Geometry, periods: &[f64], water_density: f64) -> Result<Vec<HydroPoint>, ParamError> {
         // The range is the table's row (the one place it is written).
-        crate::inputs::field("water_density").expect("FIELDS has a row `water_density`").check(water_density)?;
+        crate::fields::field("water_density").expect("FIELDS has a row `water_density`").check(water_density)?;
         self.fluid_lean(geometry, periods)?;
         Ok(self.fluid.iter().map(|f| hydro_point(f, water_density)).collect())
     }
@@ -532,36 +335,33 @@ impl Solver {
         dynamics.validate(geometry)?;
         self.fluid_lean(geometry, periods)?;
         let setup = DynamicSetup::new(geometry, dynamics);
+        let plan = self.prepare_tables(geometry, dynamics);
+        let gap_truncated = self.fluid[0].gap_source.is_some() && !crate::fluid::galerkin::gap_series_converged(geometry.gap(), dynamics.inset);
+        let mut out = Vec::with_capacity(periods.len());
+        self.last.clear();
+        self.last_inputs = None;
+        for i in 0..self.fluid.len() {
+            let p = self.solve_period(i, &setup, &plan);
+            if p.converged() {
+                self.warm[i].record(dynamics, p.rd, p.jacobian);
+            }
+            out.push(to_point(&p, dynamics.amplitude, gap_truncated));
+            self.last.push(p);
+        }
+        self.last_inputs = Some((*geometry, *dynamics));
+        Ok(out)
+    }
+
+    /// Readies the cached sweep for `dynamics` (inputs validated, fluid
+    /// cached for `geometry`): the gap modes its inset wants, a grid that
+    /// fits them, and the tether tables of every period (or how to build
+    /// them on the fly past [`TABLE_CACHE_F64`]).
+    fn prepare_tables(&mut self, geometry: &Geometry, dynamics: &Dynamics) -> TablePlan {
         // Interpolated Galerkin solutions carry their combined interface
         // coefficients (a gap source), so they take the exact path below:
         // tables from the basis tables.
         let node_tables = self.fit.is_some() && self.fluid[0].gap_source.is_none();
-        // Galerkin (exact or interpolated): the solutions stay lean; the
-        // first one holds the wanted modes (the basis tables and the grid
-        // are sized by it), the others are extended only where a direct
-        // path needs them (respond_prepared_warm).
-        let lean = self.fluid[0].gap_source.is_some();
-        if let (Some(fit), true) = (&mut self.fit, node_tables) {
-            // Extend the nodes, then interpolate again (the weights stay).
-            let wanted = fit.nodes[0].wanted_gap_modes(dynamics.inset);
-            if fit.nodes[0].gap_modes() != wanted {
-                for f in fit.nodes.iter_mut() {
-                    f.ensure_gap_modes(wanted);
-                }
-                self.fluid = self.fluid.iter().zip(&self.weights).map(|(f, w)| crate::fluid::interp::combine(&fit.nodes, w, f.period, f.omega)).collect();
-                self.prepared.clear();
-                self.node_prepared.clear();
-            }
-        } else if lean {
-            let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
-            self.fluid[0].ensure_gap_modes(wanted);
-            self.full_modes = wanted;
-        } else {
-            let wanted = self.fluid[0].wanted_gap_modes(dynamics.inset);
-            for f in self.fluid.iter_mut() {
-                f.ensure_gap_modes(wanted);
-            }
-        }
+        self.extend_gap_modes(dynamics.inset, node_tables);
         let modes = self.fluid[0].gap_modes();
         if !self.grid.as_ref().is_some_and(|g| g.fits(geometry.gap(), modes, dynamics.inset)) {
             self.grid = Some(TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset));
@@ -569,20 +369,17 @@ impl Solver {
             self.node_prepared.clear();
         }
         let grid = self.grid.as_ref().expect("grid built above");
-        // Interpolated sweeps: tables at the nodes, combined per period (and
-        // cached while they fit in TABLE_CACHE_F64).
-        let mut on_the_fly = false;
-        // Some(basis) when the exact path builds each period's tables in the
-        // loop (the sweep's tables would pass TABLE_CACHE_F64).
-        let mut fly_basis: Option<Option<BasisTables>> = None;
+        let mut plan = TablePlan { modes, inset: dynamics.inset, on_the_fly: false, fly_basis: None };
         if let (Some(fit), true) = (&self.fit, node_tables) {
+            // Interpolated sweeps: tables at the nodes, combined per period
+            // (and cached while they fit in TABLE_CACHE_F64).
             if self.prepared_inset != Some(dynamics.inset) || self.node_prepared.len() != fit.nodes.len() {
                 self.node_prepared = tether_tables(&fit.nodes, dynamics.inset, grid);
                 self.prepared.clear();
                 self.prepared_inset = Some(dynamics.inset);
             }
-            on_the_fly = table_len(&self.node_prepared[0]) * self.fluid.len() > TABLE_CACHE_F64;
-            if !on_the_fly && self.prepared.len() != self.fluid.len() {
+            plan.on_the_fly = table_len(&self.node_prepared[0]) * self.fluid.len() > TABLE_CACHE_F64;
+            if !plan.on_the_fly && self.prepared.len() != self.fluid.len() {
                 self.prepared = self.weights.iter().map(|w| combine_tables(&self.node_prepared, w)).collect();
             }
         } else if self.prepared_inset != Some(dynamics.inset) || self.prepared.len() != self.fluid.len() {
@@ -595,88 +392,120 @@ impl Solver {
             self.prepared.clear();
             self.prepared_inset = None;
             let basis = self.fluid.first().and_then(|f| BasisTables::new(f, dynamics.inset, grid));
-            let first = basis.as_ref().and_then(|t| t.tethers(&self.fluid[0])).unwrap_or_else(|| PreparedTethers::new(&self.fluid[0], dynamics.inset, grid));
+            let tables_of = |f: &FluidSolution| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid));
+            let first = tables_of(&self.fluid[0]);
             if table_len(&first) * self.fluid.len() > TABLE_CACHE_F64 {
-                fly_basis = Some(basis);
+                plan.fly_basis = Some(basis);
             } else {
-                self.prepared = std::iter::once(first).chain(self.fluid[1..].iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid)))).collect();
+                self.prepared = std::iter::once(first).chain(self.fluid[1..].iter().map(tables_of)).collect();
                 self.prepared_inset = Some(dynamics.inset);
             }
         }
-        let gap_truncated = self.fluid[0].gap_source.is_some() && !crate::fluid::galerkin::gap_series_converged(geometry.gap(), dynamics.inset);
-        let mut out = Vec::with_capacity(periods.len());
-        self.last.clear();
-        for (i, f) in self.fluid.iter().enumerate() {
-            // Warm start: the previous Rd, extrapolated along the inputs'
-            // line when they move on one (a dragged slider).
-            let start = self.warm[i].predict(dynamics);
-            let fly;
-            let tables = if on_the_fly {
-                fly = combine_tables(&self.node_prepared, &self.weights[i]);
-                &fly
-            } else if let Some(basis) = &fly_basis {
-                fly = basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, dynamics.inset, grid));
-                &fly
-            } else {
-                &self.prepared[i]
-            };
-            let p = respond_prepared_warm(f, modes, &setup, grid, tables, start, self.warm[i].jacobian);
-            if p.converged() {
-                self.warm[i].record(dynamics, p.rd, p.jacobian);
-            }
-            out.push(to_point(&p, dynamics.amplitude, gap_truncated));
-            self.last.push(p);
-        }
-        Ok(out)
+        plan
     }
 
-    /// Tether deflection profiles at the cached period nearest `period`,
-    /// after [`Solver::curve`] with the same inputs; `points` heights.
+    /// Extends the cached solutions to the gap modes the inset wants.
+    /// Galerkin (exact or interpolated): the solutions stay lean; the
+    /// first one holds the wanted modes (the basis tables and the grid are
+    /// sized by it), the others are extended only where a solve needs the
+    /// whole flow ([`Reuse::modes`]).
+    fn extend_gap_modes(&mut self, inset: f64, node_tables: bool) {
+        let lean = self.fluid[0].gap_source.is_some();
+        if let (Some(fit), true) = (&mut self.fit, node_tables) {
+            // Extend the nodes, then interpolate again (the weights stay).
+            let wanted = fit.nodes[0].wanted_gap_modes(inset);
+            if fit.nodes[0].gap_modes() != wanted {
+                for f in fit.nodes.iter_mut() {
+                    f.ensure_gap_modes(wanted);
+                }
+                self.fluid = self.fluid.iter().zip(&self.weights).map(|(f, w)| crate::fluid::interp::combine(&fit.nodes, w, f.period, f.omega)).collect();
+                self.prepared.clear();
+                self.node_prepared.clear();
+            }
+        } else if lean {
+            let wanted = self.fluid[0].wanted_gap_modes(inset);
+            self.fluid[0].ensure_gap_modes(wanted);
+            self.full_modes = wanted;
+        } else {
+            let wanted = self.fluid[0].wanted_gap_modes(inset);
+            for f in self.fluid.iter_mut() {
+                f.ensure_gap_modes(wanted);
+            }
+        }
+    }
+
+    /// The solution at the cached period `i` ([`Solver::prepare_tables`]
+    /// done for `setup`): the curve's step, on the period's tether tables,
+    /// warm-started from the earlier curves' Rd (extrapolated along the
+    /// inputs' line when they move on one, a dragged slider) with the drag
+    /// map's Jacobian estimate.
+    fn solve_period(&self, i: usize, setup: &DynamicSetup, plan: &TablePlan) -> PointResponse {
+        let f = &self.fluid[i];
+        let grid = self.grid.as_ref().expect("prepare_tables builds the grid");
+        let fly;
+        let tables = if plan.on_the_fly {
+            fly = combine_tables(&self.node_prepared, &self.weights[i]);
+            &fly
+        } else if let Some(basis) = &plan.fly_basis {
+            fly = basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, plan.inset, grid));
+            &fly
+        } else {
+            &self.prepared[i]
+        };
+        let warm = &self.warm[i];
+        respond_with(f, setup, grid, Reuse { tables: Some(tables), modes: Some(plan.modes), start: warm.predict(&setup.dynamics), jacobian: warm.jacobian })
+    }
+
+    /// The solution at `period` for these inputs, and the exact fluid
+    /// solution there with the gap modes the inset wants (for profiles and
+    /// fields): at a period of the cached sweep the last curve's response
+    /// when it was for the same inputs (so it is the curve's by
+    /// construction), else the curve's step there ([`Solver::solve_period`]);
+    /// off the sweep, one period solved from scratch, the cache left intact.
+    /// An interpolated period's fluid is solved exactly (its near field needs
+    /// the solver's outer amplitudes).
+    fn solution_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64) -> Result<(FluidSolution, PointResponse), ParamError> {
+        geometry.validate()?;
+        dynamics.validate(geometry)?;
+        validate_periods(periods)?;
+        validate_periods(&[period])?;
+        let setup = DynamicSetup::new(geometry, dynamics);
+        let Some(i) = periods.iter().position(|&t| t == period) else {
+            self.fluid_solves += 1;
+            let mut fluid = self.planner.problem(geometry).solve(period);
+            fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
+            let grid = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
+            let p = respond(&fluid, &setup, &grid, None);
+            return Ok((fluid, p));
+        };
+        self.fluid_lean(geometry, periods)?;
+        let p = match (&self.last_inputs, self.last.get(i)) {
+            (Some(inputs), Some(p)) if *inputs == (*geometry, *dynamics) => p.clone(),
+            _ => {
+                let plan = self.prepare_tables(geometry, dynamics);
+                self.solve_period(i, &setup, &plan)
+            }
+        };
+        let mut fluid = match self.exact_cached(i) {
+            Some(f) => f,
+            None => {
+                self.fluid_solves += 1;
+                self.planner.problem(geometry).solve(period)
+            }
+        };
+        fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
+        Ok((fluid, p))
+    }
+
+    /// Tether deflection profiles at `period` ([`Solver::solution_at`]:
+    /// after [`Solver::curve`] with the same inputs, the curve's response
+    /// there); `points` heights.
     pub fn profile(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, points: usize) -> Result<Profile, ParamError> {
         if !(period.is_finite() && period > 0.0) {
             return Err(ParamError { parameter: "period", message: format!("{period} s is out of range; valid range is (0, 1e4] s") });
         }
-        let mut all = periods.to_vec();
-        let idx = match periods.iter().position(|&t| t == period) {
-            Some(i) => i,
-            None => {
-                all.push(period);
-                all.len() - 1
-            }
-        };
-        geometry.validate()?;
-        dynamics.validate(geometry)?;
-        validate_periods(&all)?;
-        // A single-period fluid solve for an off-grid period keeps the cache of
-        // the curve intact.
-        let mut fluid = if idx < periods.len() {
-            self.fluid_lean(geometry, periods)?;
-            match self.exact_cached(idx) {
-                Some(f) => f,
-                None => {
-                    // An interpolated period: its own exact solve.
-                    self.fluid_solves += 1;
-                    self.planner.problem(geometry).solve(period)
-                }
-            }
-        } else {
-            self.fluid_solves += 1;
-            self.planner.problem(geometry).solve(period)
-        };
-        fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
+        let (fluid, p) = self.solution_at(geometry, dynamics, periods, period)?;
         let setup = DynamicSetup::new(geometry, dynamics);
-        // The curve's grid when it fits (the profile is redrawn with every
-        // curve on the page), else one for this solution.
-        let own;
-        let grid = match &self.grid {
-            Some(g) if g.fits(geometry.gap(), fluid.gap_modes(), dynamics.inset) => g,
-            _ => {
-                own = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
-                &own
-            }
-        };
-        let start = if idx < periods.len() { self.warm.get(idx).and_then(WarmStart::last) } else { None };
-        let p = respond(&fluid, &setup, grid, start);
         let n = points.clamp(2, 10_000);
         let (h, d) = (geometry.depth, geometry.draft);
         let z: Vec<f64> = (0..n).map(|i| -h + (h - d) * i as f64 / (n - 1) as f64).collect();
@@ -698,10 +527,10 @@ impl Solver {
     }
 
     /// The scene's fields at `period` ([`crate::field`]): η(x), Z_1(z),
-    /// Z_2(z) and S with and without drag. Reuses the cached fluid solution
-    /// (and warm Rd) when `period` is exactly one of `periods` and the cache
-    /// holds this geometry and period list (after [`Solver::curve`]); else
-    /// solves that one period, leaving the cache intact.
+    /// Z_2(z) and S with and without drag, at the solution of
+    /// [`Solver::solution_at`] (after [`Solver::curve`] with the same
+    /// inputs, the curve's S and Rd there; reusing the cached fluid solution
+    /// when `period` is one of `periods`).
     pub fn field(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, request: &FieldRequest) -> Result<Field, ParamError> {
         if !(period.is_finite() && period > 0.0 && period <= 1.0e4) {
             return Err(ParamError { parameter: "period", message: format!("{period} s is out of range; valid range is (0, 1e4] s") });
@@ -712,45 +541,8 @@ impl Solver {
         let omega = 2.0 * std::f64::consts::PI / period;
         let k = crate::waves::propagating_wavenumber(omega, geometry.depth, geometry.gravity);
         let (x, z) = crate::field::sample_points(geometry, k, request)?;
-        let cached = self.geometry.as_ref() == Some(geometry) && self.periods == periods && self.fluid.len() == periods.len();
-        let idx = if cached { periods.iter().position(|&t| t == period) } else { None };
-        // An interpolated period is solved exactly (its near field needs the
-        // solver's outer amplitudes), warm-started from the curve's Rd.
-        let exact = idx.and_then(|i| self.exact_cached(i));
-        let (mut fluid, start) = match (idx, exact) {
-            (Some(i), Some(f)) => (f, self.warm.get(i).and_then(WarmStart::last)),
-            (Some(i), None) => {
-                self.fluid_solves += 1;
-                (self.planner.problem(geometry).solve(period), self.warm.get(i).and_then(WarmStart::last))
-            }
-            (None, _) => {
-                self.fluid_solves += 1;
-                (self.planner.problem(geometry).solve(period), None)
-            }
-        };
-        fluid.ensure_gap_modes(fluid.wanted_gap_modes(dynamics.inset));
-        let setup = DynamicSetup::new(geometry, dynamics);
-        let curve_grid = matches!(&self.grid, Some(g) if g.fits(geometry.gap(), fluid.gap_modes(), dynamics.inset));
-        let own;
-        let grid = match &self.grid {
-            Some(g) if curve_grid => g,
-            _ => {
-                own = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
-                &own
-            }
-        };
-        // The curve's own path (prepared tether tables, warm Rd) when this
-        // period's tables are cached for this inset and grid, so the scene's
-        // S is the curve's; else the direct path.
-        let tables = match idx {
-            Some(i) if self.fit.is_none() && curve_grid && self.prepared_inset == Some(dynamics.inset) && self.prepared.len() == self.fluid.len() => self.prepared.get(i),
-            _ => None,
-        };
-        let p = match tables {
-            Some(t) => respond_prepared(&fluid, &setup, grid, t, start),
-            None => respond(&fluid, &setup, grid, start),
-        };
-        Ok(crate::field::evaluate(&fluid, &setup, &p, x, z))
+        let (fluid, p) = self.solution_at(geometry, dynamics, periods, period)?;
+        Ok(crate::field::evaluate(&fluid, &DynamicSetup::new(geometry, dynamics), &p, x, z))
     }
 
     /// The cached solution at index `i` when it is exact (not interpolated).

@@ -1,0 +1,260 @@
+//! Tether tables of a period's gap flow at both tethers ([`PreparedTethers`],
+//! one [`PreparedFlow`] per tether and per flow: scattering per unit A,
+//! radiation per unit S), and their arithmetic: every table field is linear
+//! in the gap flow, so the tables of an interpolated period are the
+//! interpolation's combination of the nodes' tables ([`combine_tables`]),
+//! and a Galerkin period's are the combination of its basis flows' tables
+//! ([`BasisTables`], built once per geometry and inset).
+//!
+//! Units: the tables hold the flow ∂ψ/∂x modes (1/s per unit amplitude)
+//! and their mode sums on the grid's nodes. Failure modes: none (a
+//! Galerkin solution without basis flows falls back to tabulating each
+//! period, [`tether_tables`]).
+
+use super::prepared::{PreparedFlow, LOW_MODES, TAIL_TERMS};
+use super::TetherGrid;
+use crate::fluid::FluidSolution;
+
+/// Gap flows of both tethers tabulated on a grid: `flows[j] = [scattering
+/// per unit A, radiation per unit S]`. Depends on the fluid solution, the
+/// inset and the grid only, so a curve can cache it across mass, amplitude,
+/// material, diameter, Cd, Cm and damping changes.
+#[derive(Clone, Debug)]
+pub struct PreparedTethers {
+    /// Per tether: [scattering, radiation].
+    pub flows: [[PreparedFlow; 2]; 2],
+}
+
+impl PreparedTethers {
+    /// Tabulates the gap flow of `fluid` at both tethers.
+    pub fn new(fluid: &FluidSolution, inset: f64, grid: &TetherGrid) -> Self {
+        Self::with_low_modes(fluid, inset, grid, LOW_MODES)
+    }
+
+    /// [`PreparedTethers::new`] with the first `low` modes exact
+    /// ([`PreparedFlow::with_low_modes`]).
+    pub fn with_low_modes(fluid: &FluidSolution, inset: f64, grid: &TetherGrid, low: usize) -> Self {
+        let b = fluid.geometry.half_width;
+        let (s1, r1) = fluid.gap_velocity(-b + inset);
+        let (s2, r2) = fluid.gap_velocity(b - inset);
+        let rad1 = PreparedFlow::with_low_modes(grid, &r1, low);
+        // Surge radiation is odd in x, so its flow ∂ψ/∂x is even: the same
+        // at both tethers (bitwise, for solvers that store it symmetrically).
+        let rad2 = if r1 == r2 { rad1.clone() } else { PreparedFlow::with_low_modes(grid, &r2, low) };
+        PreparedTethers { flows: [[PreparedFlow::with_low_modes(grid, &s1, low), rad1], [PreparedFlow::with_low_modes(grid, &s2, low), rad2]] }
+    }
+}
+
+/// Σ c_j tables[j] (every table field is linear in the gap flow).
+pub fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
+    let mix = |pick: &dyn Fn(&PreparedTethers) -> &PreparedFlow| -> PreparedFlow {
+        let first = pick(&tables[w[0].0]);
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        let mut out = PreparedFlow {
+            low: vec![zero; first.low.len()],
+            nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
+            tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
+            tail_bottom: [zero; TAIL_TERMS],
+            tail_top: [zero; TAIL_TERMS],
+            first_tail_lambda2: first.first_tail_lambda2,
+        };
+        for &(j, c) in w {
+            let f = pick(&tables[j]);
+            for (o, v) in out.low.iter_mut().zip(&f.low) {
+                *o += v * c;
+            }
+            for r in 0..2 {
+                for (o, v) in out.nodes[r].iter_mut().zip(&f.nodes[r]) {
+                    *o += v * c;
+                }
+                for (o, v) in out.tail_nodes[r].iter_mut().zip(&f.tail_nodes[r]) {
+                    *o += v * c;
+                }
+            }
+            for p in 0..TAIL_TERMS {
+                out.tail_bottom[p] += f.tail_bottom[p] * c;
+                out.tail_top[p] += f.tail_top[p] * c;
+            }
+        }
+        out
+    };
+    let rad = mix(&|t| &t.flows[0][1]);
+    let shared = tables.iter().all(|t| t.flows[0][1].nodes == t.flows[1][1].nodes && t.flows[0][1].low == t.flows[1][1].low);
+    let rad2 = if shared { rad.clone() } else { mix(&|t| &t.flows[1][1]) };
+    PreparedTethers { flows: [[mix(&|t| &t.flows[0][0]), rad], [mix(&|t| &t.flows[1][0]), rad2]] }
+}
+
+/// Σ_i c_i tables[i] with complex c_i (zero terms skipped).
+pub fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedFlow {
+    let first = &tables[0];
+    let zero = num_complex::Complex64::new(0.0, 0.0);
+    let mut out = PreparedFlow {
+        low: vec![zero; first.low.len()],
+        nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
+        tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
+        tail_bottom: [zero; TAIL_TERMS],
+        tail_top: [zero; TAIL_TERMS],
+        first_tail_lambda2: first.first_tail_lambda2,
+    };
+    for (f, &w) in tables.iter().zip(c) {
+        if w == zero {
+            continue;
+        }
+        for (o, v) in out.low.iter_mut().zip(&f.low) {
+            *o += v * w;
+        }
+        for (src, dst) in [(&f.nodes, &mut out.nodes), (&f.tail_nodes, &mut out.tail_nodes)] {
+            let [dr, di] = dst;
+            for (((r, i), x), y) in dr.iter_mut().zip(di.iter_mut()).zip(&src[0]).zip(&src[1]) {
+                *r += w.re * x - w.im * y;
+                *i += w.re * y + w.im * x;
+            }
+        }
+        for p in 0..TAIL_TERMS {
+            out.tail_bottom[p] += f.tail_bottom[p] * w;
+            out.tail_top[p] += f.tail_top[p] * w;
+        }
+    }
+    out
+}
+
+/// a + sign·b for tables on the same grid (sign ±1).
+pub fn add_flows(a: &PreparedFlow, b: &PreparedFlow, sign: f64) -> PreparedFlow {
+    let mut out = a.clone();
+    for (o, v) in out.low.iter_mut().zip(&b.low) {
+        *o += v * sign;
+    }
+    for r in 0..2 {
+        for (o, v) in out.nodes[r].iter_mut().zip(&b.nodes[r]) {
+            *o += v * sign;
+        }
+        for (o, v) in out.tail_nodes[r].iter_mut().zip(&b.tail_nodes[r]) {
+            *o += v * sign;
+        }
+    }
+    for p in 0..TAIL_TERMS {
+        out.tail_bottom[p] += b.tail_bottom[p] * sign;
+        out.tail_top[p] += b.tail_top[p] * sign;
+    }
+    out
+}
+
+/// -t (bitwise: tabulation is linear and rounding is symmetric).
+pub fn negated(t: &PreparedFlow) -> PreparedFlow {
+    let mut out = t.clone();
+    out.low.iter_mut().for_each(|v| *v = -*v);
+    for r in 0..2 {
+        out.nodes[r].iter_mut().for_each(|v| *v = -*v);
+        out.tail_nodes[r].iter_mut().for_each(|v| *v = -*v);
+    }
+    out.tail_bottom.iter_mut().chain(out.tail_top.iter_mut()).for_each(|v| *v = -*v);
+    out
+}
+
+/// Tether tables of each basis flow of a Galerkin geometry
+/// ([`crate::fluid::GapSource::basis_flows`]) at both tethers; per period
+/// the tables are Σ (-g/σ) s_i (table i), radiation likewise with r_i.
+///
+/// The tethers sit symmetrically (x = ∓(b - ε)) and each basis flow is even
+/// or odd in x, so its ∂ψ/∂x modes at the second tether are bitwise ± those
+/// at the first (checked, `signs`): the second tether's basis tables are
+/// then ± the first's, and per period the flows are P ± Q with P (Q) the
+/// mix over the basis flows of sign + (-): one pass over the basis tables
+/// for both tethers instead of two.
+pub struct BasisTables {
+    /// [tether][basis function].
+    tables: [Vec<PreparedFlow>; 2],
+    /// Whether the radiation tables agree bitwise at both tethers.
+    radiation_shared: bool,
+    /// Sign of each basis flow's tables at the second tether against the
+    /// first, when every one is ±1 bitwise.
+    signs: Option<Vec<f64>>,
+}
+
+impl BasisTables {
+    pub fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
+        let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
+        let (b, l) = (f.geometry.half_width, f.geometry.gap());
+        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
+        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(b - inset, b, l)).collect();
+        let signs: Option<Vec<f64>> = d1
+            .iter()
+            .zip(&d2)
+            .map(|(p, q)| {
+                if p == q {
+                    Some(1.0)
+                } else if p.iter().zip(q).all(|(x, y)| *x == -*y) {
+                    Some(-1.0)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::new(grid, u)).collect();
+        let t2: Vec<PreparedFlow> = match &signs {
+            Some(sg) => t1.iter().zip(sg).map(|(t, &s)| if s > 0.0 { t.clone() } else { negated(t) }).collect(),
+            None => d2.iter().map(|u| PreparedFlow::new(grid, u)).collect(),
+        };
+        let tables = [t1, t2];
+        let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
+        let radiation_shared = tables[0].iter().zip(&tables[1]).zip(&r).all(|((p, q), c)| c.norm() == 0.0 || (p.nodes == q.nodes && p.tail_nodes == q.tail_nodes && p.low == q.low));
+        Some(BasisTables { tables, radiation_shared, signs })
+    }
+
+    /// Both tethers' flows for coefficients `c` (see the type's header).
+    pub fn pair(&self, c: &[num_complex::Complex64], shared: bool) -> (PreparedFlow, PreparedFlow) {
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        match &self.signs {
+            Some(sg) if !shared => {
+                let plus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s > 0.0 { v } else { zero }).collect();
+                let minus: Vec<_> = c.iter().zip(sg).map(|(&v, &s)| if s < 0.0 { v } else { zero }).collect();
+                let (any_p, any_m) = (plus.iter().any(|v| *v != zero), minus.iter().any(|v| *v != zero));
+                match (any_p, any_m) {
+                    (_, false) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        (p.clone(), p)
+                    }
+                    (false, true) => {
+                        let q = mix_flows(&self.tables[0], &minus);
+                        let n = negated(&q);
+                        (q, n)
+                    }
+                    (true, true) => {
+                        let p = mix_flows(&self.tables[0], &plus);
+                        let q = mix_flows(&self.tables[0], &minus);
+                        (add_flows(&p, &q, 1.0), add_flows(&p, &q, -1.0))
+                    }
+                }
+            }
+            _ => {
+                let one = mix_flows(&self.tables[0], c);
+                let two = if shared { one.clone() } else { mix_flows(&self.tables[1], c) };
+                (one, two)
+            }
+        }
+    }
+
+    pub fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
+        let (s, r) = f.gap_source.as_ref()?.basis_coefficients()?;
+        let scale = -f.geometry.gravity / f.omega;
+        let s: Vec<_> = s.iter().map(|c| c * scale).collect();
+        let r: Vec<_> = r.iter().map(|c| c * scale).collect();
+        let (rad1, rad2) = self.pair(&r, self.radiation_shared);
+        let (sc1, sc2) = self.pair(&s, false);
+        Some(PreparedTethers { flows: [[sc1, rad1], [sc2, rad2]] })
+    }
+}
+
+/// Tether tables of every solution in `fluid`: from the Galerkin basis
+/// tables when the solutions have them (built once, combined per solution),
+/// else tabulated per solution.
+pub fn tether_tables(fluid: &[FluidSolution], inset: f64, grid: &TetherGrid) -> Vec<PreparedTethers> {
+    let basis = fluid.first().and_then(|f| BasisTables::new(f, inset, grid));
+    fluid.iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, inset, grid))).collect()
+}
+
+/// Number of f64 the tables hold.
+pub fn table_len(t: &PreparedTethers) -> usize {
+    t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
+}
+
