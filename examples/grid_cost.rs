@@ -14,7 +14,7 @@ use tlp_surge::tether::TetherGrid;
 /// nodes, evaluations and the timed ratio; asserts nothing (a measurement). Also prints how far the base case's answers
 /// moved (|S|/A, Rd) between the two.
 fn main() {
-    use tlp_surge::platform::{respond_prepared, PreparedTethers};
+    use tlp_surge::platform::{respond_with, PreparedTethers, Reuse};
     let (g, d, _) = Inputs::default().resolve().unwrap();
     let periods: Vec<f64> = (0..200).map(|i| 2.0 + 18.0 * i as f64 / 199.0).collect();
     let mut solver = tlp_surge::sweep::Solver::new();
@@ -36,12 +36,12 @@ fn main() {
     let new: Vec<PreparedTethers> = fluid.iter().map(|f| PreparedTethers::new(f, d.inset, &grid_new)).collect();
     let run_old = || -> (f64, usize, Vec<tlp_surge::platform::PointResponse>) {
         let t0 = std::time::Instant::now();
-        let out: Vec<_> = old.iter().map(|(f, t)| respond_prepared(f, &setup, &grid_old, t, None)).collect();
+        let out: Vec<_> = old.iter().map(|(f, t)| respond_with(f, &setup, &grid_old, Reuse { tables: Some(t), ..Reuse::default() })).collect();
         (t0.elapsed().as_secs_f64(), out.iter().map(|p| p.iterations).sum(), out)
     };
     let run_new = || -> (f64, usize, Vec<tlp_surge::platform::PointResponse>) {
         let t0 = std::time::Instant::now();
-        let out: Vec<_> = fluid.iter().zip(&new).map(|(f, t)| respond_prepared(f, &setup, &grid_new, t, None)).collect();
+        let out: Vec<_> = fluid.iter().zip(&new).map(|(f, t)| respond_with(f, &setup, &grid_new, Reuse { tables: Some(t), ..Reuse::default() })).collect();
         (t0.elapsed().as_secs_f64(), out.iter().map(|p| p.iterations).sum(), out)
     };
     let mut ratios = Vec::new();

@@ -4,6 +4,7 @@
 mod common;
 use common::*;
 use tlp_surge::monolithic;
+use tlp_surge::inputs::Inputs;
 use tlp_surge::params::{material, Dynamics};
 use tlp_surge::platform::*;
 use tlp_surge::tether::TetherGrid;
@@ -57,22 +58,33 @@ fn energy_identity_with_drag() {
     }
 }
 
+/// The solver's Rd is a fixed point of the drag map evaluated
+/// independently of the response path: the coupled solution at fixed Rd by
+/// the direct sum over all modes ([`coupled_at`], not the prepared tables
+/// the path iterates on) and the Lorentz integral node by node
+/// (`lorentz_rd_direct`, not the decays and mode table of `lorentz_rd`), on
+/// the grid the solver ended on (`for_inset`, refined for the end layers).
 #[test]
 fn drag_coefficients_are_a_true_fixed_point() {
     let g = geometry(20.0, 2.0, 4.0, 15);
     let d = nylon();
+    let mut worst = (0.0f64, 0.0f64);
     for &t in &[3.0, 8.0, 9.5, 15.0] {
         let (f, p) = point(&g, &d, t);
+        assert!(p.converged(), "T={t}: {:?}", p.status);
         let setup = DynamicSetup::new(&g, &d);
-        let flow = TetherFlow::new(&f, &setup);
-        let c = coupled_at(&f, &setup, &flow, p.rd).unwrap();
-        let grid = TetherGrid::new(g.gap(), f.gap_modes());
-        for j in 0..2 {
-            let again = c.strings[j].lorentz_rd(d.cd, &grid, &c.flow[j], &c.deflections[j]);
-            assert!(rel(again, p.rd[j]) < 1e-11, "T={t} tether {j}: {again} vs {}", p.rd[j]);
-        }
-        assert!((c.surge - p.surge).norm() < 1e-14 * p.surge.norm());
+        let base = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
+        let grid = layer_grid(&f, &setup, &base, p.rd).unwrap_or(base);
+        let c = coupled_at(&f, &setup, &TetherFlow::new(&f, &setup), p.rd).unwrap();
+        let image = [0, 1].map(|j| c.strings[j].lorentz_rd_direct(d.cd, &grid, &c.flow[j], &c.deflections[j]));
+        let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].max(image[1]);
+        let ds = (c.surge - p.surge).norm() / p.surge.norm();
+        eprintln!("T={t}: residual in the independent map {res:.2e}, |ΔS|/|S| {ds:.2e}");
+        worst = (worst.0.max(res), worst.1.max(ds));
+        assert!(res < 3e-12, "T={t}: Rd {:?}, independent image {image:?}: {res:e}", p.rd);
+        assert!(ds < 3e-13, "T={t}: S {} vs {}: {ds:e}", c.surge, p.surge);
     }
+    eprintln!("worst: residual {:.2e}, |ΔS|/|S| {:.2e}", worst.0, worst.1);
 }
 
 #[test]
@@ -211,8 +223,8 @@ fn prepared_fast_path_equals_the_direct_path() {
                 let fs = tlp_surge::tether::prepared::FastString::new(&setup.tether, f.omega, 0.0, &tables.flows[0][0]).unwrap();
                 assert!(fs.is_none(), "expansion should be refused at T={t}");
             }
-            let fast = respond_prepared(&f, &setup, &grid, &tables, None);
-            let direct = respond(&f, &setup, &grid, None);
+            let fast = respond_with(&f, &setup, &grid, Reuse { tables: Some(&tables), ..Reuse::default() });
+            let direct = respond_reference(&f, &setup, &grid, None);
             assert!(fast.converged() && direct.converged());
             assert!((fast.surge - direct.surge).norm() < 1e-10 * direct.surge.norm(), "{:?} T={t}: {} vs {}", g.method, fast.surge, direct.surge);
             assert!(rel(fast.rd[0], direct.rd[0]) < 1e-10 && rel(fast.rd[1], direct.rd[1]) < 1e-10, "Rd {:?} vs {:?}", fast.rd, direct.rd);
@@ -239,15 +251,16 @@ fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
             let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d0.inset);
             let tables = PreparedTethers::new(&f, d0.inset, &grid);
             let modes = f.gap_modes();
-            let first = respond_prepared(&f, &DynamicSetup::new(&g, &d0), &grid, &tables, None);
+            let on_tables = |setup: &DynamicSetup, start, jacobian| respond_with(&f, setup, &grid, Reuse { tables: Some(&tables), modes: Some(modes), start, jacobian });
+            let first = on_tables(&DynamicSetup::new(&g, &d0), None, None);
             assert!(first.converged());
             let jac = first.jacobian.expect("a converged solve learns a Jacobian");
             assert!(jac.iter().flatten().all(|v| v.is_finite()));
             let setup = DynamicSetup::new(&g, &d1);
-            let cold = respond_prepared(&f, &setup, &grid, &tables, None);
-            let plain = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), None);
-            let carried = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some(jac));
-            let wrong = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some([[0.9, -0.5], [0.7, 0.8]]));
+            let cold = on_tables(&setup, None, None);
+            let plain = on_tables(&setup, Some(first.rd), None);
+            let carried = on_tables(&setup, Some(first.rd), Some(jac));
+            let wrong = on_tables(&setup, Some(first.rd), Some([[0.9, -0.5], [0.7, 0.8]]));
             for (name, p) in [("plain warm", &plain), ("carried", &carried), ("wrong", &wrong)] {
                 assert!(p.converged(), "{name} T={t}");
                 for j in 0..2 {
@@ -260,4 +273,127 @@ fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
         }
     }
     assert!(saved >= 4, "the carried Jacobian saved only {saved} evaluations over 8 points");
+}
+
+// The case list of tests/quadrature.rs (named corners of the input ranges,
+// then fixed-seed draws), copied.
+/// splitmix64: a fixed-seed source of uniform draws in [0, 1).
+struct Draw(u64);
+
+impl Draw {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn log(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
+    }
+    fn lin(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// Named corners of the ranges, then random draws (fixed seed).
+fn cases() -> Vec<(String, Inputs, f64)> {
+    let plain = |n: f64, inp: Inputs| Inputs { method: "plain".into(), modes: n, ..inp };
+    let base = Inputs::default;
+    let mut out: Vec<(String, Inputs, f64)> = vec![
+        // The base case (Galerkin, 1146 modes, smooth grid), short and long.
+        ("base".into(), base(), 0.8),
+        ("base".into(), base(), 8.0),
+        ("base".into(), base(), 60.0),
+        // ε = 0.99 b (29 modes) and ε = 1e-3 b (the 1200-mode cap, modes
+        // that do not resolve ε: r = e^{-λ_max ε} ≈ 0.45).
+        ("ε = 0.99 b".into(), Inputs { inset: 3.96, ..base() }, 2.5),
+        ("ε = 1e-3 b".into(), Inputs { inset: 0.004, ..base() }, 8.0),
+        // The cap with a resolved inset (r = 2e-4).
+        ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
+        // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
+        ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
+        // Issue 9's small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
+        ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
+        // Plain matching with few modes at a small inset (ripple ≈ flow).
+        ("N = 100, ε = 0.02 m".into(), plain(100.0, Inputs { inset: 0.02, ..base() }), 8.0),
+        ("N = 15".into(), plain(15.0, base()), 2.0),
+        // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
+        ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
+        // Plain at 2000 modes (the most), ε = 1e-3 b in the base geometry
+        // (r ≈ 0.4): the ripple rule's grid is past the mode table, whose
+        // higher rows are evaluated on the fly (3e-6 when the grid stopped
+        // at the table).
+        ("N = 2000, ε = 1e-3 b".into(), plain(2000.0, Inputs { inset: 0.004, ..base() }), 8.0),
+        // Soft, thin, heavily dragged tethers in deep water (end layers).
+        ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
+    ];
+    let materials = ["nylon", "polyethylene", "gfrp"];
+    let mut r = Draw(0x5eed_0009);
+    let mut i = 0usize;
+    while out.iter().filter(|c| c.0.starts_with("draw")).count() < 20 {
+        i += 1;
+        let depth = r.log(2.0, 3000.0);
+        let draft = depth * r.lin(0.02, 0.5);
+        let half_width = r.log(0.005, 50.0);
+        let inset = half_width * r.log(1e-3, 0.99);
+        let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
+        let galerkin = i.is_multiple_of(2);
+        let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
+        let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
+        let inp = Inputs {
+            depth,
+            draft,
+            half_width,
+            inset,
+            mass,
+            method: if galerkin { "galerkin" } else { "plain" }.into(),
+            modes,
+            material: materials[i % 3].into(),
+            diameter: r.log(0.005, 0.3),
+            cd: r.lin(0.3, 5.0),
+            damping,
+            amplitude: r.log(0.01, 2.0),
+            ..base()
+        };
+        let period = r.log(0.8, 60.0);
+        if inp.resolve().is_ok() {
+            out.push((format!("draw {i}"), inp, period));
+        }
+    }
+    out
+}
+
+/// The one response path ([`respond`]: tables with as many exact modes as
+/// the strings need; [`respond_with`] on the curve's tables with
+/// `LOW_MODES` exact) equals the direct sum over all modes
+/// ([`respond_reference`]) over the quadrature test's cases: Rd and S to
+/// 1e-12 relative, both converged, on the Solver's own fluid solution and grid.
+#[test]
+fn the_response_path_equals_the_direct_sum_over_the_quadrature_cases() {
+    let mut worst = [0.0f64; 2];
+    for (name, inp, period) in cases() {
+        let inp = Inputs { periods: Some(vec![period]), ..inp };
+        let (g, d, periods) = inp.resolve().unwrap();
+        let f = tlp_surge::sweep::Solver::new().fluid(&g, &periods).unwrap()[0].clone();
+        let mut f = f;
+        f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        let setup = DynamicSetup::new(&g, &d);
+        let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
+        let tables = PreparedTethers::new(&f, d.inset, &grid);
+        let reference = respond_reference(&f, &setup, &grid, None);
+        let single = respond(&f, &setup, &grid, None);
+        let on_tables = respond_with(&f, &setup, &grid, Reuse { tables: Some(&tables), ..Reuse::default() });
+        assert!(reference.converged(), "{name}: reference {:?}", reference.status);
+        for (path, p) in [("respond", &single), ("on tables", &on_tables)] {
+            assert!(p.converged(), "{name} {path}: {:?}", p.status);
+            let drd = (0..2).map(|j| rel(p.rd[j], reference.rd[j])).fold(0.0, f64::max);
+            let ds = (p.surge - reference.surge).norm() / reference.surge.norm();
+            eprintln!("{name:<34} {path:<9} T = {period:<7.3} modes {:<5} ΔRd {drd:.2e} ΔS {ds:.2e}", f.gap_modes());
+            worst = [worst[0].max(drd), worst[1].max(ds)];
+            assert!(drd < 1e-12 && ds < 1e-12, "{name} {path}: Rd {:?} vs {:?}, S {} vs {}", p.rd, reference.rd, p.surge, reference.surge);
+        }
+    }
+    eprintln!("worst relative difference: Rd {:.2e}, S {:.2e}", worst[0], worst[1]);
 }
