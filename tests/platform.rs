@@ -81,8 +81,8 @@ fn drag_coefficients_are_a_true_fixed_point() {
         let ds = (c.surge - p.surge).norm() / p.surge.norm();
         eprintln!("T={t}: residual in the independent map {res:.2e}, |ΔS|/|S| {ds:.2e}");
         worst = (worst.0.max(res), worst.1.max(ds));
-        assert!(res < 3e-12, "T={t}: Rd {:?}, independent image {image:?}: {res:e}", p.rd);
-        assert!(ds < 3e-13, "T={t}: S {} vs {}: {ds:e}", c.surge, p.surge);
+        assert!(res < 1.5e-12, "T={t}: Rd {:?}, independent image {image:?}: {res:e}", p.rd);
+        assert!(ds < 1e-15, "T={t}: S {} vs {}: {ds:e}", c.surge, p.surge);
     }
     eprintln!("worst: residual {:.2e}, |ΔS|/|S| {:.2e}", worst.0, worst.1);
 }
