@@ -32,12 +32,14 @@
 //! iterate); an undamped tether string resonance is reported as
 //! [`DragOutcome::TetherResonance`].
 
-use crate::fixed_point::{self, Failure, MapError, Outcome, Problem, Stages};
+use crate::fixed_point::{self, Failure, MapError, Outcome, Problem};
+pub use crate::fixed_point::Stages;
 use crate::fluid::FluidSolution;
-use crate::params::{Dynamics, Geometry, Mooring};
+mod coupled;
+pub use coupled::{coupled_at, surge_without_drag, tether_profile, Coupled, DynamicSetup, TetherFlow};
 use crate::tether::prepared::{FastString, LOW_MODES, TAIL_RATIO};
 pub use crate::tether::tables::PreparedTethers;
-use crate::tether::{Deflection, StringResponse, TetherError, TetherGrid, TetherModel};
+use crate::tether::{StringResponse, TetherError, TetherGrid};
 use num_complex::Complex64 as C64;
 
 pub use crate::fixed_point::{MAX_ITERATIONS, RAY_EVALUATIONS, STALL_TOLERANCE as RD_STALL_TOLERANCE, TOLERANCE as RD_TOLERANCE};
@@ -134,130 +136,6 @@ impl PointResponse {
     }
 }
 
-/// Frequency-independent constants of one dynamic configuration.
-#[derive(Clone, Debug)]
-pub struct DynamicSetup {
-    /// Geometry.
-    pub geometry: Geometry,
-    /// Dynamic inputs.
-    pub dynamics: Dynamics,
-    /// Derived K*, T*, ...
-    pub mooring: Mooring,
-    /// Tether constants.
-    pub tether: TetherModel,
-}
-
-impl DynamicSetup {
-    /// Collects the constants (inputs must be validated).
-    pub fn new(geometry: &Geometry, dynamics: &Dynamics) -> Self {
-        let mooring = dynamics.mooring(geometry);
-        DynamicSetup { geometry: *geometry, dynamics: *dynamics, mooring, tether: TetherModel::new(geometry, dynamics, &mooring) }
-    }
-
-    /// The structural part of the surge operator, K* − σ²M (N/m² per m of
-    /// surge, i.e. N/m per m), at σ = `omega` (rad/s).
-    pub fn structural_operator(&self, omega: f64) -> C64 {
-        C64::new(self.mooring.stiffness - omega * omega * self.dynamics.mass, 0.0)
-    }
-
-    /// The surge operator without tether loads, K* − σ²M − ρw F_rad/ρw
-    /// (N/m per m of surge): `surge_operator · S = F_exc A + tether loads`
-    /// (docs/model.md §7).
-    pub fn surge_operator(&self, fluid: &FluidSolution) -> C64 {
-        self.structural_operator(fluid.omega) - fluid.radiation * self.dynamics.water_density
-    }
-
-    /// Tether x positions (m).
-    pub fn tether_positions(&self) -> [f64; 2] {
-        let b = self.geometry.half_width;
-        [-b + self.dynamics.inset, b - self.dynamics.inset]
-    }
-}
-
-/// Flow at both tethers, as (scattering per unit A, radiation per unit S).
-#[derive(Clone, Debug)]
-pub struct TetherFlow {
-    /// Per tether: scattering modal amplitudes per unit A (1/s).
-    pub scatter: [Vec<C64>; 2],
-    /// Per tether: radiation modal amplitudes per unit S (1/s).
-    pub radiation: [Vec<C64>; 2],
-}
-
-impl TetherFlow {
-    /// Evaluates the gap flow of `fluid` at the tether positions.
-    pub fn new(fluid: &FluidSolution, setup: &DynamicSetup) -> Self {
-        let [x1, x2] = setup.tether_positions();
-        let (s1, r1) = fluid.gap_velocity(x1);
-        let (s2, r2) = fluid.gap_velocity(x2);
-        TetherFlow { scatter: [s1, s2], radiation: [r1, r2] }
-    }
-
-    /// The total flow modes at tether `j` (0 or 1), `A U^sc + S U^rad` (m/s),
-    /// for wave amplitude `amplitude` (m) and surge `surge` (m).
-    pub fn total(&self, j: usize, amplitude: f64, surge: C64) -> Vec<C64> {
-        self.scatter[j].iter().zip(&self.radiation[j]).map(|(s, r)| s * amplitude + r * surge).collect()
-    }
-}
-
-/// One evaluation of the coupled equation at fixed (Rd1, Rd2).
-pub struct Coupled {
-    /// S (m).
-    pub surge: C64,
-    /// String transfers of both tethers.
-    pub strings: [StringResponse; 2],
-    /// Total flow modes at each tether, A U^sc + S U^rad (m/s).
-    pub flow: [Vec<C64>; 2],
-    /// Deflections of both tethers.
-    pub deflections: [Deflection; 2],
-    /// Tether loads (N/m).
-    pub loads: [C64; 2],
-}
-
-/// Solves the platform equation for fixed Rd (one division).
-pub fn coupled_at(fluid: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, rd: [f64; 2]) -> Result<Coupled, crate::tether::TetherError> {
-    let omega = fluid.omega;
-    let rho = setup.dynamics.water_density;
-    let a = setup.dynamics.amplitude;
-    let nm = flow.scatter[0].len();
-    let s0 = StringResponse::new(&setup.tether, omega, rd[0], nm)?;
-    let s1 = StringResponse::new(&setup.tether, omega, rd[1], nm)?;
-    let strings = [s0, s1];
-    let zero = C64::new(0.0, 0.0);
-    let one = C64::new(1.0, 0.0);
-    // Everything is linear in A and S at fixed Rd: solve each tether for the
-    // scattering flow per unit A (S = 0) and for unit surge, then combine.
-    let d_sc = [strings[0].solve(&flow.scatter[0], zero), strings[1].solve(&flow.scatter[1], zero)];
-    let d_rad = [strings[0].solve(&flow.radiation[0], one), strings[1].solve(&flow.radiation[1], one)];
-    let f0 = [strings[0].load(&flow.scatter[0], &d_sc[0]), strings[1].load(&flow.scatter[1], &d_sc[1])];
-    let f1 = [strings[0].load(&flow.radiation[0], &d_rad[0]), strings[1].load(&flow.radiation[1], &d_rad[1])];
-    let lhs = setup.surge_operator(fluid) - f1[0] - f1[1];
-    let surge = (fluid.excitation * rho + f0[0] + f0[1]) * a / lhs;
-    let combine = |j: usize| -> (Vec<C64>, Deflection) {
-        let flow_j = flow.total(j, a, surge);
-        let alpha = d_sc[j].alpha.iter().zip(&d_rad[j].alpha).map(|(s, r)| s * a + r * surge).collect();
-        let defl = Deflection {
-            alpha,
-            top: surge,
-            zp_bottom: d_sc[j].zp_bottom * a + d_rad[j].zp_bottom * surge,
-            zp_top: d_sc[j].zp_top * a + d_rad[j].zp_top * surge,
-        };
-        (flow_j, defl)
-    };
-    let (fl0, de0) = combine(0);
-    let (fl1, de1) = combine(1);
-    let flows = [fl0, fl1];
-    let d = [de0, de1];
-    let loads = [f0[0] * a + f1[0] * surge, f0[1] * a + f1[1] * surge];
-    Ok(Coupled { surge, strings, flow: flows, deflections: d, loads })
-}
-
-/// Platform response without tether loads (Lee & Lee's model with the
-/// elastic K*): `S = A F_exc / (K* - σ²M - F_rad)`.
-pub fn surge_without_drag(fluid: &FluidSolution, setup: &DynamicSetup) -> C64 {
-    let rho = setup.dynamics.water_density;
-    fluid.excitation * (rho * setup.dynamics.amplitude) / setup.surge_operator(fluid)
-}
-
 /// What one evaluation of the drag map reports besides Rd'.
 #[derive(Clone, Copy)]
 struct Eval {
@@ -322,6 +200,10 @@ struct Iteration {
     jacobian: Option<DragJacobian>,
 }
 
+/// One evaluation of a drag map: Rd → (G(Rd), what the evaluation
+/// reports), `Ok(None)` when its tables do not hold at this Rd.
+type DragMap<'a> = dyn FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError> + 'a;
+
 /// `Ok(None)` when the map declined (prepared tables out of their range).
 type Iterated = Result<Option<Iteration>, TetherError>;
 
@@ -330,14 +212,14 @@ type Iterated = Result<Option<Iteration>, TetherError>;
 /// Jacobian estimate of the previous solve at this period. `map` gives
 /// G(Rd) with what the evaluation reports, `Ok(None)` when its tables do
 /// not hold at this Rd.
-fn drag_iteration(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, map: &mut dyn FnMut([f64; 2]) -> Result<Option<([f64; 2], Eval)>, TetherError>) -> Iterated {
+fn drag_iteration(setup: &DynamicSetup, start: Option<[f64; 2]>, jacobian: Option<DragJacobian>, stages: Stages, map: &mut DragMap) -> Iterated {
     let cd = setup.dynamics.cd;
     let problem = Problem {
         start: if cd == 0.0 { Some([0.0; 2]) } else { start },
         jacobian: if cd == 0.0 { None } else { jacobian },
         scale: setup.dynamics.diameter,
         nudge: cd > 0.0,
-        stages: Stages::default(),
+        stages,
     };
     // What each evaluation reported, by evaluation number.
     let mut evals: Vec<Option<Eval>> = Vec::with_capacity(16);
@@ -460,7 +342,7 @@ pub fn layer_grid(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid
 
 /// A solve of one period on a given grid from a start (the re-solve of
 /// [`with_resolved_layers`]).
-type Resolver = fn(&FluidSolution, &DynamicSetup, &TetherGrid, Option<[f64; 2]>) -> PointResponse;
+type Resolver = fn(&FluidSolution, &DynamicSetup, &TetherGrid, Option<[f64; 2]>, Stages) -> PointResponse;
 
 /// Re-solves a converged point on a grid refined (from `grid`) for the end
 /// layers of its converged Rd, until the refined grid for the new Rd is the
@@ -468,7 +350,7 @@ type Resolver = fn(&FluidSolution, &DynamicSetup, &TetherGrid, Option<[f64; 2]>)
 /// point on `layer_grid(grid, rd)`. `fluid` holds the whole gap flow.
 /// `solve` re-solves on the refined grid: [`respond_tabulated`] for the
 /// response path, the direct sum for [`respond_reference`].
-fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, solve: Resolver, mut p: PointResponse) -> PointResponse {
+fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, (solve, stages): (Resolver, Stages), mut p: PointResponse) -> PointResponse {
     let mut used: Option<TetherGrid> = None;
     for _ in 0..6 {
         if !p.converged() {
@@ -483,7 +365,7 @@ fn with_resolved_layers(fluid: &FluidSolution, setup: &DynamicSetup, grid: &Teth
         if same {
             return p;
         }
-        p = solve(fluid, setup, next.as_ref().unwrap_or(grid), Some(p.rd));
+        p = solve(fluid, setup, next.as_ref().unwrap_or(grid), Some(p.rd), stages);
         used = next;
     }
     p
@@ -507,6 +389,9 @@ pub struct Reuse<'a> {
     /// period ([`PointResponse::jacobian`]); the fixed point (and its
     /// tolerance) is the same with or without it, only the evaluations differ.
     pub jacobian: Option<DragJacobian>,
+    /// The fixed point's stages (all by default; switched off only to
+    /// measure what each earns, examples/fixed_point_stages.rs).
+    pub stages: Stages,
 }
 
 /// The response at one period: the drag fixed point on tether tables
@@ -530,22 +415,22 @@ pub fn respond_with(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGr
     };
     let Some(tables) = reuse.tables else {
         let f = whole();
-        return with_resolved_layers(&f, setup, grid, respond_tabulated, respond_tabulated(&f, setup, grid, reuse.start));
+        return with_resolved_layers(&f, setup, grid, (respond_tabulated, reuse.stages), respond_tabulated(&f, setup, grid, reuse.start, reuse.stages));
     };
     let out = no_drag_response(fluid, setup);
     let start = reuse.start.or_else(|| no_drag_start_prepared(fluid, setup, tables, grid));
-    match drag_iteration(setup, start, reuse.jacobian, &mut |rd| prepared_map(fluid, setup, tables, grid, rd)) {
+    match drag_iteration(setup, start, reuse.jacobian, reuse.stages, &mut |rd| prepared_map(fluid, setup, tables, grid, rd)) {
         Ok(Some(it)) => {
             let p = finish(fluid, setup, out, it);
             if !p.converged() || layer_grid(fluid, setup, grid, p.rd).is_none() {
                 return p;
             }
             let f = whole();
-            with_resolved_layers(&f, setup, grid, respond_tabulated, p)
+            with_resolved_layers(&f, setup, grid, (respond_tabulated, reuse.stages), p)
         }
         Ok(None) => {
             let f = whole();
-            with_resolved_layers(&f, setup, grid, respond_tabulated, respond_tabulated(&f, setup, grid, start))
+            with_resolved_layers(&f, setup, grid, (respond_tabulated, reuse.stages), respond_tabulated(&f, setup, grid, start, reuse.stages))
         }
         Err(_) => out,
     }
@@ -570,7 +455,7 @@ fn low_modes_for(a: C64, length: f64) -> usize {
 /// iteration's Rd carries a beyond them; at most all the modes, where the
 /// tables have no tail and the expansion always holds), so a drag
 /// evaluation costs nodes × (L + tail) instead of nodes × modes.
-fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
+fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>, stages: Stages) -> PointResponse {
     let modes = fluid.gap_modes().min(grid.modes);
     let mut low = LOW_MODES;
     for r in start.unwrap_or([0.0; 2]) {
@@ -582,7 +467,7 @@ fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherG
     loop {
         let tables = PreparedTethers::with_low_modes(fluid, setup.dynamics.inset, grid, low.min(modes));
         let start = start.or_else(|| no_drag_start_prepared(fluid, setup, &tables, grid));
-        let declined = match drag_iteration(setup, start, None, &mut |rd| prepared_map(fluid, setup, &tables, grid, rd)) {
+        let declined = match drag_iteration(setup, start, None, stages, &mut |rd| prepared_map(fluid, setup, &tables, grid, rd)) {
             Ok(Some(it)) => return finish(fluid, setup, out, it),
             Ok(None) => true,
             Err(_) => false,
@@ -598,25 +483,17 @@ fn respond_tabulated(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherG
 /// ([`coupled_at`]): the slow reference the tests hold [`respond_with`] to.
 #[doc(hidden)]
 pub fn respond_reference(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
-    fn direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>) -> PointResponse {
+    fn direct(fluid: &FluidSolution, setup: &DynamicSetup, grid: &TetherGrid, start: Option<[f64; 2]>, stages: Stages) -> PointResponse {
         let flow = TetherFlow::new(fluid, setup);
         let out = no_drag_response(fluid, setup);
         let start = start.or_else(|| no_drag_start(fluid, setup, grid));
-        match drag_iteration(setup, start, None, &mut |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
+        match drag_iteration(setup, start, None, stages, &mut |rd| lorentz_map(fluid, setup, &flow, grid, rd).map(Some)) {
             Ok(Some(it)) => finish(fluid, setup, out, it),
             _ => out,
         }
     }
-    with_resolved_layers(fluid, setup, grid, direct, direct(fluid, setup, grid, start))
-}
-
-/// Tether deflection Z_j(z) (m, complex) at heights `z` (m, -h ≤ z ≤ -d) for
-/// the converged response `point`; `tether` is 0 (x = -b + ε) or 1 (x = b - ε).
-pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &PointResponse, tether: usize, z: &[f64]) -> Result<Vec<C64>, crate::tether::TetherError> {
-    let flow = TetherFlow::new(fluid, setup);
-    let c = coupled_at(fluid, setup, &flow, point.rd)?;
-    let h = setup.geometry.depth;
-    Ok(z.iter().map(|&zz| c.strings[tether].deflection_at(&c.deflections[tether], zz + h)).collect())
+    let stages = Stages::default();
+    with_resolved_layers(fluid, setup, grid, (direct, stages), direct(fluid, setup, grid, start, stages))
 }
 
 /// The fixed point ([`crate::fixed_point`], the drag's tolerances, budget
@@ -626,7 +503,7 @@ pub fn tether_profile(fluid: &FluidSolution, setup: &DynamicSetup, point: &Point
 /// the reported point, the map evaluations used and the outcome.
 pub fn iterate_drag_map(setup: &DynamicSetup, start: Option<[f64; 2]>, mut map: impl FnMut([f64; 2]) -> Result<[f64; 2], TetherError>) -> Result<([f64; 2], usize, DragOutcome), TetherError> {
     let zero = C64::new(0.0, 0.0);
-    let it = drag_iteration(setup, start, None, &mut |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
+    let it = drag_iteration(setup, start, None, Stages::default(), &mut |x| map(x).map(|g| Some((g, Eval { surge: zero, loads: [zero; 2] }))))?;
     match it {
         Some(it) => Ok((it.rd, it.evaluations, it.outcome)),
         None => Err(TetherError::StringResonance { omega: 0.0 }),

@@ -3,7 +3,8 @@
 //! Conventions (docs/model.md): time factor `e^{-iσt}`, z up from the still water
 //! line, seabed at z = -h. σ in rad/s, wavenumbers in 1/m, lengths in m.
 //!
-//! * Propagating root k > 0 of `σ² = g k tanh(kh)`.
+//! * Propagating root k > 0 of `σ² = g k tanh(kh)`, and its inverse σ(k)
+//!   ([`omega_of_k`]).
 //! * Evanescent roots K_n, n = 2..N, of `σ² = -g K_n tan(K_n h)` with
 //!   `(n - 3/2)π < K_n h < (n - 1)π`, found as the offset ε = (n-1)π - K_n h
 //!   solving `ε = atan(νh/((n-1)π - ε))` (ν = σ²/g) by safeguarded Newton
@@ -16,7 +17,30 @@
 //! and `Z̃_n = cos K_n(z+h)` for n ≥ 2 (not divided by cos K_n h, which tends
 //! to 0 as σ → ∞). Gap modes are `Y_m = cos λ_m(z+h)`, `λ_m = (m-1)π/(h-d)`.
 //!
+//! * Chebyshev–Lobatto nodes on an interval ([`chebyshev_lobatto`]), the
+//!   samples of the frequency fits.
+//!
 //! Failure modes: none for finite positive σ, h, g; callers validate inputs.
+
+/// σ (rad/s) of the propagating wavenumber k (1/m): `σ = √(g k tanh kh)`,
+/// the inverse of [`propagating_wavenumber`].
+pub fn omega_of_k(k: f64, depth: f64, gravity: f64) -> f64 {
+    (gravity * k * (k * depth).tanh()).sqrt()
+}
+
+/// Chebyshev–Lobatto points of degree `n` (≥ 1) on [lo, hi],
+/// `x_j = mid + half cos(πj/n)`, j = 0..=n: from `hi` down to `lo`, the
+/// ends exact.
+pub fn chebyshev_lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+    (0..=n)
+        .map(|j| match j {
+            0 => hi,
+            _ if j == n => lo,
+            _ => mid + half * (std::f64::consts::PI * j as f64 / n as f64).cos(),
+        })
+        .collect()
+}
 
 /// Propagating wavenumber k (1/m) solving `σ² = g k tanh(kh)`.
 pub fn propagating_wavenumber(omega: f64, depth: f64, gravity: f64) -> f64 {
@@ -273,5 +297,39 @@ pub fn gap_norm(m: usize, gap_length: f64) -> f64 {
         gap_length
     } else {
         0.5 * gap_length
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// σ(k(σ)) = σ to round-off from shallow to deep water (two independent
+    /// paths: a closed form and a root finder).
+    #[test]
+    fn omega_of_k_inverts_the_dispersion_root() {
+        let mut worst = 0.0f64;
+        for &h in &[0.3, 20.0, 3000.0] {
+            for &omega in &[0.1, 0.7, 3.1, 12.0] {
+                let k = propagating_wavenumber(omega, h, 9.81);
+                worst = worst.max((omega_of_k(k, h, 9.81) - omega).abs() / omega);
+            }
+        }
+        eprintln!("worst relative error of σ(k(σ)): {worst:.2e}");
+        assert!(worst < 3e-15, "{worst:e}");
+    }
+
+    /// The nodes are the extrema of T_n: cos(n acos(t)) = ±1 alternately.
+    #[test]
+    fn lobatto_nodes_are_the_extrema_of_the_chebyshev_polynomial() {
+        let n = 9;
+        let x = chebyshev_lobatto(2.0, 6.0, n);
+        assert_eq!((x[0], x[n]), (6.0, 2.0));
+        for (j, v) in x.iter().enumerate() {
+            let t = (v - 4.0) / 2.0;
+            let tn = (n as f64 * t.clamp(-1.0, 1.0).acos()).cos();
+            let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+            assert!((tn - sign).abs() < 1e-13, "j = {j}: T_n = {tn}");
+        }
     }
 }

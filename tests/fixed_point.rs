@@ -6,10 +6,12 @@
 //! equal plain relaxation run to convergence.
 use tlp_surge::fixed_point::{solve, Failure, MapError, Outcome, Problem, Stages, TOLERANCE};
 use tlp_surge::fluid::FluidSolution;
-use tlp_surge::inputs::Inputs;
-use tlp_surge::params::{Dynamics, Geometry};
 use tlp_surge::platform::{coupled_at, no_drag_start, DynamicSetup, TetherFlow};
 use tlp_surge::tether::{TetherError, TetherGrid};
+
+#[path = "common/regression.rs"]
+mod regression;
+use regression::regression_set;
 
 fn problem(start: [f64; 2], scale: f64) -> Problem {
     Problem { start: Some(start), jacobian: None, scale, nudge: false, stages: Stages::default() }
@@ -135,89 +137,6 @@ fn relaxed(map: &mut impl FnMut([f64; 2]) -> Result<[f64; 2], MapError<TetherErr
         x = [(x[0] + w * (g[0] - x[0])).max(0.0), (x[1] + w * (g[1] - x[1])).max(0.0)];
     }
     None
-}
-
-/// splitmix64: the fixed-seed draws of tests/robust.rs.
-struct Draw(u64);
-impl Draw {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn log(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
-    }
-}
-
-/// tests/robust.rs `extreme_inputs` (plain matching, three periods each).
-fn extreme_inputs(seed: u64, count: usize) -> Vec<Inputs> {
-    let mut r = Draw(seed);
-    let mut out = Vec::new();
-    while out.len() < count {
-        let depth = r.log(0.3, 3000.0);
-        let draft = depth * r.uniform(0.001, 0.999);
-        let half_width = r.log(1e-3, 300.0);
-        let materials = ["nylon", "polyethylene", "gfrp"];
-        let mut ts: Vec<f64> = (0..3).map(|_| r.log(0.2, 200.0)).collect();
-        ts.sort_by(f64::total_cmp);
-        let inp = Inputs {
-            method: "plain".into(),
-            modes: (r.uniform(1.0, 30.0)).floor(),
-            depth,
-            draft,
-            half_width,
-            mass: 2.0 * 1025.0 * half_width * draft * r.uniform(0.001, 0.999),
-            amplitude: r.log(1e-4, 10.0),
-            material: materials[(r.unit() * 3.0) as usize % 3].into(),
-            diameter: r.log(3e-4, 1.0),
-            cd: r.uniform(0.0, 10.0),
-            cm: r.uniform(0.0, 5.0),
-            damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
-            inset: half_width * r.log(1e-3, 0.99),
-            periods: Some(ts),
-            ..Inputs::default()
-        };
-        if inp.resolve().is_ok() {
-            out.push(inp);
-        }
-    }
-    out
-}
-
-/// The regression set: issue 9's example (tests/robust.rs), the heavy
-/// damping cases of tests/platform.rs, and extreme draws (tests/robust.rs).
-fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
-    let example = Inputs {
-        method: "plain".into(),
-        modes: 15.0,
-        depth: 407.04,
-        draft: 0.86606,
-        half_width: 0.103845,
-        mass: 39.6801,
-        amplitude: 0.0554017,
-        diameter: 0.392165,
-        cd: 4.31094,
-        cm: 4.33736,
-        damping: 7113.64,
-        inset: 0.00123136,
-        periods: Some(vec![6.5463]),
-        ..Inputs::default()
-    };
-    let plain15 = Inputs { method: "plain".into(), modes: 15.0, ..Inputs::default() };
-    let mut inputs = vec![example, Inputs { damping: 2e4, periods: Some(vec![2.0, 9.5]), ..plain15.clone() }, Inputs { damping: 2e6, periods: Some(vec![5.0, 16.0]), ..plain15 }];
-    inputs.extend(extreme_inputs(9, 60));
-    let mut out = Vec::new();
-    for inp in inputs {
-        let (g, d, periods) = inp.resolve().unwrap();
-        out.extend(periods.into_iter().map(|t| (g, d, t)));
-    }
-    out
 }
 
 /// On the drag map of every regression point the solver converges (but at

@@ -251,7 +251,7 @@ fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
             let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d0.inset);
             let tables = PreparedTethers::new(&f, d0.inset, &grid);
             let modes = f.gap_modes();
-            let on_tables = |setup: &DynamicSetup, start, jacobian| respond_with(&f, setup, &grid, Reuse { tables: Some(&tables), modes: Some(modes), start, jacobian });
+            let on_tables = |setup: &DynamicSetup, start, jacobian| respond_with(&f, setup, &grid, Reuse { tables: Some(&tables), modes: Some(modes), start, jacobian, ..Reuse::default() });
             let first = on_tables(&DynamicSetup::new(&g, &d0), None, None);
             assert!(first.converged());
             let jac = first.jacobian.expect("a converged solve learns a Jacobian");
@@ -313,7 +313,7 @@ fn cases() -> Vec<(String, Inputs, f64)> {
         ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
         // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
         ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
-        // Issue 9's small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        // The smallest body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
         ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
         ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
         // Plain matching with few modes at a small inset (ripple ≈ flow).
