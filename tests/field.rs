@@ -348,3 +348,34 @@ fn at_a_string_resonance_the_missing_fields_are_null_and_the_status_says_why() {
     assert_eq!(f.no_drag.status, "converged");
     assert!(f.no_drag.tether1.is_some());
 }
+
+/// Profile, field and curve share one solution at a period
+/// (`Solver::solution_at`): after a curve, the profile's |S| and the
+/// field's S and Rd at a period of the curve are the curve's, bit for bit,
+/// on an exact and on an interpolated (200-period) Galerkin sweep and on
+/// plain matching; with other dynamics the profile re-solves that period.
+#[test]
+fn profile_and_field_are_the_curves_solution_bit_for_bit() {
+    let long = tlp_surge::params::period_range(2.0, 20.0, 200).unwrap();
+    for (g, periods) in [(galerkin(), vec![5.0, 9.5, 12.0]), (galerkin(), long), (plain(15), vec![4.0, 9.5])] {
+        let d = Dynamics::default();
+        let mut s = Solver::new();
+        s.curve(&g, &d, &periods).unwrap();
+        let i = periods.len() / 2;
+        let t = periods[i];
+        let p = s.last_responses()[i].clone();
+        let profile = s.profile(&g, &d, &periods, t, 20).unwrap();
+        assert_eq!(profile.surge.to_bits(), p.surge.norm().to_bits(), "{:?} T={t}: profile |S|", g.method);
+        let f = s.field(&g, &d, &periods, t, &FieldRequest::default()).unwrap();
+        let surge = f.drag.surge.unwrap();
+        assert_eq!((surge.re.to_bits(), surge.im.to_bits()), (p.surge.re.to_bits(), p.surge.im.to_bits()), "{:?} T={t}: field S", g.method);
+        assert_eq!(f.drag.rd.unwrap().map(f64::to_bits), p.rd.map(f64::to_bits), "{:?} T={t}: field Rd", g.method);
+        // Other dynamics than the last curve's: the period is solved again.
+        let heavier = Dynamics { mass: d.mass * 1.2, ..d };
+        let other = s.profile(&g, &heavier, &periods, t, 20).unwrap();
+        let fresh = Solver::new().profile(&g, &heavier, &periods, t, 20).unwrap();
+        let diff = (other.surge - fresh.surge).abs() / fresh.surge;
+        eprintln!("{:?} T={t}: profile with other dynamics vs a fresh Solver: {diff:.2e}", g.method);
+        assert!(other.surge != profile.surge && diff < 1e-12, "{} vs {}", other.surge, fresh.surge);
+    }
+}
