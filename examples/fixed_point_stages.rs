@@ -5,7 +5,8 @@
 //! (2) cold solves of the regression set of extreme inputs and (3) of the
 //! points the ray search was built for. A stage off that leaves points
 //! unconverged is counted in `failed`.
-//! `cargo run --profile ci --example fixed_point_stages`.
+//! `cargo run --profile ci --example fixed_point_stages [VARIANT...]`
+//! (variants by their number 0-4, all by default).
 #[path = "../tests/common/regression.rs"]
 mod regression;
 
@@ -89,7 +90,11 @@ fn main() {
     ];
     println!("| stages | slider drag: evals/period (failed) | {} extreme points, cold | {} ray points, cold |", extreme.len(), ray.len());
     println!("|---|---|---|---|");
-    for (name, stages) in variants {
+    let chosen: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    for (k, (name, stages)) in variants.into_iter().enumerate() {
+        if !chosen.is_empty() && !chosen.contains(&k) {
+            continue;
+        }
         let s = slider_drag(&base, &g, stages);
         let e = cold(&extreme, stages);
         let r = cold(&ray, stages);

@@ -186,14 +186,22 @@ fn converges_on_the_regression_set_and_equals_relaxation() {
 
 /// The points where the 2-D iteration stalls on the flank of a damped
 /// string resonance (tests/robust.rs): the solver converges on their drag
-/// map (Galerkin fluid, the Solver's gap modes) to the tolerance, after the
-/// ray search where stages 1-3 give up, and its point is a fixed point of
-/// the map.
+/// map to the tolerance, after the ray search where stages 1-3 give up,
+/// and its point is a fixed point of the map. Here on the direct map of
+/// the points with at most 100 gap modes (the plain N = 7 one; the
+/// Galerkin ones hold 1200, which take minutes on the direct map: they are
+/// solved through the Solver in tests/robust.rs).
 #[test]
 fn converges_where_the_iteration_stalls() {
+    let mut solved = 0;
     for (g, d, t) in ray_cases() {
         let mut f = tlp_surge::sweep::Solver::new().fluid(&g, &[t]).unwrap()[0].clone();
         f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        if f.gap_modes() > 100 {
+            eprintln!("T = {t} s: {} gap modes, left to tests/robust.rs", f.gap_modes());
+            continue;
+        }
+        solved += 1;
         let setup = DynamicSetup::new(&g, &d);
         let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
         let mut map = drag_map(&f, &setup, &grid);
@@ -206,4 +214,5 @@ fn converges_where_the_iteration_stalls() {
         assert!(converged(&fp.outcome), "T = {t} s: {:?}", fp.outcome);
         assert!(res <= 2.0 * TOLERANCE || matches!(fp.outcome, Outcome::Converged { residual } if residual <= 1e-10 && res <= 1e-10), "T = {t} s: {res:e}");
     }
+    assert!(solved >= 1, "{solved} points solved");
 }
