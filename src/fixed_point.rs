@@ -25,10 +25,27 @@
 //!    iterate, each sign change bracketed by bisection and polished by the
 //!    same Newton steps ([`RAY_EVALUATIONS`] evaluations more).
 //!
-//! What each stage earns, in map evaluations per period (drag map of the
-//! response curve, `examples/fixed_point_stages.rs`, each stage switched off
-//! alone by [`Stages`]; the fixed point is the same in every run):
-//! STAGE_TABLE
+//! What each stage earns, in map evaluations per period
+//! (`examples/fixed_point_stages.rs`, each stage switched off alone by
+//! [`Stages`], in brackets the points left unconverged): a mass-slider drag
+//! of 40 steps on the 200-period base-case curve (warm starts, carried
+//! Jacobians, the curve's tables), cold solves of the 185 points of the
+//! regression set of extreme inputs, and of the 7 points where the 2-D
+//! iteration stalls on the flank of a damped string resonance.
+//!
+//! | stages            | slider drag | 185 extreme | 7 stalled   |
+//! |-------------------|-------------|-------------|-------------|
+//! | all               | 2.05 (0)    | 2.68 (0)    | 524.4 (0)   |
+//! | no quasi-Newton 1 | 2.25 (0)    | 2.68 (0)    | 524.4 (0)   |
+//! | no Anderson 2     | 2.05 (0)    | 3.96 (0)    | 527.6 (0)   |
+//! | no Newton 3       | 2.05 (0)    | 2.68 (0)    | 524.4 (0)   |
+//! | no ray search 4   | 2.05 (0)    | 2.68 (0)    | 431.4 (6)   |
+//!
+//! Stage 1 saves 9 % of the slider drag's evaluations, stage 2 32 % of the
+//! cold ones, stage 4 is the only one that converges the stalled points.
+//! Stage 3 fires on none of these sets; it stays for maps whose relaxation
+//! diverges outright (tests/fixed_point.rs: an expansive map, NEWTON_NOTE),
+//! and its Newton steps are the ray search's polish.
 //!
 //! Failure modes: the map fails at the start ([`Failure::Map`]) or gives a
 //! non-finite image there ([`Failure::NonFinite`]); the map declines an

@@ -65,6 +65,10 @@ fn finds_the_fixed_point_of_an_expansive_map() {
         assert!(converged(&fp.outcome), "{stages:?}: {:?} at {:?}", fp.outcome, fp.x);
         assert!(err < 2e-13, "{:?}: {err:e}", fp.x);
     }
+    // Without stage 3 the ray search (stage 4) finds it, at many more evaluations.
+    let mut map = |x: [f64; 2]| -> Result<[f64; 2], MapError<()>> { Ok(map_at(x)) };
+    let no_newton = solve(&Problem { stages: Stages { newton: false, ..Stages::default() }, ..problem([0.9, 1.6], 1.0) }, &mut map).unwrap();
+    eprintln!("expansive without Newton: {:?} after {} evaluations", no_newton.outcome, no_newton.evaluations);
     // Plain relaxation alone cannot: the iteration gives up, honestly.
     let mut map = |x: [f64; 2]| -> Result<[f64; 2], MapError<()>> { Ok(map_at(x)) };
     let none = Stages { secant: false, anderson: false, newton: false, ray: false };

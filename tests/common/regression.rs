@@ -2,7 +2,10 @@
 //! tests/fixed_point.rs and examples/fixed_point_stages.rs: the example of
 //! tests/robust.rs (`issue_example`), the points its ray search was built
 //! for, the extreme draws of tests/robust.rs (same generator, same
-//! seed), the heavy-damping cases of tests/platform.rs.
+//! seed), the heavy-damping cases of tests/platform.rs; and the case list
+//! of tests/quadrature.rs.
+// Each includer uses a part of the sets.
+#![allow(dead_code)]
 use tlp_surge::inputs::Inputs;
 use tlp_surge::params::{Dynamics, Geometry};
 
@@ -21,6 +24,9 @@ impl Draw {
     }
     fn log(&mut self, lo: f64, hi: f64) -> f64 {
         (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
+    }
+    fn lin(&mut self, lo: f64, hi: f64) -> f64 {
+        self.uniform(lo, hi)
     }
 }
 
@@ -110,4 +116,74 @@ pub fn ray_cases() -> Vec<(Geometry, Dynamics, f64)> {
             (g, d, t)
         })
         .collect()
+}
+
+/// The cases of tests/quadrature.rs: named corners of the input ranges,
+/// then fixed-seed draws, (name, inputs, period).
+pub fn quadrature_cases() -> Vec<(String, Inputs, f64)> {
+    let plain = |n: f64, inp: Inputs| Inputs { method: "plain".into(), modes: n, ..inp };
+    let base = Inputs::default;
+    let mut out: Vec<(String, Inputs, f64)> = vec![
+        // The base case (Galerkin, 1146 modes, smooth grid), short and long.
+        ("base".into(), base(), 0.8),
+        ("base".into(), base(), 8.0),
+        ("base".into(), base(), 60.0),
+        // ε = 0.99 b (29 modes) and ε = 1e-3 b (the 1200-mode cap, modes
+        // that do not resolve ε: r = e^{-λ_max ε} ≈ 0.45).
+        ("ε = 0.99 b".into(), Inputs { inset: 3.96, ..base() }, 2.5),
+        ("ε = 1e-3 b".into(), Inputs { inset: 0.004, ..base() }, 8.0),
+        // The cap with a resolved inset (r = 2e-4).
+        ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
+        // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
+        ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
+        // The smallest body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
+        ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
+        // Plain matching with few modes at a small inset (ripple ≈ flow).
+        ("N = 100, ε = 0.02 m".into(), plain(100.0, Inputs { inset: 0.02, ..base() }), 8.0),
+        ("N = 15".into(), plain(15.0, base()), 2.0),
+        // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
+        ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
+        // Plain at 2000 modes (the most), ε = 1e-3 b in the base geometry
+        // (r ≈ 0.4): the ripple rule's grid is past the mode table, whose
+        // higher rows are evaluated on the fly (3e-6 when the grid stopped
+        // at the table).
+        ("N = 2000, ε = 1e-3 b".into(), plain(2000.0, Inputs { inset: 0.004, ..base() }), 8.0),
+        // Soft, thin, heavily dragged tethers in deep water (end layers).
+        ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
+    ];
+    let materials = ["nylon", "polyethylene", "gfrp"];
+    let mut r = Draw(0x5eed_0009);
+    let mut i = 0usize;
+    while out.iter().filter(|c| c.0.starts_with("draw")).count() < 20 {
+        i += 1;
+        let depth = r.log(2.0, 3000.0);
+        let draft = depth * r.lin(0.02, 0.5);
+        let half_width = r.log(0.005, 50.0);
+        let inset = half_width * r.log(1e-3, 0.99);
+        let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
+        let galerkin = i.is_multiple_of(2);
+        let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
+        let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
+        let inp = Inputs {
+            depth,
+            draft,
+            half_width,
+            inset,
+            mass,
+            method: if galerkin { "galerkin" } else { "plain" }.into(),
+            modes,
+            material: materials[i % 3].into(),
+            diameter: r.log(0.005, 0.3),
+            cd: r.lin(0.3, 5.0),
+            damping,
+            amplitude: r.log(0.01, 2.0),
+            ..base()
+        };
+        let period = r.log(0.8, 60.0);
+        if inp.resolve().is_ok() {
+            out.push((format!("draw {i}"), inp, period));
+        }
+    }
+    out
 }
