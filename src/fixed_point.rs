@@ -44,7 +44,8 @@
 //! Stage 1 saves 9 % of the slider drag's evaluations, stage 2 32 % of the
 //! cold ones, stage 4 is the only one that converges the stalled points.
 //! Stage 3 fires on none of these sets; it stays for maps whose relaxation
-//! diverges outright (tests/fixed_point.rs: an expansive map, NEWTON_NOTE),
+//! diverges outright (tests/fixed_point.rs: an expansive map, 24 evaluations
+//! with it, 918 through the ray search without),
 //! and its Newton steps are the ray search's polish.
 //!
 //! Failure modes: the map fails at the start ([`Failure::Map`]) or gives a
