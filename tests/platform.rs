@@ -3,7 +3,10 @@
 //! superposition == (4N+1) system, limits, and the paper's trends.
 mod common;
 use common::*;
+#[path = "common/regression.rs"]
+mod regression;
 use tlp_surge::monolithic;
+use tlp_surge::inputs::Inputs;
 use tlp_surge::params::{material, Dynamics};
 use tlp_surge::platform::*;
 use tlp_surge::tether::TetherGrid;
@@ -57,22 +60,33 @@ fn energy_identity_with_drag() {
     }
 }
 
+/// The solver's Rd is a fixed point of the drag map evaluated
+/// independently of the response path: the coupled solution at fixed Rd by
+/// the direct sum over all modes ([`coupled_at`], not the prepared tables
+/// the path iterates on) and the Lorentz integral node by node
+/// (`lorentz_rd_direct`, not the decays and mode table of `lorentz_rd`), on
+/// the grid the solver ended on (`for_inset`, refined for the end layers).
 #[test]
 fn drag_coefficients_are_a_true_fixed_point() {
     let g = geometry(20.0, 2.0, 4.0, 15);
     let d = nylon();
+    let mut worst = (0.0f64, 0.0f64);
     for &t in &[3.0, 8.0, 9.5, 15.0] {
         let (f, p) = point(&g, &d, t);
+        assert!(p.converged(), "T={t}: {:?}", p.status);
         let setup = DynamicSetup::new(&g, &d);
-        let flow = TetherFlow::new(&f, &setup);
-        let c = coupled_at(&f, &setup, &flow, p.rd).unwrap();
-        let grid = TetherGrid::new(g.gap(), f.gap_modes());
-        for j in 0..2 {
-            let again = c.strings[j].lorentz_rd(d.cd, &grid, &c.flow[j], &c.deflections[j]);
-            assert!(rel(again, p.rd[j]) < 1e-11, "T={t} tether {j}: {again} vs {}", p.rd[j]);
-        }
-        assert!((c.surge - p.surge).norm() < 1e-14 * p.surge.norm());
+        let base = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
+        let grid = layer_grid(&f, &setup, &base, p.rd).unwrap_or(base);
+        let c = coupled_at(&f, &setup, &TetherFlow::new(&f, &setup), p.rd).unwrap();
+        let image = [0, 1].map(|j| c.strings[j].lorentz_rd_direct(d.cd, &grid, &c.flow[j], &c.deflections[j]));
+        let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / image[0].max(image[1]);
+        let ds = (c.surge - p.surge).norm() / p.surge.norm();
+        eprintln!("T={t}: residual in the independent map {res:.2e}, |ΔS|/|S| {ds:.2e}");
+        worst = (worst.0.max(res), worst.1.max(ds));
+        assert!(res < 1.5e-12, "T={t}: Rd {:?}, independent image {image:?}: {res:e}", p.rd);
+        assert!(ds < 1e-15, "T={t}: S {} vs {}: {ds:e}", c.surge, p.surge);
     }
+    eprintln!("worst: residual {:.2e}, |ΔS|/|S| {:.2e}", worst.0, worst.1);
 }
 
 #[test]
@@ -211,8 +225,8 @@ fn prepared_fast_path_equals_the_direct_path() {
                 let fs = tlp_surge::tether::prepared::FastString::new(&setup.tether, f.omega, 0.0, &tables.flows[0][0]).unwrap();
                 assert!(fs.is_none(), "expansion should be refused at T={t}");
             }
-            let fast = respond_prepared(&f, &setup, &grid, &tables, None);
-            let direct = respond(&f, &setup, &grid, None);
+            let fast = respond_with(&f, &setup, &grid, Reuse { tables: Some(&tables), ..Reuse::default() });
+            let direct = respond_reference(&f, &setup, &grid, None);
             assert!(fast.converged() && direct.converged());
             assert!((fast.surge - direct.surge).norm() < 1e-10 * direct.surge.norm(), "{:?} T={t}: {} vs {}", g.method, fast.surge, direct.surge);
             assert!(rel(fast.rd[0], direct.rd[0]) < 1e-10 && rel(fast.rd[1], direct.rd[1]) < 1e-10, "Rd {:?} vs {:?}", fast.rd, direct.rd);
@@ -239,15 +253,16 @@ fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
             let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d0.inset);
             let tables = PreparedTethers::new(&f, d0.inset, &grid);
             let modes = f.gap_modes();
-            let first = respond_prepared(&f, &DynamicSetup::new(&g, &d0), &grid, &tables, None);
+            let on_tables = |setup: &DynamicSetup, start, jacobian| respond_with(&f, setup, &grid, Reuse { tables: Some(&tables), modes: Some(modes), start, jacobian, ..Reuse::default() });
+            let first = on_tables(&DynamicSetup::new(&g, &d0), None, None);
             assert!(first.converged());
             let jac = first.jacobian.expect("a converged solve learns a Jacobian");
             assert!(jac.iter().flatten().all(|v| v.is_finite()));
             let setup = DynamicSetup::new(&g, &d1);
-            let cold = respond_prepared(&f, &setup, &grid, &tables, None);
-            let plain = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), None);
-            let carried = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some(jac));
-            let wrong = respond_prepared_warm(&f, modes, &setup, &grid, &tables, Some(first.rd), Some([[0.9, -0.5], [0.7, 0.8]]));
+            let cold = on_tables(&setup, None, None);
+            let plain = on_tables(&setup, Some(first.rd), None);
+            let carried = on_tables(&setup, Some(first.rd), Some(jac));
+            let wrong = on_tables(&setup, Some(first.rd), Some([[0.9, -0.5], [0.7, 0.8]]));
             for (name, p) in [("plain warm", &plain), ("carried", &carried), ("wrong", &wrong)] {
                 assert!(p.converged(), "{name} T={t}");
                 for j in 0..2 {
@@ -260,4 +275,37 @@ fn a_carried_jacobian_changes_the_evaluations_not_the_fixed_point() {
         }
     }
     assert!(saved >= 4, "the carried Jacobian saved only {saved} evaluations over 8 points");
+}
+
+/// The one response path ([`respond`]: tables with as many exact modes as
+/// the strings need; [`respond_with`] on the curve's tables with
+/// `LOW_MODES` exact) equals the direct sum over all modes
+/// ([`respond_reference`]) over the quadrature test's cases: Rd and S to
+/// 1e-12 relative, both converged, on the Solver's own fluid solution and grid.
+#[test]
+fn the_response_path_equals_the_direct_sum_over_the_quadrature_cases() {
+    let mut worst = [0.0f64; 2];
+    for (name, inp, period) in regression::quadrature_cases() {
+        let inp = Inputs { periods: Some(vec![period]), ..inp };
+        let (g, d, periods) = inp.resolve().unwrap();
+        let f = tlp_surge::sweep::Solver::new().fluid(&g, &periods).unwrap()[0].clone();
+        let mut f = f;
+        f.ensure_gap_modes(f.wanted_gap_modes(d.inset));
+        let setup = DynamicSetup::new(&g, &d);
+        let grid = TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset);
+        let tables = PreparedTethers::new(&f, d.inset, &grid);
+        let reference = respond_reference(&f, &setup, &grid, None);
+        let single = respond(&f, &setup, &grid, None);
+        let on_tables = respond_with(&f, &setup, &grid, Reuse { tables: Some(&tables), ..Reuse::default() });
+        assert!(reference.converged(), "{name}: reference {:?}", reference.status);
+        for (path, p) in [("respond", &single), ("on tables", &on_tables)] {
+            assert!(p.converged(), "{name} {path}: {:?}", p.status);
+            let drd = (0..2).map(|j| rel(p.rd[j], reference.rd[j])).fold(0.0, f64::max);
+            let ds = (p.surge - reference.surge).norm() / reference.surge.norm();
+            eprintln!("{name:<34} {path:<9} T = {period:<7.3} modes {:<5} ΔRd {drd:.2e} ΔS {ds:.2e}", f.gap_modes());
+            worst = [worst[0].max(drd), worst[1].max(ds)];
+            assert!(drd < 1e-12 && ds < 1e-12, "{name} {path}: Rd {:?} vs {:?}, S {} vs {}", p.rd, reference.rd, p.surge, reference.surge);
+        }
+    }
+    eprintln!("worst relative difference: Rd {:.2e}, S {:.2e}", worst[0], worst[1]);
 }
