@@ -183,7 +183,7 @@ pub const INTERP_MIN_PERIODS: usize = 100;
 const TABLE_CACHE_F64: usize = 8_000_000;
 
 /// Σ c_j tables[j] (every table field is linear in the gap flow).
-fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
+pub(crate) fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
     let mix = |pick: &dyn Fn(&PreparedTethers) -> &PreparedFlow| -> PreparedFlow {
         let first = pick(&tables[w[0].0]);
         let zero = num_complex::Complex64::new(0.0, 0.0);
@@ -299,7 +299,7 @@ fn negated(t: &PreparedFlow) -> PreparedFlow {
 /// then ± the first's, and per period the flows are P ± Q with P (Q) the
 /// mix over the basis flows of sign + (-): one pass over the basis tables
 /// for both tethers instead of two.
-struct BasisTables {
+pub(crate) struct BasisTables {
     /// [tether][basis function].
     tables: [Vec<PreparedFlow>; 2],
     /// Whether the radiation tables agree bitwise at both tethers.
@@ -310,7 +310,7 @@ struct BasisTables {
 }
 
 impl BasisTables {
-    fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
+    pub(crate) fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
         let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
         let (b, l) = (f.geometry.half_width, f.geometry.gap());
         let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
@@ -372,7 +372,7 @@ impl BasisTables {
         }
     }
 
-    fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
+    pub(crate) fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
         let (s, r) = f.gap_source.as_ref()?.basis_coefficients()?;
         let scale = -f.geometry.gravity / f.omega;
         let s: Vec<_> = s.iter().map(|c| c * scale).collect();
@@ -386,7 +386,7 @@ impl BasisTables {
 /// Tether tables of every solution in `fluid`: from the Galerkin basis
 /// tables when the solutions have them (built once, combined per solution),
 /// else tabulated per solution.
-fn tether_tables(fluid: &[FluidSolution], inset: f64, grid: &TetherGrid) -> Vec<PreparedTethers> {
+pub(crate) fn tether_tables(fluid: &[FluidSolution], inset: f64, grid: &TetherGrid) -> Vec<PreparedTethers> {
     let basis = fluid.first().and_then(|f| BasisTables::new(f, inset, grid));
     fluid.iter().map(|f| basis.as_ref().and_then(|t| t.tethers(f)).unwrap_or_else(|| PreparedTethers::new(f, inset, grid))).collect()
 }
@@ -427,9 +427,6 @@ pub struct Solver {
     pub fluid_solves: u64,
     /// Number of curve evaluations that reused the cached fluid solutions.
     pub cache_hits: u64,
-    /// The sea-state solver's own fluid cache (crate::sea): solutions keyed
-    /// by period for one geometry, independent of the sea state.
-    sea_cache: crate::sea::SeaCache,
 }
 
 impl Solver {
@@ -761,6 +758,12 @@ impl Solver {
         }
     }
 
+    /// The fluid planner (its problems and its wide-range frequency fit,
+    /// shared by every view of this Solver: [`crate::sea`]).
+    pub(crate) fn planner_mut(&mut self) -> &mut FluidPlanner {
+        &mut self.planner
+    }
+
     /// The frequency fit of the cached sweep (None: every period exact).
     pub fn frequency_fit(&self) -> Option<&FrequencyFit> {
         self.fit.as_ref()
@@ -781,35 +784,6 @@ impl Solver {
     /// The full responses of the last [`Solver::curve`] call.
     pub fn last_responses(&self) -> &[PointResponse] {
         &self.last
-    }
-}
-
-impl Solver {
-    /// The platform in the irregular sea `sea` (JONSWAP), tether drag
-    /// linearised stochastically for the whole spectrum ([`crate::sea`]);
-    /// `dynamics.amplitude` is ignored. Non-empty `periods` add the sea's
-    /// linearised transfer at those periods. Changing only the sea state
-    /// solves no fluid problem (the sea cache's nodes depend on the geometry
-    /// and the inset only).
-    pub fn sea(&mut self, geometry: &Geometry, dynamics: &Dynamics, sea: &crate::sea::SeaState, periods: &[f64]) -> Result<crate::sea::SeaResponse, ParamError> {
-        sea.validate()?;
-        let spectrum = crate::sea::WaveSpectrum::Jonswap(crate::sea::Jonswap::new(sea, geometry.gravity));
-        let echo = crate::sea::SeaEcho { hs: sea.hs, tp: sea.tp, gamma: sea.gamma, m0: spectrum.m0(), duration: sea.duration };
-        self.sea_spectrum(geometry, dynamics, &spectrum, echo, periods, crate::sea::QUADRATURE_TOLERANCE)
-    }
-
-    /// [`Solver::sea`] for any [`crate::sea::WaveSpectrum`] (tests use a
-    /// narrow Gaussian band); `echo` is reported as the sea, `tolerance` is
-    /// the relative quadrature tolerance on m0 and m2.
-    pub fn sea_spectrum(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &crate::sea::WaveSpectrum, echo: crate::sea::SeaEcho, periods: &[f64], tolerance: f64) -> Result<crate::sea::SeaResponse, ParamError> {
-        geometry.validate()?;
-        let mut d = *dynamics;
-        d.amplitude = 1.0;
-        d.validate(geometry)?;
-        if !periods.is_empty() {
-            validate_periods(periods)?;
-        }
-        crate::sea::solve(&mut self.sea_cache, &mut self.planner, &mut self.fluid_solves, geometry, &d, spectrum, echo, periods, tolerance)
     }
 }
 

@@ -147,6 +147,26 @@ pub fn evanescent_root_offsets(c: f64, m0: usize, out: &mut [f64]) {
     }
 }
 
+/// The angular frequency σ = √(g k tanh kh) (rad/s) of the propagating
+/// wavenumber k (1/m) at depth h (m) under gravity g (m/s²): the inverse of
+/// [`propagating_wavenumber`].
+pub fn omega_of_k(k: f64, depth: f64, gravity: f64) -> f64 {
+    (gravity * k * (k * depth).tanh()).sqrt()
+}
+
+/// Chebyshev–Lobatto points of degree n on [lo, hi], descending from hi
+/// (j = 0) to lo (j = n), the ends exact: `mid + half cos(πj/n)`.
+pub fn lobatto_points(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+    (0..=n)
+        .map(|j| match j {
+            0 => hi,
+            _ if j == n => lo,
+            _ => mid + half * (std::f64::consts::PI * j as f64 / n as f64).cos(),
+        })
+        .collect()
+}
+
 /// Group velocity c_g = (σ/2k)(1 + 2kh/sinh 2kh) in m/s, overflow-free.
 pub fn group_velocity(omega: f64, k: f64, depth: f64) -> f64 {
     let x = 2.0 * k * depth;

@@ -72,6 +72,10 @@
 //! No panic path: an empty or degenerate Loewner matrix gives unit weights
 //! (and a failed check), non-finite weights fail the pole check.
 
+mod panels;
+
+pub use panels::{PanelFit, MAX_BISECTIONS, PANEL_MAX_SOLVES, PANEL_WIDTH};
+
 use super::{propagating_outer, FluidProblem, FluidSolution, GapFlow};
 use crate::waves;
 use nalgebra::DMatrix;
@@ -126,18 +130,6 @@ pub struct FrequencyFit {
     pub converged: bool,
     /// Number of checks that failed (each added samples).
     pub failed_checks: usize,
-}
-
-/// Chebyshev–Lobatto points of degree n on [lo, hi], j = 0..=n.
-fn lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-    (0..=n)
-        .map(|j| match j {
-            0 => hi,
-            _ if j == n => lo,
-            _ => mid + half * (std::f64::consts::PI * j as f64 / n as f64).cos(),
-        })
-        .collect()
 }
 
 /// The check points of round r: Chebyshev points of the first kind, the
@@ -337,12 +329,6 @@ fn log_k(omega: f64, depth: f64, gravity: f64) -> f64 {
     waves::propagating_wavenumber(omega, depth, gravity).ln()
 }
 
-/// σ of x = ln k: σ = √(g k tanh kh).
-fn omega_of(x: f64, depth: f64, gravity: f64) -> f64 {
-    let k = x.exp();
-    (gravity * k * (k * depth).tanh()).sqrt()
-}
-
 impl FrequencyFit {
     /// Fits `problem` over σ ∈ [lo, hi] (rad/s, lo < hi). `prepare` is run on
     /// every node solution before it is compared or stored (e.g. extending
@@ -356,13 +342,13 @@ impl FrequencyFit {
         let mut xs: Vec<f64> = Vec::new();
         let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| {
             // The range ends exactly as given.
-            let omega = if x == xa { lo } else if x == xb { hi } else { omega_of(x, h, g) };
+            let omega = if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(x.exp(), h, g) };
             let mut f = problem.solve_lean(two_pi / omega);
             prepare(&mut f);
             nodes.push(f);
             xs.push(x);
         };
-        let first = lobatto(xa, xb, opts.first_degree.max(1));
+        let first = waves::lobatto_points(xa, xb, opts.first_degree.max(1));
         let mut fit = FrequencyFit { support: Vec::new(), depth: h, gravity: g, nodes: Vec::new(), converged: false, failed_checks: 0 };
         if first.len() > opts.max_solves {
             return fit;

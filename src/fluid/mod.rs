@@ -390,6 +390,45 @@ pub struct FluidPlanner {
     gap_bessel: galerkin::GapBesselTable,
     /// Number of [`FluidProblem`]s built (cache misses).
     pub problems_built: u64,
+    /// The wide-range frequency fit of the last geometry ([`FluidPlanner::spectral_fit`]).
+    spectral: Option<SpectralEntry>,
+}
+
+/// The frequency fit of one geometry over one σ range
+/// ([`interp::PanelFit`], lean node solutions), the exact solves made at
+/// single frequencies of that range, and what a caller derived from them
+/// (`derived`: e.g. tether tables; dropped with the fit). Kept by the
+/// [`FluidPlanner`] while the geometry and the range stay.
+pub struct SpectralEntry {
+    /// The geometry fitted (every field).
+    pub geometry: Geometry,
+    /// The σ range asked for (rad/s).
+    pub range: (f64, f64),
+    /// The problem the nodes were solved from.
+    pub problem: FluidProblem,
+    /// The fit.
+    pub fit: interp::PanelFit,
+    /// Lean exact solutions at single σ, keyed by the bits of σ.
+    pub exact: std::collections::HashMap<u64, FluidSolution>,
+    /// Data a caller builds from this entry, reset with it.
+    pub derived: Option<Box<dyn std::any::Any + Send>>,
+}
+
+impl std::fmt::Debug for SpectralEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpectralEntry").field("range", &self.range).field("panels", &self.fit.panels()).field("solves", &self.fit.solves()).field("exact", &self.exact.len()).finish()
+    }
+}
+
+impl SpectralEntry {
+    /// The lean exact solution at σ, solved once (`solves` counts it).
+    pub fn exact_at(&mut self, omega: f64, solves: &mut u64) -> &FluidSolution {
+        let problem = &self.problem;
+        self.exact.entry(omega.to_bits()).or_insert_with(|| {
+            *solves += 1;
+            problem.solve_lean(2.0 * std::f64::consts::PI / omega)
+        })
+    }
 }
 
 impl FluidPlanner {
@@ -410,6 +449,22 @@ impl FluidPlanner {
         self.problems_built += 1;
         self.last = Some(p.clone());
         p
+    }
+
+    /// The fit of `geometry` over σ ∈ [lo, hi] with `opts`
+    /// ([`interp::PanelFit`]), reused while the geometry and the range stay
+    /// (one entry: a new geometry or range replaces it); the second value is
+    /// the exact solves this call made (0 on reuse).
+    pub fn spectral_fit(&mut self, geometry: &Geometry, lo: f64, hi: f64, opts: &interp::InterpOptions) -> (&mut SpectralEntry, u64) {
+        let fresh = matches!(&self.spectral, Some(e) if e.geometry == *geometry && e.range == (lo, hi));
+        let mut solves = 0;
+        if !fresh {
+            let problem = self.problem(geometry);
+            let fit = interp::PanelFit::new(&problem, lo, hi, opts);
+            solves = fit.solves() as u64;
+            self.spectral = Some(SpectralEntry { geometry: *geometry, range: (lo, hi), problem, fit, exact: Default::default(), derived: None });
+        }
+        (self.spectral.as_mut().expect("set above"), solves)
     }
 }
 

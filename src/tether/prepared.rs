@@ -192,6 +192,16 @@ impl FastString {
     /// `top`; `ends_*` are [`FastString::ends`] of each flow.
     #[allow(clippy::too_many_arguments)]
     pub fn lorentz_rd(&self, cd: f64, grid: &TetherGrid, sc: &PreparedFlow, ends_sc: &Ends, ks: C64, rad: &PreparedFlow, ends_rad: &Ends, kr: C64, top: C64) -> f64 {
+        let mut sums = LorentzSums::default();
+        self.relative_velocity_nodes(grid, sc, ends_sc, ks, rad, ends_rad, kr, top, |q, v| sums.add(grid.weights[q], v));
+        sums.rd(cd, self.exact.omega)
+    }
+
+    /// The relative velocity V(s_q) = U + iσZ (m/s) of the total flow
+    /// `ks·sc + kr·rad` with top motion `top` at every grid node, passed
+    /// to `f(q, V)` in node order (what [`FastString::lorentz_rd`] sums).
+    #[allow(clippy::too_many_arguments)]
+    pub fn relative_velocity_nodes(&self, grid: &TetherGrid, sc: &PreparedFlow, ends_sc: &Ends, ks: C64, rad: &PreparedFlow, ends_rad: &Ends, kr: C64, top: C64, mut f: impl FnMut(usize, C64)) {
         let s = &self.exact;
         let iw = C64::new(0.0, s.omega);
         let nl = sc.low.len().min(rad.low.len());
@@ -253,8 +263,6 @@ impl FastString {
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
         let hq = top_c * e_l + bottom_c;
-        let mut sums = LorentzSums::default();
-        grid.for_each_node(s.a, |q, xq, yq| sums.add(grid.weights[q], C64::new(vre[q], vim[q]) + yq * hp - xq * hq));
-        sums.rd(cd, s.omega)
+        grid.for_each_node(s.a, |q, xq, yq| f(q, C64::new(vre[q], vim[q]) + yq * hp - xq * hq));
     }
 }

@@ -1,0 +1,174 @@
+//! The sea state's fluid and tether tables at any frequency, on the curve's
+//! machinery: the fluid planner's wide-range frequency fit
+//! ([`crate::fluid::FluidPlanner::spectral_fit`], checked rational fits on
+//! panels of ln k, lean node solutions) and the curve's tether tables (the
+//! Galerkin basis tables combined per frequency; for plain matching, the
+//! tables of the fit's nodes combined with the interpolation weights).
+//!
+//! The fluid range is [ω_floor, ω_b]: ω_floor below the support of the
+//! Pierson–Moskowitz spectrum at the longest accepted Tp ([`TP_MAX`]), ω_b
+//! with k_b d = 24, its period clamped to [0.3, 1] s ([`fluid_cutoff`]).
+//! The fit depends on the geometry only, so a sea-state, mass or tether
+//! move solves no fluid problem; the tables ([`SeaTables`], kept with the
+//! planner's fit) depend on the inset and the tether grid too. A frequency
+//! whose panel failed its check, or where the rational's Lebesgue sum
+//! passes [`FrequencyFit::MAX_LEBESGUE`], is solved exactly (once: the
+//! planner keeps it). The gap series holds the modes a tether at the inset
+//! needs ([`FluidSolution::wanted_gap_modes`], up to
+//! `fluid::galerkin::MAX_CONVERGED_GAP_MODES`): the tables make a drag
+//! evaluation cost nodes × (16 + 4) whatever the mode count.
+//!
+//! Failure modes: none beyond the fit's (a panel that fails is solved
+//! exactly); the per-frequency table cache stops growing past
+//! [`TABLE_CACHE_F64`] (tables are then rebuilt when asked again).
+
+use crate::fluid::interp::{combine, FrequencyFit, InterpOptions};
+use crate::fluid::{FluidSolution, SpectralEntry};
+use crate::params::{FluidMethod, Geometry};
+use crate::platform::PreparedTethers;
+use crate::sweep::{combine_tables, BasisTables};
+use crate::tether::TetherGrid;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// Longest accepted peak period Tp (s) (the `tp` row of [`crate::inputs::SEA_FIELDS`]).
+pub use crate::inputs::TP_MAX;
+
+/// Largest number of f64 the per-frequency tables of one sea geometry hold (64 MB).
+pub const TABLE_CACHE_F64: usize = 8_000_000;
+
+/// Upper end of the fluid range for `geometry`: ω_b with k_b d = 24, the
+/// period clamped to [0.3, 1] s (rad/s).
+pub fn fluid_cutoff(geometry: &Geometry) -> f64 {
+    let k = 24.0 / geometry.draft;
+    let omega = crate::waves::omega_of_k(k, geometry.depth, geometry.gravity);
+    let t = (2.0 * PI / omega).clamp(0.3, 1.0);
+    2.0 * PI / t
+}
+
+/// Lower end of the fluid range under gravity g (m/s²): below the support
+/// of the Pierson–Moskowitz spectrum at [`TP_MAX`] (rad/s).
+pub fn fluid_floor(gravity: f64) -> f64 {
+    let pm = super::WaveSpectrum::Jonswap(super::Jonswap { alpha: 1.0, omega_p: 2.0 * PI / TP_MAX, gamma: 1.0, gravity });
+    0.9 * pm.support().0
+}
+
+/// The fit's settings for the sea: the curve's defaults; plain matching's
+/// gap flows enter the drag directly and are smooth, so they are fitted to
+/// 1e-8 like the forces (module header of [`crate::fluid::interp`]).
+pub fn fit_options(geometry: &Geometry) -> InterpOptions {
+    match geometry.method {
+        FluidMethod::Plain => InterpOptions { gap_tol: 1e-8, ..InterpOptions::default() },
+        FluidMethod::Galerkin { .. } => InterpOptions::default(),
+    }
+}
+
+/// The fluid and tether tables at one frequency.
+#[derive(Debug)]
+pub struct SeaPoint {
+    /// The lean (interpolated or exact) fluid solution.
+    pub fluid: FluidSolution,
+    /// Its tether tables on the sea's grid.
+    pub tables: PreparedTethers,
+}
+
+/// What the sea derives from the planner's fit for one inset and tether
+/// grid: the tables' sources and the per-frequency points (keyed by ω bits).
+pub struct SeaTables {
+    /// The inset ε (m) and the grid the tables are built on.
+    pub inset: f64,
+    /// The grid.
+    pub grid: TetherGrid,
+    /// Gap modes of the tables (what a tether at ε needs).
+    pub modes: usize,
+    /// Galerkin: the basis tables of the geometry.
+    basis: Option<BasisTables>,
+    /// Plain: the tables of each panel's nodes (built when first needed).
+    node_tables: HashMap<usize, Vec<PreparedTethers>>,
+    points: HashMap<u64, Arc<SeaPoint>>,
+    held_f64: usize,
+}
+
+fn table_len(t: &PreparedTethers) -> usize {
+    t.flows.iter().flatten().map(|f| 2 * f.nodes[0].len() + 2 * f.tail_nodes[0].len() + 2 * f.low.len()).sum()
+}
+
+impl SeaTables {
+    /// Empty tables for `inset` on the grid of the wanted gap modes (or
+    /// `grid` when given: a grid refined for the strings' end layers).
+    pub fn new(entry: &SpectralEntry, inset: f64, grid: Option<TetherGrid>) -> Self {
+        let mut first = entry.fit.nodes(0)[0].clone();
+        let modes = first.wanted_gap_modes(inset);
+        first.ensure_gap_modes(modes);
+        let gap = entry.geometry.gap();
+        let grid = grid.unwrap_or_else(|| TetherGrid::for_inset(gap, modes, inset));
+        let basis = BasisTables::new(&first, inset, &grid);
+        SeaTables { inset, grid, modes, basis, node_tables: HashMap::new(), points: HashMap::new(), held_f64: 0 }
+    }
+
+    /// Whether these tables are for `inset` (and, if given, `grid`).
+    pub fn fits(&self, inset: f64, grid: Option<&TetherGrid>) -> bool {
+        self.inset == inset && grid.is_none_or(|g| g.s == self.grid.s && g.modes == self.grid.modes)
+    }
+
+    /// F_exc/ρw and F_rad/ρw at ω (interpolated where the fit holds, else
+    /// from the exact solution), for the no-drag response.
+    pub fn forces(&self, entry: &mut SpectralEntry, omega: f64, solves: &mut u64) -> (num_complex::Complex64, num_complex::Complex64) {
+        if let Some(p) = self.points.get(&omega.to_bits()) {
+            return (p.fluid.excitation, p.fluid.radiation);
+        }
+        match interpolation(entry, omega) {
+            Some((p, w)) => {
+                let nodes = entry.fit.nodes(p);
+                w.iter().fold(Default::default(), |(e, r): (num_complex::Complex64, num_complex::Complex64), &(j, c)| (e + nodes[j].excitation * c, r + nodes[j].radiation * c))
+            }
+            None => {
+                let f = entry.exact_at(omega, solves);
+                (f.excitation, f.radiation)
+            }
+        }
+    }
+
+    /// The fluid and tables at ω (built once, while the cache has room).
+    pub fn point(&mut self, entry: &mut SpectralEntry, omega: f64, solves: &mut u64) -> Arc<SeaPoint> {
+        if let Some(p) = self.points.get(&omega.to_bits()) {
+            return p.clone();
+        }
+        let point = Arc::new(match interpolation(entry, omega) {
+            Some((p, w)) => {
+                let fluid = combine(entry.fit.nodes(p), &w, 2.0 * PI / omega, omega);
+                let tables = match self.basis.as_ref().and_then(|b| b.tethers(&fluid)) {
+                    Some(t) => t,
+                    None => {
+                        let (inset, grid) = (self.inset, &self.grid);
+                        let nodes = self.node_tables.entry(p).or_insert_with(|| entry.fit.nodes(p).iter().map(|f| PreparedTethers::new(f, inset, grid)).collect());
+                        combine_tables(nodes, &w)
+                    }
+                };
+                SeaPoint { fluid, tables }
+            }
+            None => {
+                let fluid = entry.exact_at(omega, solves).clone();
+                let tables = self.basis.as_ref().and_then(|b| b.tethers(&fluid)).unwrap_or_else(|| PreparedTethers::new(&fluid, self.inset, &self.grid));
+                SeaPoint { fluid, tables }
+            }
+        });
+        let len = table_len(&point.tables);
+        if self.held_f64 + len <= TABLE_CACHE_F64 {
+            self.held_f64 += len;
+            self.points.insert(omega.to_bits(), point.clone());
+        }
+        point
+    }
+}
+
+/// The panel and weights of ω when the fit holds there (its panel passed
+/// its check and the Lebesgue sum is below the bound), else None.
+fn interpolation(entry: &SpectralEntry, omega: f64) -> Option<(usize, Vec<(usize, f64)>)> {
+    if !entry.fit.covers(omega) {
+        return None;
+    }
+    let (p, w, lebesgue) = entry.fit.weights(omega);
+    (entry.fit.panel_converged(p) && lebesgue <= FrequencyFit::MAX_LEBESGUE).then_some((p, w))
+}
