@@ -59,7 +59,7 @@ pub fn fluid_floor(gravity: f64) -> f64 {
 /// 1e-8 like the forces (module header of [`crate::fluid::interp`]).
 pub fn fit_options(geometry: &Geometry) -> InterpOptions {
     match geometry.method {
-        FluidMethod::Plain => InterpOptions { gap_tol: 1e-8, ..InterpOptions::default() },
+        FluidMethod::Plain => InterpOptions { tol: 1e-10, gap_tol: 1e-10, ..InterpOptions::default() },
         FluidMethod::Galerkin { .. } => InterpOptions::default(),
     }
 }
