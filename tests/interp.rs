@@ -178,11 +178,18 @@ fn a_loewner_svd_that_does_not_converge_ends_the_fit_within_its_budget() {
     let fit = FrequencyFit::new(&problem, two_pi / 20.0, two_pi / 2.0, &opts, &|_| {});
     assert!(fit.solves() <= opts.max_solves);
     eprintln!("first_degree 16: converged {}, {} solves", fit.converged, fit.solves());
-    if fit.converged {
-        for i in 0..40 {
-            let t = 2.0 + 18.0 * (i as f64 + 0.37) / 40.0;
-            let (e, f) = (problem.solve(t), fit.solution(t));
-            assert!((f.excitation - e.excitation).norm() <= 1e-8 * e.excitation.norm(), "T = {t}");
-        }
+    // Measured: this sample set does not converge in one rational (89
+    // solves); the report must say so, and the panel fit over the same
+    // range (default options) must converge and hold 1e-8.
+    assert!(!fit.converged, "one fit of 16 + 1 samples over 2-20 s is reported converged");
+    let panels = tlp_surge::fluid::interp::PanelFit::new(&problem, two_pi / 20.0, two_pi / 2.0, &InterpOptions::default());
+    assert!(panels.converged(), "the panel fit over 2-20 s does not converge");
+    let mut worst = 0.0f64;
+    for i in 0..40 {
+        let t = 2.0 + 18.0 * (i as f64 + 0.37) / 40.0;
+        let (e, f) = (problem.solve(t), panels.solution_at(two_pi / t));
+        worst = worst.max((f.excitation - e.excitation).norm() / e.excitation.norm());
     }
+    eprintln!("panel fit over 2-20 s: {} panels, {} solves, excitation off by {worst:.1e}", panels.panels(), panels.solves());
+    assert!(worst <= 1e-8, "panel fit off by {worst:e}");
 }

@@ -1,7 +1,9 @@
-//! Sea states (issue 10, docs/model.md §15): the JONSWAP normalisation, the
-//! stochastic linearisation's fixed point and its narrow-band limit, the
-//! response statistics against an independent quadrature of `Solver::curve`,
-//! refinement, scaling, the fluid cache and the validation.
+//! Sea states (docs/model.md §15): the JONSWAP normalisation, the
+//! stochastic linearisation's fixed point (plain and Galerkin) and its
+//! narrow-band limit, the response statistics against an independent
+//! quadrature of `Solver::curve`, refinement, scaling, the fluid cache
+//! shared with the curve, the converged gap series at the smallest inset,
+//! and the validation.
 #![allow(clippy::needless_range_loop)] // two tethers indexed in parallel arrays
 
 use std::f64::consts::PI;
@@ -70,7 +72,18 @@ fn curve_moments(s: &mut Solver, g: &Geometry, d: &Dynamics, j: &Jonswap, lo: f6
 
 #[test]
 fn without_drag_the_statistics_equal_a_quadrature_of_the_curve() {
-    let g = plain();
+    without_drag_case(&plain(), 1.5e-7);
+}
+
+#[test]
+fn without_drag_the_galerkin_statistics_equal_a_quadrature_of_the_curve() {
+    without_drag_case(&Geometry::default(), 1.5e-7);
+}
+
+/// `tol`: the curve quadrature's own error (Simpson, 6000 intervals)
+/// dominates; measured 4.4e-8 on m2 for both methods.
+fn without_drag_case(g: &Geometry, tol: f64) {
+    let g = *g;
     let d = Dynamics { cd: 0.0, ..Default::default() };
     let sea = SeaState { hs: 0.2, tp: 8.0, gamma: 3.3, duration: 10800.0 };
     let mut s = Solver::new();
@@ -85,7 +98,7 @@ fn without_drag_the_statistics_equal_a_quadrature_of_the_curve() {
         for i in 0..2 {
             let rel = (sea_m[i] - q[i]).abs() / q[i];
             eprintln!("{name} m{}: rel {rel:e}", 2 * i);
-            assert!(rel < 1e-6, "{name} m{}: sea {} vs curve quadrature {} (rel {rel:e})", 2 * i, sea_m[i], q[i]);
+            assert!(rel < tol, "{name} m{}: sea {} vs curve quadrature {} (rel {rel:e})", 2 * i, sea_m[i], q[i]);
         }
     }
     // Cd = 0 leaves only the tethers' inertia (Cm) loads: the statistics are
@@ -93,10 +106,19 @@ fn without_drag_the_statistics_equal_a_quadrature_of_the_curve() {
     let rel = (r.surge.significant_amplitude - r.surge_no_drag.significant_amplitude).abs() / r.surge_no_drag.significant_amplitude;
     eprintln!("Cd = 0: significant amplitude with tether inertia loads vs no drag: rel {rel:e}");
     assert!(rel < 2e-2, "Cd = 0: {} vs no drag {}", r.surge.significant_amplitude, r.surge_no_drag.significant_amplitude);
-    // Statistics from the moments.
-    assert!((r.surge.significant_amplitude - 2.0 * r.surge.m0.sqrt()).abs() < 1e-15);
-    assert!((r.surge.tz - 2.0 * PI * (r.surge.m0 / r.surge.m2).sqrt()).abs() < 1e-12);
-    assert!((r.surge.mpm - (2.0 * r.surge.m0 * (sea.duration / r.surge.tz).ln()).sqrt()).abs() < 1e-12);
+    // The statistics against the curve quadrature's moments (independent
+    // of the solver's moments): Hs/2-type amplitude 2√m0, Tz = 2π√(m0/m2)
+    // and the most probable maximum √(2 m0 ln(D/Tz)) follow the moments'
+    // error (half of it for the square roots).
+    for (stats, q) in [(r.surge, md), (r.surge_no_drag, mnd)] {
+        let tz = 2.0 * PI * (q[0] / q[1]).sqrt();
+        let checks = [(stats.significant_amplitude, 2.0 * q[0].sqrt()), (stats.tz, tz), (stats.mpm, (2.0 * q[0] * (sea.duration / tz).ln()).sqrt())];
+        for (name, (a, b)) in ["significant amplitude", "Tz", "mpm"].iter().zip(checks) {
+            let rel = (a - b).abs() / b;
+            eprintln!("{name}: rel {rel:e} against the curve quadrature");
+            assert!(rel < tol, "{name}: {a} vs {b} from the curve quadrature (rel {rel:e})");
+        }
+    }
 }
 
 /// β from its definition, recomputed on the result's own frequency nodes
@@ -138,7 +160,20 @@ fn beta_from_definition(g: &Geometry, d: &Dynamics, r: &tlp_surge::sea::SeaRespo
 
 #[test]
 fn beta_is_a_fixed_point_of_its_definition() {
-    let g = plain();
+    beta_definition_case(&plain(), 1e-10);
+}
+
+#[test]
+fn galerkin_beta_is_a_fixed_point_of_its_definition() {
+    beta_definition_case(&Geometry::default(), GALERKIN_BETA_TOL);
+}
+
+/// β against its definition on exact Galerkin solves (measured 2.8e-9: the
+/// fit's gap flows follow the Galerkin jitter to `gap_tol`, fluid::interp).
+const GALERKIN_BETA_TOL: f64 = 7e-9;
+
+fn beta_definition_case(g: &Geometry, tol: f64) {
+    let g = *g;
     let d = Dynamics::default();
     let r = Solver::new().sea(&g, &d, &SeaState::default(), &[]).expect("sea solves");
     assert!(r.converged && r.status == "converged" && r.residual <= 1e-10, "{} {}", r.status, r.residual);
@@ -146,9 +181,9 @@ fn beta_is_a_fixed_point_of_its_definition() {
     for j in 0..2 {
         let rel = (b[j] - r.beta[j]).abs() / r.beta[j];
         eprintln!("β{}: {} definition {} rel {rel:e}", j + 1, r.beta[j], b[j]);
-        // The independent path differs by the fluid table's interpolation
-        // and the tether quadrature (measured 3.5e-12 for plain matching).
-        assert!(rel < 1e-10, "β{} = {} vs its definition {} (rel {rel:e})", j + 1, r.beta[j], b[j]);
+        // The independent path differs by the fluid fit's interpolation and
+        // the tether quadrature.
+        assert!(rel < tol, "β{} = {} vs its definition {} (rel {rel:e})", j + 1, r.beta[j], b[j]);
     }
     assert!(r.beta[0] > 0.0 && r.beta[1] > 0.0);
 }
@@ -190,7 +225,9 @@ fn narrow_band_limit_is_the_regular_wave_lorentz_solution() {
     }
     eprintln!("narrow band: β vs regular-wave σRd, relative errors at widths 0.04, 0.02, 0.01 ω₀: {errors:?}");
     assert!(errors[2] < 1e-3, "β vs σ Rd of the regular wave: {errors:?}");
-    assert!(errors[1] < 0.5 * errors[0] && errors[2] < 0.5 * errors[1], "the error shrinks as the band narrows: {errors:?}");
+    // Measured: the error falls 4.15x and 4.03x per halving of the width
+    // (second order in the width).
+    assert!(errors[1] < errors[0] / 3.5 && errors[2] < errors[1] / 3.5, "the error falls about 4x per halving of the band: {errors:?}");
 }
 
 #[test]
@@ -304,5 +341,42 @@ fn invalid_sea_states_name_the_field() {
         let e = s.sea(&g, &d, &sea, &[]).expect_err("refused");
         assert_eq!(e.parameter, field, "{sea:?}: {e}");
         assert!(e.message.contains("valid range"), "{e}");
+    }
+}
+
+#[test]
+fn a_sea_state_after_a_curve_builds_no_fluid_problem_and_a_move_solves_none() {
+    let g = Geometry::default();
+    let d = Dynamics::default();
+    let mut s = Solver::new();
+    let periods: Vec<f64> = (0..200).map(|i| 2.0 + 18.0 * i as f64 / 199.0).collect();
+    s.curve(&g, &d, &periods).expect("curve");
+    let (built, before) = (s.problems_built(), s.fluid_solves);
+    let first = s.sea(&g, &d, &SeaState::default(), &[]).expect("sea");
+    let cost = s.fluid_solves - before;
+    eprintln!("first sea after the curve: {cost} fluid solves, {} problems built", s.problems_built() - built);
+    assert_eq!(s.problems_built(), built, "the curve's fluid problem is reused");
+    let bound = 6 * (1 << tlp_surge::fluid::interp::MAX_BISECTIONS) * tlp_surge::fluid::interp::PANEL_MAX_SOLVES as u64;
+    assert!(cost > 0 && cost <= bound, "{cost} solves, bound {bound}");
+    assert!(first.converged && !first.gap_truncated);
+    let after = s.fluid_solves;
+    for sea in [SeaState { hs: 1.0, ..Default::default() }, SeaState { tp: 7.0, ..Default::default() }, SeaState { gamma: 1.0, ..Default::default() }] {
+        s.sea(&g, &d, &sea, &[]).expect("sea");
+        assert_eq!(s.fluid_solves, after, "{sea:?} solved a fluid problem");
+        assert_eq!(s.problems_built(), built);
+    }
+    // The curve again: its own cache, no solve.
+    s.curve(&g, &d, &periods).expect("curve");
+    assert_eq!(s.fluid_solves, after);
+}
+
+#[test]
+fn at_the_smallest_inset_the_gap_series_is_converged_at_both_depths() {
+    for depth in [20.0, 60.0] {
+        let g = Geometry { depth, ..Default::default() };
+        let d = Dynamics { inset: 0.01, ..Default::default() };
+        let r = Solver::new().sea(&g, &d, &SeaState { hs: 2.0, tp: 8.0, ..Default::default() }, &[]).expect("sea");
+        eprintln!("h = {depth} m, inset 0.01 m: Hs/2 with drag {} m, β {:?}, {} nodes, gap_truncated {}", r.surge.significant_amplitude, r.beta, r.spectrum.len(), r.gap_truncated);
+        assert!(r.converged && !r.gap_truncated, "h = {depth}: {} truncated {}", r.status, r.gap_truncated);
     }
 }
