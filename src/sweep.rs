@@ -311,6 +311,11 @@ pub(crate) struct BasisTables {
 
 impl BasisTables {
     pub(crate) fn new(f: &FluidSolution, inset: f64, grid: &TetherGrid) -> Option<Self> {
+        Self::with_low_modes(f, inset, grid, crate::tether::prepared::LOW_MODES)
+    }
+
+    /// [`BasisTables::new`] with the first `low` modes exact ([`PreparedFlow::with_low_modes`]).
+    pub(crate) fn with_low_modes(f: &FluidSolution, inset: f64, grid: &TetherGrid, low: usize) -> Option<Self> {
         let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
         let (b, l) = (f.geometry.half_width, f.geometry.gap());
         let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
@@ -328,10 +333,10 @@ impl BasisTables {
                 }
             })
             .collect();
-        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::new(grid, u)).collect();
+        let t1: Vec<PreparedFlow> = d1.iter().map(|u| PreparedFlow::with_low_modes(grid, u, low)).collect();
         let t2: Vec<PreparedFlow> = match &signs {
             Some(sg) => t1.iter().zip(sg).map(|(t, &s)| if s > 0.0 { t.clone() } else { negated(t) }).collect(),
-            None => d2.iter().map(|u| PreparedFlow::new(grid, u)).collect(),
+            None => d2.iter().map(|u| PreparedFlow::with_low_modes(grid, u, low)).collect(),
         };
         let tables = [t1, t2];
         let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;

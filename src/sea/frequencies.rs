@@ -30,7 +30,7 @@ use crate::sweep::{combine_tables, BasisTables};
 use crate::tether::TetherGrid;
 use std::collections::HashMap;
 use std::f64::consts::PI;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Longest accepted peak period Tp (s) (the `tp` row of [`crate::inputs::SEA_FIELDS`]).
 pub use crate::inputs::TP_MAX;
@@ -69,8 +69,37 @@ pub fn fit_options(geometry: &Geometry) -> InterpOptions {
 pub struct SeaPoint {
     /// The lean (interpolated or exact) fluid solution.
     pub fluid: FluidSolution,
-    /// Its tether tables on the sea's grid.
+    /// Its tether tables on the sea's grid (16 exact modes).
     pub tables: PreparedTethers,
+    /// Tables with more exact modes, for strings whose wavenumber the
+    /// 16-mode expansion does not reach (built from the whole solution).
+    wide: Mutex<Option<Arc<PreparedTethers>>>,
+}
+
+impl SeaPoint {
+    fn new(fluid: FluidSolution, tables: PreparedTethers) -> Self {
+        SeaPoint { fluid, tables, wide: Mutex::new(None) }
+    }
+
+    /// Tables with at least `low` exact modes on the grid of `source`
+    /// (kept: the largest asked for so far): from its basis tables with
+    /// `low` exact modes (Galerkin), else from the whole solution.
+    pub fn tables_with_low_modes(&self, source: &SeaTables, low: usize) -> Arc<PreparedTethers> {
+        let mut wide = self.wide.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = wide.as_ref().filter(|t| t.flows[0][0].low.len() >= low.min(source.modes)) {
+            return t.clone();
+        }
+        let t = Arc::new(match source.basis_with_low_modes(low).and_then(|b| b.tethers(&self.fluid)) {
+            Some(t) => t,
+            None => {
+                let mut full = self.fluid.clone();
+                full.ensure_gap_modes(source.modes);
+                PreparedTethers::with_low_modes(&full, source.inset, &source.grid, low)
+            }
+        });
+        *wide = Some(t.clone());
+        t
+    }
 }
 
 /// What the sea derives from the planner's fit for one inset and tether
@@ -84,6 +113,10 @@ pub struct SeaTables {
     pub modes: usize,
     /// Galerkin: the basis tables of the geometry.
     basis: Option<BasisTables>,
+    /// Galerkin: basis tables with more exact modes, by their count, and
+    /// the solution they are built from (every wanted gap mode).
+    wide_basis: Mutex<HashMap<usize, Arc<BasisTables>>>,
+    first: FluidSolution,
     /// Plain: the tables of each panel's nodes (built when first needed).
     node_tables: HashMap<usize, Vec<PreparedTethers>>,
     points: HashMap<u64, Arc<SeaPoint>>,
@@ -104,7 +137,19 @@ impl SeaTables {
         let gap = entry.geometry.gap();
         let grid = grid.unwrap_or_else(|| TetherGrid::for_inset(gap, modes, inset));
         let basis = BasisTables::new(&first, inset, &grid);
-        SeaTables { inset, grid, modes, basis, node_tables: HashMap::new(), points: HashMap::new(), held_f64: 0 }
+        SeaTables { inset, grid, modes, basis, wide_basis: Mutex::new(HashMap::new()), first, node_tables: HashMap::new(), points: HashMap::new(), held_f64: 0 }
+    }
+
+    /// The basis tables with `low` exact modes (Galerkin; None for plain).
+    fn basis_with_low_modes(&self, low: usize) -> Option<Arc<BasisTables>> {
+        self.basis.as_ref()?;
+        let mut wide = self.wide_basis.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(b) = wide.get(&low) {
+            return Some(b.clone());
+        }
+        let b = Arc::new(BasisTables::with_low_modes(&self.first, self.inset, &self.grid, low)?);
+        wide.insert(low, b.clone());
+        Some(b)
     }
 
     /// Whether these tables are for `inset` (and, if given, `grid`).
@@ -146,12 +191,12 @@ impl SeaTables {
                         combine_tables(nodes, &w)
                     }
                 };
-                SeaPoint { fluid, tables }
+                SeaPoint::new(fluid, tables)
             }
             None => {
                 let fluid = entry.exact_at(omega, solves).clone();
                 let tables = self.basis.as_ref().and_then(|b| b.tethers(&fluid)).unwrap_or_else(|| PreparedTethers::new(&fluid, self.inset, &self.grid));
-                SeaPoint { fluid, tables }
+                SeaPoint::new(fluid, tables)
             }
         });
         let len = table_len(&point.tables);
@@ -172,3 +217,4 @@ fn interpolation(entry: &SpectralEntry, omega: f64) -> Option<(usize, Vec<(usize
     let (p, w, lebesgue) = entry.fit.weights(omega);
     (entry.fit.panel_converged(p) && lebesgue <= FrequencyFit::MAX_LEBESGUE).then_some((p, w))
 }
+

@@ -12,9 +12,10 @@
 //! Failure modes: an undamped string resonance gives `Err` (the caller
 //! reports β not converged).
 
-use super::frequencies::SeaPoint;
+use super::frequencies::{SeaPoint, SeaTables};
 use crate::platform::{coupled_at, DynamicSetup, TetherFlow};
-use crate::tether::prepared::FastString;
+use crate::platform::PreparedTethers;
+use crate::tether::prepared::{FastString, LOW_MODES, TAIL_RATIO};
 use crate::tether::{StringResponse, TetherError, TetherGrid};
 use num_complex::Complex64 as C64;
 use std::sync::Arc;
@@ -48,22 +49,19 @@ pub fn surge_nd_forces(omega: f64, excitation: C64, radiation: C64, setup: &Dyna
 /// top motion of that surge, strings at Rd = 0, loads ignored (the no-drag
 /// tether flow) instead of the coupled solve. `modes`: the gap modes of the
 /// full solution (for the direct path).
-pub fn respond_node(point: &SeaPoint, setup: &DynamicSetup, grid: &TetherGrid, modes: usize, beta: [f64; 2], fixed_surge: Option<C64>, f: Option<&mut dyn FnMut(usize, usize, C64)>) -> Result<C64, TetherError> {
-    let fluid = &point.fluid;
+pub fn respond_node(point: &SeaPoint, setup: &DynamicSetup, source: &SeaTables, beta: [f64; 2], fixed_surge: Option<C64>, f: Option<&mut dyn FnMut(usize, usize, C64)>) -> Result<C64, TetherError> {
+    let (fluid, grid) = (&point.fluid, &source.grid);
     let omega = fluid.omega;
     let rd = match fixed_surge {
         Some(_) => [0.0; 2],
         None => [beta[0] / omega, beta[1] / omega],
     };
     let one = C64::new(1.0, 0.0);
-    let mut strings = Vec::with_capacity(2);
-    for j in 0..2 {
-        match FastString::new(&setup.tether, omega, rd[j], &point.tables.flows[j][0])? {
-            Some(s) => strings.push(s),
-            None => return respond_direct(point, setup, grid, modes, rd, fixed_surge, f),
-        }
-    }
-    let ends: Vec<_> = (0..2).map(|j| (strings[j].ends(&point.tables.flows[j][0]), strings[j].ends(&point.tables.flows[j][1]))).collect();
+    let Some((strings, tables)) = strings_for(point, setup, source, rd)? else {
+        return respond_direct(point, setup, source, rd, fixed_surge, f);
+    };
+    let tables: &PreparedTethers = &tables;
+    let ends: Vec<_> = (0..2).map(|j| (strings[j].ends(&tables.flows[j][0]), strings[j].ends(&tables.flows[j][1]))).collect();
     let surge = match fixed_surge {
         Some(s) => s,
         None => {
@@ -71,7 +69,7 @@ pub fn respond_node(point: &SeaPoint, setup: &DynamicSetup, grid: &TetherGrid, m
             let zero = C64::new(0.0, 0.0);
             let (mut load_sc, mut load_rad) = (zero, zero);
             for j in 0..2 {
-                let [sc, rad] = &point.tables.flows[j];
+                let [sc, rad] = &tables.flows[j];
                 load_sc += strings[j].load(sc, &ends[j].0, zero);
                 load_rad += strings[j].load(rad, &ends[j].1, one);
             }
@@ -80,17 +78,77 @@ pub fn respond_node(point: &SeaPoint, setup: &DynamicSetup, grid: &TetherGrid, m
     };
     if let Some(f) = f {
         for j in 0..2 {
-            let [sc, rad] = &point.tables.flows[j];
+            let [sc, rad] = &tables.flows[j];
             strings[j].relative_velocity_nodes(grid, sc, &ends[j].0, one, rad, &ends[j].1, surge, surge, |q, v| f(j, q, v));
         }
     }
     Ok(surge)
 }
 
+/// The tables a node's strings run on.
+enum Held<'a> {
+    Base(&'a PreparedTethers),
+    Wide(Arc<PreparedTethers>),
+}
+
+impl std::ops::Deref for Held<'_> {
+    type Target = PreparedTethers;
+    fn deref(&self) -> &PreparedTethers {
+        match self {
+            Held::Base(t) => t,
+            Held::Wide(t) => t,
+        }
+    }
+}
+
+/// Exact modes the expansion needs for a string of wavenumber `a` (1/m)
+/// on a gap of length ℓ: λ_L ≥ |a|/√TAIL_RATIO, twice that for margin.
+fn low_modes_for(a: C64, length: f64) -> usize {
+    let need = 2.0 * a.norm() * length / (std::f64::consts::PI * TAIL_RATIO.sqrt());
+    if need.is_finite() { (need.ceil() as usize).max(LOW_MODES) } else { usize::MAX }
+}
+
+/// The fast strings of both tethers at Rd and the tables they run on: the
+/// point's 16-mode tables, else tables with as many exact modes as the
+/// strings' wavenumbers need (four times more while that is short), or
+/// None when that would be every mode (the direct path).
+fn strings_for<'a>(point: &'a SeaPoint, setup: &DynamicSetup, source: &SeaTables, rd: [f64; 2]) -> Result<Option<(Vec<FastString>, Held<'a>)>, TetherError> {
+    let (omega, grid, modes) = (point.fluid.omega, &source.grid, source.modes);
+    let try_on = |tables: &PreparedTethers| -> Result<Option<Vec<FastString>>, TetherError> {
+        let mut out = Vec::with_capacity(2);
+        for j in 0..2 {
+            match FastString::new(&setup.tether, omega, rd[j], &tables.flows[j][0])? {
+                Some(s) => out.push(s),
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(out))
+    };
+    if let Some(s) = try_on(&point.tables)? {
+        return Ok(Some((s, Held::Base(&point.tables))));
+    }
+    let mut low = LOW_MODES;
+    for r in rd {
+        low = low.max(low_modes_for(StringResponse::new(&setup.tether, omega, r, 0)?.a, grid.length));
+    }
+    // A power of two with a factor 2 more: β moves between evaluations
+    // and sea states, and every rebuild costs nodes × modes.
+    low = low.saturating_mul(2).checked_next_power_of_two().unwrap_or(usize::MAX);
+    while low < modes {
+        let tables = point.tables_with_low_modes(source, low);
+        if let Some(s) = try_on(&tables)? {
+            return Ok(Some((s, Held::Wide(tables))));
+        }
+        low = low.saturating_mul(4);
+    }
+    Ok(None)
+}
+
 /// [`respond_node`] on the direct path (every gap mode).
-fn respond_direct(point: &SeaPoint, setup: &DynamicSetup, grid: &TetherGrid, modes: usize, rd: [f64; 2], fixed_surge: Option<C64>, f: Option<&mut dyn FnMut(usize, usize, C64)>) -> Result<C64, TetherError> {
+fn respond_direct(point: &SeaPoint, setup: &DynamicSetup, source: &SeaTables, rd: [f64; 2], fixed_surge: Option<C64>, f: Option<&mut dyn FnMut(usize, usize, C64)>) -> Result<C64, TetherError> {
+    let grid = &source.grid;
     let mut fluid = point.fluid.clone();
-    fluid.ensure_gap_modes(modes);
+    fluid.ensure_gap_modes(source.modes);
     let flow = TetherFlow::new(&fluid, setup);
     match fixed_surge {
         Some(s0) => {
@@ -133,28 +191,29 @@ pub fn beta_of(cd: f64, grid: &TetherGrid, var: &[Vec<f64>; 2]) -> [f64; 2] {
 
 /// The variances σ_V²(s_q) (m²/s²) on both tethers summed over `nodes`, at
 /// fixed β, or (`no_drag`) under the no-drag tether flow.
-pub fn tether_variances(nodes: &[Node], setup: &DynamicSetup, grid: &TetherGrid, modes: usize, beta: [f64; 2], no_drag: bool) -> Result<[Vec<f64>; 2], TetherError> {
+pub fn tether_variances(nodes: &[Node], setup: &DynamicSetup, source: &SeaTables, beta: [f64; 2], no_drag: bool) -> Result<[Vec<f64>; 2], TetherError> {
+    let grid = &source.grid;
     let mut var = [vec![0.0; grid.len()], vec![0.0; grid.len()]];
     for n in nodes {
         let ws = n.weight * n.s_eta;
         let mut add = |j: usize, q: usize, v: C64| var[j][q] += ws * v.norm_sqr();
-        respond_node(&n.point, setup, grid, modes, beta, no_drag.then_some(n.surge_nd), Some(&mut add))?;
+        respond_node(&n.point, setup, source, beta, no_drag.then_some(n.surge_nd), Some(&mut add))?;
     }
     Ok(var)
 }
 
 /// β of the no-drag tether flow (the start of the iteration), None at a
 /// string resonance.
-pub fn no_drag_beta(nodes: &[Node], setup: &DynamicSetup, grid: &TetherGrid, modes: usize) -> Option<[f64; 2]> {
-    let var = tether_variances(nodes, setup, grid, modes, [0.0; 2], true).ok()?;
-    let b = beta_of(setup.dynamics.cd, grid, &var);
+pub fn no_drag_beta(nodes: &[Node], setup: &DynamicSetup, source: &SeaTables) -> Option<[f64; 2]> {
+    let var = tether_variances(nodes, setup, source, [0.0; 2], true).ok()?;
+    let b = beta_of(setup.dynamics.cd, &source.grid, &var);
     b.iter().all(|v| v.is_finite()).then_some(b)
 }
 
 /// The map β → β' of the linearisation over `nodes`.
-pub fn beta_map(nodes: &[Node], setup: &DynamicSetup, grid: &TetherGrid, modes: usize, beta: [f64; 2]) -> Result<[f64; 2], TetherError> {
-    let var = tether_variances(nodes, setup, grid, modes, beta, false)?;
-    let g = beta_of(setup.dynamics.cd, grid, &var);
+pub fn beta_map(nodes: &[Node], setup: &DynamicSetup, source: &SeaTables, beta: [f64; 2]) -> Result<[f64; 2], TetherError> {
+    let var = tether_variances(nodes, setup, source, beta, false)?;
+    let g = beta_of(setup.dynamics.cd, &source.grid, &var);
     if g.iter().all(|v| v.is_finite()) {
         Ok(g)
     } else {

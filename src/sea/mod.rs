@@ -315,10 +315,6 @@ struct BetaSolve {
 }
 
 impl SeaRun<'_> {
-    fn tables(&mut self) -> &mut SeaTables {
-        &mut self.held[self.current]
-    }
-
     /// |S_nd/A|² at ω.
     fn h2_nd(&mut self, omega: f64) -> f64 {
         let (e, r) = self.held[self.current].forces(self.entry, omega, self.solves);
@@ -332,7 +328,7 @@ impl SeaRun<'_> {
         }
         let t = &mut self.held[self.current];
         let p = t.point(self.entry, omega, self.solves);
-        match respond_node(&p, &self.setup, &t.grid, t.modes, beta, None, None) {
+        match respond_node(&p, &self.setup, t, beta, None, None) {
             Ok(s) => s.norm_sqr(),
             Err(_) => f64::NAN,
         }
@@ -384,11 +380,11 @@ impl SeaRun<'_> {
         let mut out = BetaSolve { beta: [f64::NAN; 2], outcome: DragOutcome::NotConverged { residual: f64::NAN }, iterations: 0 };
         for _ in 0..ROUNDS {
             let nodes = self.nodes(quad);
-            let (grid, modes) = (self.tables().grid.clone(), self.tables().modes);
+            let source = &self.held[self.current];
             if start.is_none() {
-                start = no_drag_beta(&nodes, &self.setup, &grid, modes);
+                start = no_drag_beta(&nodes, &self.setup, source);
             }
-            let (beta, evals, outcome) = iterate_drag_map(&self.setup, start, |b| beta_map(&nodes, &self.setup, &grid, modes, b)).unwrap_or(([f64::NAN; 2], 0, DragOutcome::NotConverged { residual: f64::NAN }));
+            let (beta, evals, outcome) = iterate_drag_map(&self.setup, start, |b| beta_map(&nodes, &self.setup, source, b)).unwrap_or(([f64::NAN; 2], 0, DragOutcome::NotConverged { residual: f64::NAN }));
             out = BetaSolve { beta, outcome, iterations: out.iterations + evals };
             if !outcome.is_converged() {
                 break;
