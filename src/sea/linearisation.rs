@@ -116,8 +116,8 @@ fn strings_for<'a>(point: &'a SeaPoint, setup: &DynamicSetup, source: &SeaTables
     let (omega, grid, modes) = (point.fluid.omega, &source.grid, source.modes);
     let try_on = |tables: &PreparedTethers| -> Result<Option<Vec<FastString>>, TetherError> {
         let mut out = Vec::with_capacity(2);
-        for j in 0..2 {
-            match FastString::new(&setup.tether, omega, rd[j], &tables.flows[j][0])? {
+        for (r, flows) in rd.iter().zip(&tables.flows) {
+            match FastString::new(&setup.tether, omega, *r, &flows[0])? {
                 Some(s) => out.push(s),
                 None => return Ok(None),
             }
