@@ -271,7 +271,7 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let d = inp.dynamics(&g)?;
             let r = solver.sea(&g, &d, &field.sea, &[])?;
             if r.gap_truncated {
-                truncation_warning("the sea state's Galerkin gap series", "beta and the drag statistics are", d.inset, g.gap(), tlp_surge::fluid::galerkin::TRUNCATED_GAP_MODES);
+                truncation_warning("the sea state's Galerkin gap series", "beta and the drag statistics are", d.inset, g.gap(), tlp_surge::fluid::galerkin::MAX_CONVERGED_GAP_MODES);
             }
             Ok(if csv { to_csv(&r.spectrum) } else { serde_json::to_string(&r).expect("plain records serialise") + "\n" })
         }

@@ -62,6 +62,11 @@
 //! 45, 2–60 s 89, instead of 159 over 2–20 s for the Chebyshev panels in σ
 //! used before; the AAA steps, checks and probe cost about 20 solves.
 //!
+//! Wide ranges (a sea state's 0.3 s to past 100 s) are fitted piecewise
+//! ([`PanelFit`], `interp/panels.rs`): checked fits on panels of x, a
+//! failing panel bisected; the fluid planner keeps one per geometry
+//! ([`super::FluidPlanner::spectral_fit`]).
+//!
 //! Known failure modes: a range with structure finer than the sample budget
 //! (0.5–2 s on the base case, the thin body: the Galerkin noise floor)
 //! makes the check fail until `max_solves` (93–94 solves); the fit then

@@ -383,7 +383,10 @@ impl FluidProblem {
 /// RustFFT's planners): the [`FluidProblem`] of the last geometry, keyed by
 /// the whole [`Geometry`] (every field, method and basis included), and the
 /// geometry-independent gap-Bessel table the Galerkin problems are built
-/// from. Results are bit-identical to [`solve`]'s; only the cost differs.
+/// from, and the wide-range frequency fit of the last geometry with its
+/// exact single-frequency solves ([`FluidPlanner::spectral_fit`]: the node
+/// cache the sea state runs on). Results are bit-identical to [`solve`]'s;
+/// only the cost differs.
 #[derive(Debug, Default)]
 pub struct FluidPlanner {
     last: Option<FluidProblem>,
