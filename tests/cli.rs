@@ -364,19 +364,26 @@ fn a_truncated_gap_series_is_flagged_and_warned_about() {
     }
 }
 
-/// The sea state's table keeps at most 1200 Galerkin gap modes: below
-/// 20ℓ/(1200π) (0.095 m in the base geometry) it says so and warns; at the
-/// default inset (0.1 m) it does not.
+/// `tlp sea` reports `gap_truncated` where the curve does: below
+/// 20ℓ/(50 000π) (0.0023 m in the base geometry) it says so and warns; at
+/// 0.05 m (2292 modes at ℓ = 18 m) and at the default inset it is
+/// converged and silent.
 #[test]
 fn the_sea_state_flags_its_truncated_gap_series() {
-    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8", "--inset", "0.05"]);
+    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8", "--inset", "0.002"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["gap_truncated"], true);
-    assert!(err.starts_with("warning: inset: 0.05 m is below"), "{err}");
-    let (code, out, err) = tlp(&["sea", "--hs", "2", "--tp", "8"]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["gap_truncated"], false);
-    assert!(err.is_empty(), "{err}");
+    assert!(err.starts_with("warning: inset: 0.002 m is below"), "{err}");
+    for inset in [None, Some("0.05")] {
+        let mut args = vec!["sea", "--hs", "2", "--tp", "8"];
+        if let Some(e) = inset {
+            args.extend(["--inset", e]);
+        }
+        let (code, out, err) = tlp(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["gap_truncated"], false, "inset {inset:?}");
+        assert!(err.is_empty(), "{err}");
+    }
 }
