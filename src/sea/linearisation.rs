@@ -131,9 +131,8 @@ fn strings_for<'a>(point: &'a SeaPoint, setup: &DynamicSetup, source: &SeaTables
     for r in rd {
         low = low.max(low_modes_for(StringResponse::new(&setup.tether, omega, r, 0)?.a, grid.length));
     }
-    // A power of two with a factor 2 more: β moves between evaluations
-    // and sea states, and every rebuild costs nodes × modes.
-    low = low.saturating_mul(2).checked_next_power_of_two().unwrap_or(usize::MAX);
+    // A power of two: few distinct counts, so few basis tables to build.
+    low = low.checked_next_power_of_two().unwrap_or(usize::MAX);
     while low < modes {
         let tables = point.tables_with_low_modes(source, low);
         if let Some(s) = try_on(&tables)? {

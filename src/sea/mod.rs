@@ -69,6 +69,7 @@ use frequencies::SeaTables;
 use linearisation::{beta_map, no_drag_beta, respond_node, surge_nd_forces, Node};
 use quadrature::{quad_error, refine, tail, Quadrature};
 use serde::Serialize;
+use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// Relative tolerance of the response quadrature on m0 and m2 ([`Solver::sea`]).
@@ -272,7 +273,7 @@ impl Solver {
             Some(Ok(v)) if v.first().is_some_and(|t| t.fits(d.inset, None)) => *v,
             _ => vec![SeaTables::new(entry, d.inset, None)],
         };
-        let mut run = SeaRun { entry, held: &mut held, current: 0, setup: DynamicSetup::new(geometry, &d), spectrum, solves: &mut solves, range };
+        let mut run = SeaRun { entry, held: &mut held, current: 0, setup: DynamicSetup::new(geometry, &d), spectrum, solves: &mut solves, range, memo: (([f64::NAN; 2], 0), HashMap::new()) };
         let out = run.solve(echo, periods, tolerance);
         held.truncate(2);
         entry.derived = Some(Box::new(held));
@@ -305,6 +306,8 @@ struct SeaRun<'a> {
     spectrum: &'a WaveSpectrum,
     solves: &'a mut u64,
     range: (f64, f64),
+    /// |S/A|² by ω bits for one (β, tables) ([`SeaRun::h2_drag`]).
+    memo: (([f64; 2], usize), HashMap<u64, f64>),
 }
 
 /// β, its outcome and the map evaluations of all rounds.
@@ -321,17 +324,27 @@ impl SeaRun<'_> {
         surge_nd_forces(omega, e, r, &self.setup).norm_sqr()
     }
 
-    /// |S/A|² at ω with β (NaN at a string resonance, or if β is not finite).
+    /// |S/A|² at ω with β (NaN at a string resonance, or if β is not
+    /// finite), remembered for this β and grid (the refinement asks for
+    /// every panel's nodes again in each of its passes).
     fn h2_drag(&mut self, omega: f64, beta: [f64; 2]) -> f64 {
         if !beta.iter().all(|b| b.is_finite()) {
             return f64::NAN;
         }
+        if self.memo.0 != (beta, self.current) {
+            self.memo = ((beta, self.current), HashMap::new());
+        }
+        if let Some(v) = self.memo.1.get(&omega.to_bits()) {
+            return *v;
+        }
         let t = &mut self.held[self.current];
         let p = t.point(self.entry, omega, self.solves);
-        match respond_node(&p, &self.setup, t, beta, None, None) {
+        let v = match respond_node(&p, &self.setup, t, beta, None, None) {
             Ok(s) => s.norm_sqr(),
             Err(_) => f64::NAN,
-        }
+        };
+        self.memo.1.insert(omega.to_bits(), v);
+        v
     }
 
     fn nodes(&mut self, quad: &Quadrature) -> Vec<Node> {
