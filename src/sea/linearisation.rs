@@ -102,9 +102,10 @@ impl std::ops::Deref for Held<'_> {
 }
 
 /// Exact modes the expansion needs for a string of wavenumber `a` (1/m)
-/// on a gap of length ℓ: λ_L ≥ |a|/√TAIL_RATIO, twice that for margin.
+/// on a gap of length ℓ: λ_L ≥ |a|/√TAIL_RATIO (the caller rounds up to
+/// a power of two, and multiplies by 4 while the expansion refuses).
 fn low_modes_for(a: C64, length: f64) -> usize {
-    let need = 2.0 * a.norm() * length / (std::f64::consts::PI * TAIL_RATIO.sqrt());
+    let need = a.norm() * length / (std::f64::consts::PI * TAIL_RATIO.sqrt());
     if need.is_finite() { (need.ceil() as usize).max(LOW_MODES) } else { usize::MAX }
 }
 
