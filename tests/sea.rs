@@ -380,3 +380,25 @@ fn at_the_smallest_inset_the_gap_series_is_converged_at_both_depths() {
         assert!(r.converged && !r.gap_truncated, "h = {depth}: {} truncated {}", r.status, r.gap_truncated);
     }
 }
+
+#[test]
+fn at_the_smallest_inset_the_statistics_are_stable_under_doubling_the_gap_modes() {
+    let g = Geometry::default();
+    let d = Dynamics { inset: 0.01, ..Default::default() };
+    let sea = SeaState { hs: 2.0, tp: 8.0, ..Default::default() };
+    let spectrum = WaveSpectrum::Jonswap(Jonswap::new(&sea, g.gravity));
+    let echo = SeaEcho { hs: sea.hs, tp: sea.tp, gamma: sea.gamma, m0: spectrum.m0(), duration: sea.duration };
+    let mut s = Solver::new();
+    let wanted = tlp_surge::fluid::galerkin::wanted_gap_modes(g.gap(), d.inset);
+    let base = s.sea_with_gap_modes(&g, &d, &spectrum, echo, &[], QUADRATURE_TOLERANCE, None).expect("sea");
+    let doubled = s.sea_with_gap_modes(&g, &d, &spectrum, echo, &[], QUADRATURE_TOLERANCE, Some(2 * wanted)).expect("sea");
+    assert!(base.converged && doubled.converged && !base.gap_truncated);
+    let change = |a: &tlp_surge::sea::SeaResponse, b: &tlp_surge::sea::SeaResponse| {
+        [(a.surge.significant_amplitude, b.surge.significant_amplitude), (a.surge.tz, b.surge.tz), (a.beta[0], b.beta[0]), (a.beta[1], b.beta[1])].iter().map(|(x, y)| (x - y).abs() / y.abs()).fold(0.0f64, f64::max)
+    };
+    let worst = change(&base, &doubled);
+    eprintln!("inset 0.01 m: {wanted} -> {} gap modes, statistics and β change by {worst:e}", 2 * wanted);
+    // Measured 5.2e-12 (the property asked for is 1e-8); an eighth of the
+    // modes (1432) moves them by 6.6e-5.
+    assert!(worst < 1.5e-11, "not gap-converged: {worst:e}");
+}

@@ -130,10 +130,12 @@ fn table_len(t: &PreparedTethers) -> usize {
 impl SeaTables {
     /// Empty tables for `inset` on the grid of the wanted gap modes (or
     /// `grid` when given: a grid refined for the strings' end layers).
-    pub fn new(entry: &SpectralEntry, inset: f64, grid: Option<TetherGrid>) -> Self {
+    /// `modes`: the gap modes of the tables (None: what a tether at the
+    /// inset needs, [`wanted_modes`]).
+    pub fn new(entry: &SpectralEntry, inset: f64, grid: Option<TetherGrid>, modes: Option<usize>) -> Self {
         let mut first = entry.fit.nodes(0)[0].clone();
-        let modes = first.wanted_gap_modes(inset);
-        first.ensure_gap_modes(modes);
+        first.ensure_gap_modes(modes.unwrap_or_else(|| wanted_modes(entry, inset)));
+        let modes = first.gap_modes();
         let gap = entry.geometry.gap();
         let grid = grid.unwrap_or_else(|| TetherGrid::for_inset(gap, modes, inset));
         let basis = BasisTables::new(&first, inset, &grid);
@@ -206,6 +208,13 @@ impl SeaTables {
         }
         point
     }
+}
+
+/// The gap modes a tether at `inset` needs in this entry's geometry
+/// (plain matching: its N).
+pub fn wanted_modes(entry: &SpectralEntry, inset: f64) -> usize {
+    let first = &entry.fit.nodes(0)[0];
+    if first.gap_source.is_some() { first.wanted_gap_modes(inset) } else { first.gap_modes() }
 }
 
 /// The panel and weights of ω when the fit holds there (its panel passed

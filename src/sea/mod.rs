@@ -259,6 +259,14 @@ impl Solver {
     /// Gaussian band); `echo` is reported as the sea, `tolerance` is the
     /// relative quadrature tolerance on m0 and m2.
     pub fn sea_spectrum(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &WaveSpectrum, echo: SeaEcho, periods: &[f64], tolerance: f64) -> Result<SeaResponse, ParamError> {
+        self.sea_with_gap_modes(geometry, dynamics, spectrum, echo, periods, tolerance, None)
+    }
+
+    /// [`Solver::sea_spectrum`] with the Galerkin gap series held to
+    /// `gap_modes` modes at the tethers (None: what a tether at the inset
+    /// needs; the convergence tests double it). Plain matching keeps its N.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sea_with_gap_modes(&mut self, geometry: &Geometry, dynamics: &Dynamics, spectrum: &WaveSpectrum, echo: SeaEcho, periods: &[f64], tolerance: f64, gap_modes: Option<usize>) -> Result<SeaResponse, ParamError> {
         geometry.validate()?;
         let mut d = *dynamics;
         d.amplitude = 1.0;
@@ -269,9 +277,14 @@ impl Solver {
         let range = (fluid_floor(geometry.gravity), fluid_cutoff(geometry));
         check_peak(spectrum, range.1)?;
         let (entry, mut solves) = self.planner_mut().spectral_fit(geometry, range.0, range.1, &frequencies::fit_options(geometry));
+        let modes = match geometry.method {
+            FluidMethod::Galerkin { .. } => gap_modes,
+            FluidMethod::Plain => None,
+        };
+        let want = modes.unwrap_or_else(|| frequencies::wanted_modes(entry, d.inset));
         let mut held: Vec<SeaTables> = match entry.derived.take().map(|b| b.downcast::<Vec<SeaTables>>()) {
-            Some(Ok(v)) if v.first().is_some_and(|t| t.fits(d.inset, None)) => *v,
-            _ => vec![SeaTables::new(entry, d.inset, None)],
+            Some(Ok(v)) if v.first().is_some_and(|t| t.fits(d.inset, None) && t.modes == want) => *v,
+            _ => vec![SeaTables::new(entry, d.inset, None, modes)],
         };
         let mut run = SeaRun { entry, held: &mut held, current: 0, setup: DynamicSetup::new(geometry, &d), spectrum, solves: &mut solves, range, memo: (([f64::NAN; 2], 0), HashMap::new()) };
         let out = run.solve(echo, periods, tolerance);
@@ -379,7 +392,8 @@ impl SeaRun<'_> {
             Some(i) => i,
             None => {
                 self.held.truncate(1);
-                self.held.push(SeaTables::new(self.entry, inset, Some(grid)));
+                let modes = self.held[0].modes;
+                self.held.push(SeaTables::new(self.entry, inset, Some(grid), Some(modes)));
                 1
             }
         };
