@@ -62,6 +62,11 @@
 //! 45, 2–60 s 89, instead of 159 over 2–20 s for the Chebyshev panels in σ
 //! used before; the AAA steps, checks and probe cost about 20 solves.
 //!
+//! Wide ranges (a sea state's 0.3 s to past 100 s) are fitted piecewise
+//! ([`PanelFit`], `interp/panels.rs`): checked fits on panels of x, a
+//! failing panel bisected; the fluid planner keeps one per geometry
+//! ([`super::FluidPlanner::spectral_fit`]).
+//!
 //! Known failure modes: a range with structure finer than the sample budget
 //! (0.5–2 s on the base case, the thin body: the Galerkin noise floor)
 //! makes the check fail until `max_solves` (93–94 solves); the fit then
@@ -71,6 +76,10 @@
 //! is off by ~5e-8, so a plain fit wants `gap_tol` 1e-8 (tests/interp.rs).
 //! No panic path: an empty or degenerate Loewner matrix gives unit weights
 //! (and a failed check), non-finite weights fail the pole check.
+
+mod panels;
+
+pub use panels::{PanelFit, MAX_BISECTIONS, PANEL_MAX_SOLVES, PANEL_WIDTH};
 
 use super::{propagating_outer, FluidProblem, FluidSolution, GapFlow};
 use crate::waves;
@@ -126,18 +135,6 @@ pub struct FrequencyFit {
     pub converged: bool,
     /// Number of checks that failed (each added samples).
     pub failed_checks: usize,
-}
-
-/// Chebyshev–Lobatto points of degree n on [lo, hi], j = 0..=n.
-fn lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-    (0..=n)
-        .map(|j| match j {
-            0 => hi,
-            _ if j == n => lo,
-            _ => mid + half * (std::f64::consts::PI * j as f64 / n as f64).cos(),
-        })
-        .collect()
 }
 
 /// The check points of round r: Chebyshev points of the first kind, the
@@ -337,12 +334,6 @@ fn log_k(omega: f64, depth: f64, gravity: f64) -> f64 {
     waves::propagating_wavenumber(omega, depth, gravity).ln()
 }
 
-/// σ of x = ln k: σ = √(g k tanh kh).
-fn omega_of(x: f64, depth: f64, gravity: f64) -> f64 {
-    let k = x.exp();
-    (gravity * k * (k * depth).tanh()).sqrt()
-}
-
 impl FrequencyFit {
     /// Fits `problem` over σ ∈ [lo, hi] (rad/s, lo < hi). `prepare` is run on
     /// every node solution before it is compared or stored (e.g. extending
@@ -356,13 +347,13 @@ impl FrequencyFit {
         let mut xs: Vec<f64> = Vec::new();
         let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| {
             // The range ends exactly as given.
-            let omega = if x == xa { lo } else if x == xb { hi } else { omega_of(x, h, g) };
+            let omega = if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(x.exp(), h, g) };
             let mut f = problem.solve_lean(two_pi / omega);
             prepare(&mut f);
             nodes.push(f);
             xs.push(x);
         };
-        let first = lobatto(xa, xb, opts.first_degree.max(1));
+        let first = waves::chebyshev_lobatto(xa, xb, opts.first_degree.max(1));
         let mut fit = FrequencyFit { support: Vec::new(), depth: h, gravity: g, nodes: Vec::new(), converged: false, failed_checks: 0 };
         if first.len() > opts.max_solves {
             return fit;
