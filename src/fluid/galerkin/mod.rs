@@ -137,9 +137,11 @@ pub(super) const EIGEN_CUT: f64 = 1e-15;
 // The method in three parts; imports flow basis → sums → solve (sums and
 // basis see only the constants above).
 mod basis;
+mod gap_flow;
 mod solve;
 mod sums;
 
 pub use basis::*;
+pub use gap_flow::*;
 pub use solve::*;
 pub use sums::*;

@@ -1,9 +1,10 @@
 //! Galerkin matching, part 3: the period-independent problem, the solve of
 //! one period (rank-one reduced even and odd systems) and its outputs (far
-//! field, forces, the gap flow as a [`GapSource`]). Uses parts 1 and 2.
+//! field, forces). The solved gap flow is [`super::gap_flow`]. Uses parts 1
+//! and 2.
 
 use super::*;
-use crate::fluid::{FluidSolution, GapFlow, GapSource, OuterAmplitudes};
+use crate::fluid::{FluidSolution, GapSource};
 use crate::params::Geometry;
 use crate::waves;
 use nalgebra::{DMatrix, SymmetricEigen};
@@ -49,6 +50,56 @@ pub struct GalerkinProblem {
 pub(super) fn phase_distance(theta: f64) -> f64 {
     let t = theta.rem_euclid(2.0 * PI);
     t.min(2.0 * PI - t)
+}
+
+/// The exact part (m < `gap_exact`) of the gap Gram matrices, lower
+/// triangle: odd Σ_m (g_m/L_m) P_im P_jm with g_1 = b, g_m = tanh λb/λ
+/// (m = 0 included, g_1/L_1 = b/ℓ), even Σ_{m≥1} with g_m = coth λb/λ;
+/// `table` holds P_im row by row (nf per mode).
+fn gap_gram_sums(table: &[f64], nf: usize, b: f64, l: f64, gap_exact: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut odd = DMatrix::<f64>::zeros(nf, nf);
+    let mut even = DMatrix::<f64>::zeros(nf, nf);
+    let p0 = &table[0..nf];
+    for i in 0..nf {
+        for j in 0..nf {
+            odd[(i, j)] += b / l * p0[i] * p0[j];
+        }
+    }
+    for m in 1..gap_exact {
+        let lam = waves::gap_wavenumber(m, l);
+        let e = (-2.0 * lam * b).exp();
+        let om = -(-2.0 * lam * b).exp_m1();
+        let wo = 2.0 / l * (om / (1.0 + e)) / lam; // (g/L) odd
+        let we = 2.0 / l * ((1.0 + e) / om) / lam; // (g/L) even
+        let p = &table[m * nf..(m + 1) * nf];
+        for j in 0..nf {
+            for i in j..nf {
+                let pp = p[i] * p[j];
+                odd[(i, j)] += wo * pp;
+                even[(i, j)] += we * pp;
+            }
+        }
+    }
+    (odd, even)
+}
+
+/// The asymptotic band of outer modes nsum_outer < m ≤ outer_modes: per
+/// exponent r/3, how many band modes still matter (`reach`: the largest
+/// x = K_m ℓ at which that term is above BAND_TOL), and the mode factors.
+fn band_data(reach: &[f64], h: f64, l: f64, nsum_outer: usize, outer_modes: usize) -> BandData {
+    let nb = outer_modes - nsum_outer;
+    // K_m ℓ > (m - 1/2)πℓ/h: modes past m_end never reach below `reach`.
+    let mut counts: Vec<usize> = reach
+        .iter()
+        .map(|&x| if x.is_finite() { ((x * h / (PI * l) + 1.5).floor() as usize).saturating_sub(nsum_outer).min(nb) } else { nb })
+        .collect();
+    for r in (0..NR - 1).rev() {
+        counts[r] = counts[r].max(counts[r + 1]);
+    }
+    let ms = nsum_outer + 1..=outer_modes;
+    let t0 = ms.clone().map(|m| (m as f64 * PI / h).powf(-1.0 / 3.0)).collect();
+    let (zs, zc) = ms.map(|m| (m as f64 * PI * l / h).sin_cos()).unzip();
+    BandData { t0, zc, zs, counts }
 }
 
 impl GalerkinProblem {
@@ -98,30 +149,8 @@ impl GalerkinProblem {
         let gap_exact = (16 * nsum_gap).max((20.0 * l / (PI * b)).ceil() as usize + 1).clamp(TRUNCATED_GAP_MODES + 1, MAX_EXACT_MODES);
         let nf = funcs.len();
         let table = gap_projection_table(&projector, l, gap_exact, bessel_table);
-        let mut odd = DMatrix::<f64>::zeros(nf, nf);
-        let mut even = DMatrix::<f64>::zeros(nf, nf);
-        // m = 0: odd only, g_1/L_1 = b/ℓ.
+        let (mut odd, mut even) = gap_gram_sums(&table, nf, b, l, gap_exact);
         let p0 = &table[0..nf];
-        for i in 0..nf {
-            for j in 0..nf {
-                odd[(i, j)] += b / l * p0[i] * p0[j];
-            }
-        }
-        for m in 1..gap_exact {
-            let lam = waves::gap_wavenumber(m, l);
-            let e = (-2.0 * lam * b).exp();
-            let om = -(-2.0 * lam * b).exp_m1();
-            let wo = 2.0 / l * (om / (1.0 + e)) / lam; // (g/L) odd
-            let we = 2.0 / l * ((1.0 + e) / om) / lam; // (g/L) even
-            let p = &table[m * nf..(m + 1) * nf];
-            for j in 0..nf {
-                for i in j..nf {
-                    let pp = p[i] * p[j];
-                    odd[(i, j)] += wo * pp;
-                    even[(i, j)] += we * pp;
-                }
-            }
-        }
         // ζ tail, tanh = coth = 1: (g/L) P_i P_j = ℓ² a_i a_j 2^{-σ}/π Re Σ_p (CO_p + CS_p) 2 x^{-σ-2-p}, x = mπ.
         let mut pairs = Vec::with_capacity(nf * (nf + 1) / 2);
         // Largest x = Kℓ at which the term of exponent r/3 still matters
@@ -181,23 +210,7 @@ impl GalerkinProblem {
             })
             .collect();
         let null_q = null_space(p0);
-        let band = if exact {
-            BandData::default()
-        } else {
-            let nb = outer_modes - nsum_outer;
-            // K_m ℓ > (m - 1/2)πℓ/h: modes past m_end never reach below `reach`.
-            let mut counts: Vec<usize> = reach
-                .iter()
-                .map(|&x| if x.is_finite() { ((x * h / (PI * l) + 1.5).floor() as usize).saturating_sub(nsum_outer).min(nb) } else { nb })
-                .collect();
-            for r in (0..NR - 1).rev() {
-                counts[r] = counts[r].max(counts[r + 1]);
-            }
-            let ms = nsum_outer + 1..=outer_modes;
-            let t0 = ms.clone().map(|m| (m as f64 * PI / h).powf(-1.0 / 3.0)).collect();
-            let (zs, zc) = ms.map(|m| (m as f64 * PI * l / h).sin_cos()).unzip();
-            BandData { t0, zc, zs, counts }
-        };
+        let band = if exact { BandData::default() } else { band_data(&reach, h, l, nsum_outer, outer_modes) };
         let tail = OuterTail::new(h, [0.0, 2.0 * l, h + l, d, 2.0 * h], outer_modes + 1);
         let projections = Arc::new(GapProjections { projector: projector.clone(), gap_length: l, rows: gap_exact, table });
         GalerkinProblem {
@@ -466,220 +479,6 @@ pub(super) fn solve_rank_one(kr: &DMatrix<f64>, f: &[f64], c1: f64, extra: &[Vec
         })
         .collect();
     RankOneSolution { g, unit, extras }
-}
-
-/// The solved interface velocities of one period, as a [`GapSource`]:
-/// gap amplitudes for any number of modes are projections `P_m·α`.
-#[derive(Debug)]
-pub struct GalerkinGapFlow {
-    pub(super) projections: Arc<GapProjections>,
-    pub(super) half_width: f64,
-    pub(super) gap_length: f64,
-    /// h (m).
-    pub(super) depth: f64,
-    /// ν = σ²/g (1/m).
-    pub(super) nu: f64,
-    /// α^e (M+1), scattering per unit A.
-    pub(super) even_scatter: Vec<C64>,
-    /// α^o (M), scattering per unit A.
-    pub(super) odd_scatter: Vec<C64>,
-    /// α^r (M), radiation per unit S.
-    pub(super) odd_radiation: Vec<C64>,
-}
-
-impl GalerkinGapFlow {
-    /// Σ_j c_j (α of node j) for the weights `w` = (node index, c_j) over
-    /// Galerkin solutions of one problem, at σ = `omega` (rad/s): the source
-    /// of an interpolated solution ([`crate::fluid::interp::combine`]). Its
-    /// gap flows are Σ c_j (flow of node j) exactly (they are linear in α);
-    /// None unless every weighted node has a Galerkin source.
-    pub fn combination(nodes: &[FluidSolution], w: &[(usize, f64)], omega: f64) -> Option<Self> {
-        let srcs: Vec<(&GalerkinGapFlow, f64)> = w.iter().map(|&(j, c)| nodes[j].gap_source.as_ref().and_then(|s| s.as_galerkin()).map(|g| (g, c))).collect::<Option<_>>()?;
-        let (first, _) = *srcs.first()?;
-        let mix = |pick: &dyn Fn(&GalerkinGapFlow) -> &Vec<C64>| -> Vec<C64> {
-            let mut out = vec![C64::new(0.0, 0.0); pick(first).len()];
-            for &(g, c) in &srcs {
-                for (o, v) in out.iter_mut().zip(pick(g)) {
-                    *o += v * c;
-                }
-            }
-            out
-        };
-        let gravity = nodes[w[0].0].geometry.gravity;
-        Some(GalerkinGapFlow {
-            projections: first.projections.clone(),
-            half_width: first.half_width,
-            gap_length: first.gap_length,
-            depth: first.depth,
-            nu: omega * omega / gravity,
-            even_scatter: mix(&|g| &g.even_scatter),
-            odd_scatter: mix(&|g| &g.odd_scatter),
-            odd_radiation: mix(&|g| &g.odd_radiation),
-        })
-    }
-}
-
-impl GapSource for GalerkinGapFlow {
-    fn flows(&self, modes: usize) -> (GapFlow, GapFlow) {
-        let modes = modes.max(1);
-        let b = self.half_width;
-        let l = self.gap_length;
-        let nf = self.projections.nfuncs();
-        let mo = self.odd_scatter.len();
-        let zero = C64::new(0.0, 0.0);
-        let mut sc = GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] };
-        let mut ra = GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] };
-        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-        let mut p = vec![0.0; nf];
-        let dot = |p: &[f64], a: &[C64]| -> C64 { a.iter().zip(p).map(|(x, y)| x * y).sum() };
-        for m in 0..modes {
-            self.projections.row(m, &mut buf, &mut p);
-            let lm = waves::gap_norm(m, l);
-            let o = dot(&p[..mo], &self.odd_scatter) / lm;
-            let r = dot(&p[..mo], &self.odd_radiation) / lm;
-            if m == 0 {
-                sc.uniform = o;
-                ra.uniform = r;
-                continue;
-            }
-            let ev = dot(&p, &self.even_scatter) / lm;
-            let lam = waves::gap_wavenumber(m, l);
-            let e = (-2.0 * lam * b).exp();
-            let om = -(-2.0 * lam * b).exp_m1();
-            // cosh λx/cosh λb and sinh λx/sinh λb in e^{-λ(x+b)}, e^{λ(x-b)}.
-            let co = 1.0 / (1.0 + e);
-            let si = 1.0 / om;
-            sc.left[m] = o * co - ev * si;
-            sc.right[m] = o * co + ev * si;
-            ra.left[m] = r * co;
-            ra.right[m] = r * co;
-        }
-        (sc, ra)
-    }
-
-    fn wanted_modes(&self, inset: f64) -> usize {
-        wanted_gap_modes(self.gap_length, inset)
-    }
-
-    /// Basis i < M+1: the even function i (antisymmetric flow); i ≥ M+1:
-    /// the odd function i - (M+1) (symmetric flow): the same terms as
-    /// [`Self::flows`], one function at a time.
-    fn basis_flows(&self, modes: usize) -> Option<Vec<GapFlow>> {
-        let modes = modes.max(1);
-        let (b, l) = (self.half_width, self.gap_length);
-        let nf = self.projections.nfuncs();
-        let mo = self.odd_scatter.len();
-        let zero = C64::new(0.0, 0.0);
-        let mut out = vec![GapFlow { uniform: zero, left: vec![zero; modes], right: vec![zero; modes] }; nf + mo];
-        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-        let mut p = vec![0.0; nf];
-        for m in 0..modes {
-            self.projections.row(m, &mut buf, &mut p);
-            let lm = waves::gap_norm(m, l);
-            if m == 0 {
-                for i in 0..mo {
-                    out[nf + i].uniform = C64::new(p[i] / lm, 0.0);
-                }
-                continue;
-            }
-            let lam = waves::gap_wavenumber(m, l);
-            let e = (-2.0 * lam * b).exp();
-            let om = -(-2.0 * lam * b).exp_m1();
-            let co = 1.0 / (1.0 + e);
-            let si = 1.0 / om;
-            for i in 0..nf {
-                let v = p[i] / lm * si;
-                out[i].left[m] = C64::new(-v, 0.0);
-                out[i].right[m] = C64::new(v, 0.0);
-            }
-            for i in 0..mo {
-                let v = C64::new(p[i] / lm * co, 0.0);
-                out[nf + i].left[m] = v;
-                out[nf + i].right[m] = v;
-            }
-        }
-        Some(out)
-    }
-
-    fn as_galerkin(&self) -> Option<&GalerkinGapFlow> {
-        Some(self)
-    }
-
-    fn basis_coefficients(&self) -> Option<(Vec<C64>, Vec<C64>)> {
-        let nf = self.even_scatter.len();
-        let zero = C64::new(0.0, 0.0);
-        let sc = self.even_scatter.iter().chain(&self.odd_scatter).copied().collect();
-        let ra = std::iter::repeat_n(zero, nf).chain(self.odd_radiation.iter().copied()).collect();
-        Some((sc, ra))
-    }
-
-    /// Outer amplitudes as exact projections of the solved u (docs/model.md
-    /// §10.4): `e_n = -D_n F_n·α^e`, `o_n = -D_n F_n·α^o`,
-    /// `o_n^r = -D_n (F_n·α^r + iν W_n)`; `a_n = e_n - o_n`, `c_n = e_n + o_n`,
-    /// `a_n^r = -o_n^r`, `c_n^r = o_n^r` (n ≥ 2). One Bessel run per mode.
-    fn outer(&self, modes: usize) -> Option<OuterAmplitudes> {
-        let (h, l) = (self.depth, self.gap_length);
-        let c = self.nu * h;
-        let modes = modes.clamp(1, MAX_EXACT_MODES);
-        let nf = self.projections.nfuncs();
-        let mo = self.odd_scatter.len();
-        let zero = C64::new(0.0, 0.0);
-        let mut out = OuterAmplitudes {
-            wavenumbers: vec![0.0; modes],
-            scatter_left: vec![zero; modes],
-            scatter_right: vec![zero; modes],
-            radiation_left: vec![zero; modes],
-            radiation_right: vec![zero; modes],
-        };
-        let mut eps = vec![0.0; modes - 1];
-        waves::evanescent_root_offsets(c, 1, &mut eps);
-        let mut buf: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-        let mut fin = vec![0.0; nf];
-        let dot = |p: &[f64], a: &[C64]| -> C64 { a.iter().zip(p).map(|(x, y)| x * y).sum() };
-        let inu = C64::new(0.0, self.nu);
-        for (idx, &e) in eps.iter().enumerate() {
-            let m = idx + 1;
-            let (kk, dn, eh) = outer_mode(h, c, m, m as f64 * PI - e);
-            let wn = (eh.im - (kk * l).sin()) / kk;
-            self.projections.projector.cos_transforms(kk * l, &mut buf, &mut fin);
-            let ev = -dn * l * dot(&fin, &self.even_scatter);
-            let od = -dn * l * dot(&fin[..mo], &self.odd_scatter);
-            let ra = -dn * (l * dot(&fin[..mo], &self.odd_radiation) + inu * wn);
-            out.wavenumbers[m] = kk;
-            out.scatter_left[m] = ev - od;
-            out.scatter_right[m] = ev + od;
-            out.radiation_left[m] = -ra;
-            out.radiation_right[m] = ra;
-        }
-        Some(out)
-    }
-}
-
-/// Gap modes for a tether at inset ε: ceil(20ℓ/(πε)) ([`GAP_TAIL_PHASE`]),
-/// at least [`MIN_GAP_MODES`], while that is at most
-/// [`MAX_CONVERGED_GAP_MODES`]; beyond, the truncated
-/// [`TRUNCATED_GAP_MODES`] ([`gap_series_converged`] is then false).
-/// (Until session 9: ceil(4ℓ/(πε)), which left e^{-4} of the top flow in
-/// the omitted modes and Rd off by 1e-6..1e-5 relative; until session 11
-/// clamped to 1200, which left Rd off by 2e-4..2e-3 relative at the page's
-/// smallest inset, 0.01 m, at h = 20..60 m.)
-pub fn wanted_gap_modes(gap_length: f64, inset: f64) -> usize {
-    match converged_gap_modes(gap_length, inset) {
-        Some(n) => n.max(MIN_GAP_MODES),
-        None => TRUNCATED_GAP_MODES,
-    }
-}
-
-/// ceil(20ℓ/(πε)) when it is at most [`MAX_CONVERGED_GAP_MODES`].
-fn converged_gap_modes(gap_length: f64, inset: f64) -> Option<usize> {
-    let n = GAP_TAIL_PHASE * gap_length / (PI * inset);
-    (inset > 0.0 && n.is_finite() && n <= MAX_CONVERGED_GAP_MODES as f64).then(|| n.ceil() as usize)
-}
-
-/// Whether [`wanted_gap_modes`] gives a Galerkin gap series converged at a
-/// tether at inset ε (the omitted modes carry at most e^{-20} there).
-pub fn gap_series_converged(gap_length: f64, inset: f64) -> bool {
-    converged_gap_modes(gap_length, inset).is_some()
 }
 
 /// Solves one period with M = `basis` functions per half problem, building
