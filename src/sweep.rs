@@ -44,6 +44,13 @@ pub struct CurvePoint {
     pub response: Option<f64>,
     /// Phase of S relative to η_inc(0) = -iA, with drag (degrees).
     pub phase: Option<f64>,
+    /// Re and Im of F_w/(-iA), the wave force on the walls with drag per
+    /// unit incident amplitude in the phase reference of `phase` (N/m²):
+    /// with s = (S/(-iA)) the work per period gives the absorbed fraction
+    /// P_abs/P_inc = Re[f conj(-iσ s)]/(ρw g c_g) (docs/model.md §8).
+    pub wave_force_re: Option<f64>,
+    /// Im of F_w/(-iA) (N/m²; see `wave_force_re`).
+    pub wave_force_im: Option<f64>,
     /// R without tether loads.
     pub reflection_no_drag: f64,
     /// T without tether loads.
@@ -114,6 +121,7 @@ fn to_point(p: &PointResponse, a: f64, gap_truncated: bool) -> CurvePoint {
     let ok = p.status != DragOutcome::TetherResonance;
     let opt = |v: f64| if ok && v.is_finite() { Some(v) } else { None };
     let phase = (p.surge / num_complex::Complex64::new(0.0, -a)).arg().to_degrees();
+    let wave_force = p.wave_force / num_complex::Complex64::new(0.0, -a);
     CurvePoint {
         period: p.period,
         omega: p.omega,
@@ -122,6 +130,8 @@ fn to_point(p: &PointResponse, a: f64, gap_truncated: bool) -> CurvePoint {
         transmission: opt(p.transmitted.norm() / a),
         response: opt(p.surge.norm() / a),
         phase: opt(phase),
+        wave_force_re: opt(wave_force.re),
+        wave_force_im: opt(wave_force.im),
         reflection_no_drag: p.reflected_no_drag.norm() / a,
         transmission_no_drag: p.transmitted_no_drag.norm() / a,
         response_no_drag: p.surge_no_drag.norm() / a,

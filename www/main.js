@@ -27,6 +27,11 @@ async function main() {
   const params = new URLSearchParams(location.search);
   const mode = params.has('direct') || localStorage.getItem('tlpDirect') === '1' ? 'direct' : 'worker';
   debug.mode = mode;
+  // ?idle=sea,convergence (?idle alone: both) leaves those views without
+  // work (the sea view is not mounted, the convergence sweep never runs):
+  // for tests that do not look at them. Without it every view runs.
+  const idleViews = new Set(params.has('idle') ? (params.get('idle') || 'sea,convergence').split(',') : []);
+  debug.idleViews = [...idleViews];
   $('#mode').textContent = mode === 'direct' ? 'main thread (?direct)' : 'Web Workers';
   mountButtons();
   mountExport();
@@ -40,9 +45,10 @@ async function main() {
     onPeriod: (cb) => on('period', cb),
     request: (req) => app.client.request(req),
     projector: () => app.projector,
+    convergence: !idleViews.has('convergence'),
   });
   // The sea-state view goes first among the views (it prepends itself).
-  mountSea();
+  if (!idleViews.has('sea')) mountSea();
   window.addEventListener('hashchange', () => {
     if (location.hash !== app.lastHash) loadHash();
   });
@@ -50,7 +56,7 @@ async function main() {
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(resizePlots, 100); });
   begin();
   try {
-    const seaLane = startSeaLane();
+    const seaLane = idleViews.has('sea') ? Promise.resolve() : startSeaLane();
     app.client = await SolverClient.create(mode, { workers: Number(params.get('workers')) || undefined });
     await seaLane.catch(() => null); // the sea view reports its own failure
     if (app.client.workers) {

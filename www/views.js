@@ -1,13 +1,15 @@
 // Teaching views below the curve plots: where the energy goes (R², T² and
-// 1 - R² - T²), the hydrodynamic coefficients (the solver's `hydro`, from
-// the cached fluid solutions of the curve: no extra fluid solve), convergence
+// the absorbed fraction P_abs/P_inc from the work of the wave force), the
+// hydrodynamic coefficients (the solver's `hydro`, from the cached fluid
+// solutions of the curve: no extra fluid solve), convergence
 // in N, live (plain matching N = 1..60 in the worker on its own TlpSolver,
 // in small chunks, restarted when the inputs change), and the "what am I
 // seeing" captions (views-text.js) with the symbol table. Convergence lives
 // in views-convergence.js, the shared plot helpers in views-plot.js.
 // Every number comes from the solver through ctx.request; this module only
 // draws. SI units; R = |a_1|/A, T = |c_1|/A as in docs/model.md.
-// ctx = { onResult(cb), selectedPeriod(), onPeriod(cb), request(req), projector() }.
+// ctx = { onResult(cb), selectedPeriod(), onPeriod(cb), request(req), projector(), convergence }
+// (convergence false: the convergence view stays idle, main.js ?idle).
 import { on, XAXES } from './state.js';
 import { CAPTIONS, VIEW_NAMES, SYMBOLS, ENERGY_SIGN_NOTE, hydroCaption } from './views-text.js';
 import { V, el, fmt, lineSeries, plotBox, sizeOf, draw, table, xAxis, busy } from './views-plot.js';
@@ -22,26 +24,47 @@ V.last = null; // the last final curve result {state, inputs, points}
 V.hydro = { token: 0, points: null, state: null, inputs: null, error: null, dimless: false, fluid_solves: null };
 
 // ------------------------------------------------------------------ energy
-export const energyOf = (p) => {
+/** Group velocity c_g (m/s) of linear waves at σ (rad/s), k (1/m), depth h (m). */
+export const groupVelocity = (omega, k, h) => (omega / (2 * k)) * (1 + (2 * k * h) / Math.sinh(2 * k * h));
+
+/**
+ * R², T² and the absorbed fraction P_abs/P_inc of a curve point (with drag)
+ * in the page state `s` (ρw, g, h). The absorbed fraction is the mean work
+ * of the wave force on the moving platform, not 1 − R² − T²:
+ * P_abs = ½ Re[F_w conj(−iσS)], P_inc = ½ ρw g A² c_g (docs/model.md §8),
+ * from the point's F_w/(−iA) (wave_force_re/im) and S/(−iA) = |S|/A e^{iφ}
+ * (response, phase), so that R² + T² + P_abs/P_inc = 1 is a check of the
+ * solver (energy conservation in the fluid), not an identity of this code.
+ */
+export const energyOf = (p, s) => {
   if (p.reflection == null || p.transmission == null) return { r2: null, t2: null, absorbed: null };
   const r2 = p.reflection ** 2;
   const t2 = p.transmission ** 2;
-  return { r2, t2, absorbed: 1 - r2 - t2 };
+  let absorbed = null;
+  if (p.response != null && p.phase != null && p.wave_force_re != null && p.wave_force_im != null) {
+    const phi = (p.phase * Math.PI) / 180;
+    const sr = p.response * Math.cos(phi);
+    const si = p.response * Math.sin(phi);
+    // Re[f conj(−iσ s)] = σ (f_re s_im − f_im s_re).
+    const work = p.omega * (p.wave_force_re * si - p.wave_force_im * sr);
+    absorbed = work / (s.water_density * s.gravity * groupVelocity(p.omega, p.k, s.depth));
+  }
+  return { r2, t2, absorbed };
 };
 
 function drawEnergy() {
   const { state, points } = V.last;
-  const e = points.map(energyOf);
+  const e = points.map((p) => energyOf(p, state));
   const data = table(points.map((p, i) => ({ ...p, _e: e[i] })), state, [(p) => p._e.r2, (p) => p._e.t2, (p) => p._e.absorbed]);
   draw('vp-energy', [
     { label: XAXES[xAxis()].label, value: (u, v) => fmt(v, 6) },
     lineSeries('R² (reflected)', C_R2),
     lineSeries('T² (transmitted)', C_T2),
-    lineSeries('1 − R² − T² (absorbed)', C_ABS, { dash: [6, 4] }),
+    lineSeries('P_abs/P_inc (absorbed: work on the platform)', C_ABS, { dash: [6, 4] }),
   ], data, { xLabel: XAXES[xAxis()].label, yLabel: 'power fraction', yRange: (u, min, max) => [Math.min(0, min * 1.1), Math.max(1.05, max * 1.05)] });
   const neg = e.filter((v) => v.absorbed != null && v.absorbed < -1e-9).length;
   document.getElementById('energy-live').textContent = neg
-    ? ` Here 1 − R² − T² is negative at ${neg} of ${points.length} periods.`
+    ? ` Here P_abs/P_inc is negative at ${neg} of ${points.length} periods.`
     : '';
 }
 
@@ -144,7 +167,7 @@ function buildViews(root) {
   root.appendChild(el('h2', {}, 'Teaching views'));
   const energy = el('div', { class: 'view', id: 'view-energy' });
   energy.appendChild(el('h3', {}, 'Where the energy goes'));
-  energy.appendChild(plotBox('vp-energy', 'R², T² and 1 − R² − T² (with tether drag)'));
+  energy.appendChild(plotBox('vp-energy', 'R², T² and P_abs/P_inc (with tether drag)'));
   const ec = el('p', { class: 'caption' }, CAPTIONS['view-energy'] + ' ');
   ec.appendChild(el('strong', {}, ENERGY_SIGN_NOTE));
   ec.appendChild(el('span', { id: 'energy-live' }));
@@ -199,9 +222,10 @@ export function mountViews(ctx) {
     V.last = res;
     drawEnergy();
     refreshHydro();
-    scheduleConvergence(res);
+    if (ctx.convergence) scheduleConvergence(res);
   });
-  ctx.onPeriod(() => scheduleConvergence(V.last));
+  if (ctx.convergence) ctx.onPeriod(() => scheduleConvergence(V.last));
+  else document.getElementById('conv-status').textContent = 'Idle (?idle in the page address): not computed.';
   on('projector', () => redrawAll());
   document.getElementById('in-x')?.addEventListener('change', () => {
     if (!V.last) return;

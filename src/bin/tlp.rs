@@ -27,9 +27,10 @@ USAGE:
 const OUTPUT: &str = "\
 OUTPUT:
   --format json|csv    [json]
-  curve JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"reflection\",\"transmission\",\"response\",\"phase\",
+  curve JSON: {\"method\",\"points\":[{\"period\",\"omega\",\"k\",\"reflection\",\"transmission\",\"response\",\"phase\",\"wave_force_re\",\"wave_force_im\",
     \"reflection_no_drag\",\"transmission_no_drag\",\"response_no_drag\",\"rd1\",\"rd2\",\"iterations\",\"converged\",\"status\",\"residual\",\"gap_truncated\"}]}
     response = |S|/A; phase of S in degrees relative to the incident elevation at x = 0; rd in m;
+    wave_force_re/im: the wave force on the walls F_w/A in the same phase reference (N/m^2);
     *_no_drag drop the tether loads F_d1, F_d2 and keep the elastic K*.
     gap_truncated: the Galerkin gap series at the tethers is truncated (inset below
     20l/(50000 pi)), so the drag results are not converged in the mode count (also a warning).

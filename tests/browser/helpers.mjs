@@ -15,6 +15,11 @@ export const DIST = join(ROOT, 'dist/tlp-surge.html');
 export const OUT = join(ROOT, 'test-output');
 export const TLP = process.env.TLP_BIN || join(ROOT, 'target/release/tlp');
 export const distUrl = () => pathToFileURL(DIST).href;
+/**
+ * The page switch (main.js) that leaves the sea and convergence views idle:
+ * `${url}${IDLE}#...` for a test that does not look at them.
+ */
+export const IDLE = '?idle=sea,convergence';
 
 const TYPES = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -100,6 +105,34 @@ export async function idle(page) {
   await page.evaluate(() => window.tlpDebug.idle());
   // One more frame so uPlot has painted.
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+}
+
+/**
+ * Waits `n` animation frames of the page (its own requestAnimationFrame
+ * callbacks, through the unwrapped function when a test counts the page's
+ * calls in `window.__rawRaf`): a count of frames, not a wall-clock time.
+ */
+export async function frames(page, n) {
+  await page.evaluate((k) => new Promise((r) => {
+    const raf = window.__rawRaf || window.requestAnimationFrame.bind(window);
+    let i = 0;
+    const step = () => { i += 1; if (i >= k) r(); else raf(step); };
+    raf(step);
+  }), n);
+}
+
+/**
+ * Polls `fn(arg)` in the page until it is truthy (generous timeout: the
+ * machine may be loaded); resolves true, or false on the timeout, so that
+ * the caller's own assertions report what the page shows.
+ */
+export async function until(page, fn, arg, timeout = 60000) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout, polling: 25 });
+    return true;
+  } catch {
+    return false;
+  }
 }
 
 /** Sets a slider like a user (keyboard/pointer input events) to `value`. */

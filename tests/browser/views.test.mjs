@@ -1,10 +1,10 @@
-// The teaching views (www/views.js): the energy plot's three series, the
+// The teaching views (www/views.js): the energy identity R² + T² + P_abs/P_inc = 1, the
 // hydrodynamic coefficients against `tlp hydro`, the live convergence view
 // against `tlp curve --method plain --modes N`, and screenshots.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, setSlider, close, ensureOut, TLP, flagOf } from './helpers.mjs';
+import { useBrowser, open, idle, setSlider, close, ensureOut, TLP, flagOf, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
 const TOL = Number(process.env.TLP_DRAG_RTOL || 1e-7);
@@ -28,36 +28,52 @@ async function settled(page) {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
 }
 
-test('energy view: R², T² and 1 − R² − T² add to one at every point and match the R/T plot', async () => {
-  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60`);
-  await settled(page);
-  const r = await page.evaluate(() => ({ e: tlpViews.data('vp-energy'), rt: tlpDebug.plots.rt.data.map((a) => Array.from(a)), n: tlpDebug.lastPoints.length }));
-  const [x, r2, t2, ab] = r.e;
-  assert.equal(x.length, r.n, 'one point per period');
-  let drawn = 0;
-  let negative = 0;
-  for (let i = 0; i < x.length; i++) {
-    if (r2[i] == null) continue;
-    drawn += 1;
-    assert.ok(Math.abs(r2[i] + t2[i] + ab[i] - 1) < 1e-12, `T=${x[i]}: ${r2[i]} + ${t2[i]} + ${ab[i]}`);
-    // The same R and T as the reflection/transmission plot (same x order).
-    assert.equal(r.rt[0][i], x[i]);
-    assert.ok(close(r2[i], r.rt[1][i] ** 2, 1e-14), `R² at ${x[i]}`);
-    assert.ok(close(t2[i], r.rt[2][i] ** 2, 1e-14), `T² at ${x[i]}`);
-    if (ab[i] < -1e-9) negative += 1;
-  }
-  assert.ok(drawn > 50, `${drawn} points drawn`);
-  // With drag the tethers take energy out of the waves near resonance.
-  assert.ok(Math.max(...ab.filter((v) => v != null)) > 1e-3, 'some absorption with drag');
-  const caption = await page.locator('#view-energy .caption').textContent();
-  assert.match(caption, /can change sign/);
-  if (negative) assert.match(caption, /negative at \d+ of/);
-  assert.deepEqual(problems, []);
-  await context.close();
-});
+// R² + T² + P_abs/P_inc = 1: energy conservation in the fluid, for the
+// dragged surge as for any other (docs/model.md §8). P_abs/P_inc is the page's
+// work of the wave force on the moving platform (F_w, S from the solver), R
+// and T its far-field amplitudes: two independent sets of numbers.
+// TLP_ENERGY_TOL (default 5e-13, 3x the 1.7e-13 measured on the converged
+// default, interpolated in frequency; 1e-15 plain): the worst error is printed.
+const ENERGY_TOL = Number(process.env.TLP_ENERGY_TOL || 5e-13);
+
+for (const [name, hash] of [['converged (Galerkin, interpolated in frequency)', '#points=60'], ['plain matching N = 15', '#points=60&method=plain'], ['plain, Cd = 0, linear damping', '#points=40&method=plain&cd=0&damping=300']]) {
+  test(`energy view (${name}): R² + T² + P_abs/P_inc = 1 at every point, P_abs from the work of the wave force; R² and T² are the R/T plot's`, async () => {
+    const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}${hash}`);
+    await settled(page);
+    const r = await page.evaluate(() => ({ e: tlpViews.data('vp-energy'), rt: tlpDebug.plots.rt.data.map((a) => Array.from(a)), n: tlpDebug.lastPoints.length }));
+    const [x, r2, t2, ab] = r.e;
+    assert.equal(x.length, r.n, 'one point per period');
+    let drawn = 0;
+    let negative = 0;
+    let worst = 0;
+    for (let i = 0; i < x.length; i++) {
+      if (r2[i] == null) continue;
+      drawn += 1;
+      assert.ok(ab[i] != null, `T=${x[i]}: absorbed fraction drawn`);
+      const err = Math.abs(r2[i] + t2[i] + ab[i] - 1);
+      worst = Math.max(worst, err);
+      assert.ok(err < ENERGY_TOL, `T=${x[i]}: R² + T² + P_abs/P_inc = ${r2[i]} + ${t2[i]} + ${ab[i]} = 1 + ${r2[i] + t2[i] + ab[i] - 1}`);
+      // The same R and T as the reflection/transmission plot (same x order).
+      assert.equal(r.rt[0][i], x[i]);
+      assert.ok(close(r2[i], r.rt[1][i] ** 2, 1e-14), `R² at ${x[i]}`);
+      assert.ok(close(t2[i], r.rt[2][i] ** 2, 1e-14), `T² at ${x[i]}`);
+      if (ab[i] < -1e-9) negative += 1;
+    }
+    console.log(`energy identity (${name}): worst |R² + T² + P_abs/P_inc − 1| = ${worst.toExponential(2)} over ${drawn} periods (tolerance ${ENERGY_TOL})`);
+    assert.ok(drawn > 30, `${drawn} points drawn`);
+    // Some absorption, so that a lost or mis-scaled work term cannot pass.
+    const most = Math.max(...ab.filter((v) => v != null).map(Math.abs));
+    assert.ok(most > 1e-3, `|P_abs/P_inc| up to ${most}`);
+    const caption = await page.locator('#view-energy .caption').textContent();
+    assert.match(caption, /can change sign/);
+    if (negative) assert.match(caption, /negative at \d+ of/);
+    assert.deepEqual(problems, []);
+    await context.close();
+  });
+}
 
 test('hydrodynamic coefficients equal tlp hydro, from the cached fluid solutions (no extra fluid solve)', async () => {
-  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=40`);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40`);
   await settled(page);
   const check = async (label) => {
     const h = await page.evaluate(() => ({ ...tlpViews.hydro(), curveSolves: tlpDebug.fluid_solves, state: tlpDebug.state() }));
