@@ -146,7 +146,7 @@ export function toInputs(s) {
   const inp = {
     depth: s.depth, draft: s.draft, half_width: s.half_width, mass: s.mass,
     amplitude: s.amplitude, diameter: s.diameter, cd: s.cd, cm: s.cm,
-    damping: s.damping, inset: s.inset, modes: s.modes,
+    damping: s.damping, inset: s.inset,
     water_density: s.water_density, gravity: s.gravity,
     period_min: s.period_min, period_max: s.period_max, points: s.points,
   };
@@ -158,6 +158,9 @@ export function toInputs(s) {
     inp.material = s.material;
   }
   inp.method = s.method || FIELDS.method.default;
+  // N is plain matching's truncation; the converged solver does not read
+  // it, so it is not sent (a modes move then solves no fluid problem).
+  if (inp.method === 'plain') inp.modes = s.modes;
   // A pin from a link that was not a JSON object: refused by the check
   // before any work (client.js), naming `pin`.
   if (has(s, 'pin')) inp.pin = s.pin;

@@ -5,12 +5,12 @@
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFile } from 'node:fs/promises';
-import { useBrowser, open, idle, setSlider, cli, close, ensureOut } from './helpers.mjs';
+import { useBrowser, open, idle, setSlider, cli, close, ensureOut, IDLE } from './helpers.mjs';
 
 let page, context;
 useBrowser(async (env) => {
   // Fewer periods keep the CLI comparisons quick; the page's default is 200.
-  ({ page, context } = await open(env.browser, `${env.server.url}#points=40`));
+  ({ page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40`));
 });
 after(async () => {
   const dir = await ensureOut();
@@ -68,7 +68,20 @@ function assertMatchesCli(p) {
   }
 }
 
-const changed = (a, b) => a.response[1].some((v, i) => v !== b.response[1][i]) || a.rt[1].some((v, i) => v !== b.rt[1][i]);
+// "The plot changed": the largest relative change of the plotted x, |S|/A
+// and R arrays (a changed length counts as a change), against CHANGE_MIN.
+// Round-off and the drag iteration's tolerance move them by < 1e-9; every
+// slider move below changes them by more than 1e-4.
+const CHANGE_MIN = 1e-6;
+function change(a, b) {
+  let worstRel = 0;
+  for (const [p, q] of [[a.response[0], b.response[0]], [a.response[1], b.response[1]], [a.rt[1], b.rt[1]]]) {
+    if (p.length !== q.length) return Infinity;
+    p.forEach((v, i) => { if (v != null && q[i] != null) worstRel = Math.max(worstRel, rel(v, q[i])); });
+  }
+  return worstRel;
+}
+const changed = (a, b) => change(a, b) > CHANGE_MIN;
 
 test('the starting curve equals the CLI', async () => {
   const p = await plotted();
@@ -76,11 +89,12 @@ test('the starting curve equals the CLI', async () => {
   assertMatchesCli(p);
 });
 
-// [key, new value, geometry?] — every slider of the page.
+// [key, new value, geometry?] — every slider of the page but the modes
+// (tested under both methods below).
 const MOVES = [
   ['mass', 2500, false], ['amplitude', 0.4, false], ['draft', 3, true], ['half_width', 5, true],
   ['depth', 25, true], ['diameter', 0.08, false], ['cd', 0.6, false], ['cm', 1.6, false],
-  ['damping', 200, false], ['inset', 0.3, false], ['modes', 12, true],
+  ['damping', 200, false], ['inset', 0.3, false],
   ['period_min', 3, true], ['period_max', 18, true], ['points', 30, true],
 ];
 
@@ -92,7 +106,9 @@ for (const [key, value, geometry] of MOVES) {
     assert.equal(after.error, null, JSON.stringify(after.error));
     assert.equal(after.inputs[key], value);
     assert.equal(await page.inputValue(`#in-${key}-num`), String(value), 'number box follows the slider');
-    assert.ok(changed(after, before) || key === 'points' || key.startsWith('period'), 'plotted data changed');
+    const c = change(after, before);
+    console.log(`slider ${key}: largest relative change of the plotted arrays ${c}`);
+    assert.ok(c > CHANGE_MIN, `plotted data changed by ${c} (at least ${CHANGE_MIN} relative)`);
     if (geometry) {
       assert.equal(after.fluid - before.fluid, after.points.length, 'geometry change: one fluid solve per period');
     } else {
@@ -101,6 +117,45 @@ for (const [key, value, geometry] of MOVES) {
     assertMatchesCli(after);
   });
 }
+
+// The converged (Galerkin) solver does not read N: the modes slider solves no
+// fluid problem and leaves the numbers as they were (to the drag iteration's
+// tolerance: a warm-started re-solve of the dynamics may land a few 1e-11
+// away). Under plain matching N is the truncation: a fluid re-solve and new
+// numbers.
+test('slider modes under the converged method: no fluid solve, the same numbers', async () => {
+  const before = await plotted();
+  assert.equal(before.inputs.method, 'galerkin');
+  await setSlider(page, 'modes', 12);
+  const after = await plotted();
+  assert.equal(after.error, null, JSON.stringify(after.error));
+  assert.equal(await page.inputValue('#in-modes-num'), '12', 'number box follows the slider');
+  assert.equal(after.fluid, before.fluid, 'no fluid solve: the converged solver does not read N');
+  const c = change(after, before);
+  console.log(`slider modes (Galerkin): largest relative change ${c}`);
+  assert.ok(c <= 1e-9, `the numbers stay (relative change ${c})`);
+  assertMatchesCli(after);
+});
+
+test('slider modes under plain matching: fluid re-solved, new numbers equal to the CLI', async () => {
+  await page.check('#in-paper');
+  await idle(page);
+  const before = await plotted();
+  assert.equal(before.inputs.method, 'plain');
+  assert.equal(before.inputs.modes, 12, 'the slider\'s N (set above) is used');
+  await setSlider(page, 'modes', 20);
+  const after = await plotted();
+  assert.equal(after.error, null, JSON.stringify(after.error));
+  assert.equal(after.inputs.modes, 20);
+  const c = change(after, before);
+  console.log(`slider modes (plain): largest relative change ${c}`);
+  assert.ok(c > CHANGE_MIN, `plotted data changed by ${c}`);
+  assert.equal(after.fluid - before.fluid, after.points.length, 'N under plain matching: one fluid solve per period');
+  assertMatchesCli(after);
+  await page.uncheck('#in-paper');
+  await idle(page);
+  assert.equal((await plotted()).inputs.method, 'galerkin');
+});
 
 test('material selector and custom E/density: no fluid solve, CLI numbers', async () => {
   for (const m of ['polyethylene', 'gfrp', 'custom']) {
