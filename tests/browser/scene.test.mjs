@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, ensureOut, flagOf, TLP, distUrl } from './helpers.mjs';
+import { useBrowser, open, idle, ensureOut, flagOf, TLP, distUrl, frames, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -54,7 +54,7 @@ const EXAGGERATIONS = [1, 2, 5, 10, 20, 50, 100, 200, 500];
 
 for (const [name, hash] of [['converged (Galerkin)', '#at=7'], ['plain matching N = 15', '#at=7&method=plain']]) {
   test(`scene (${name}): platform offset = E·Re S at t = 0 and E·Im S at a quarter period; tethers follow the platform, anchors stay`, async () => {
-    const { page, problems, context } = await open(env.browser, `${env.server.url}${hash}`);
+    const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}${hash}`);
     await page.evaluate(() => tlpDebug.scene.settled());
     const f = await page.evaluate(() => tlpDebug.scene.field());
     assert.ok(f, 'field received');
@@ -94,7 +94,7 @@ for (const [name, hash] of [['converged (Galerkin)', '#at=7'], ['plain matching 
 
 test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", async () => {
   for (const hash of ['#at=9', '#at=5&method=plain&draft=3', '#at=12&damping=200&mass=3000']) {
-    const { page, problems, context } = await open(env.browser, `${env.server.url}${hash}`);
+    const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}${hash}`);
     await page.evaluate(() => tlpDebug.scene.settled());
     const { req, f } = await page.evaluate(() => ({ req: tlpDebug.scene.request(), f: tlpDebug.scene.field() }));
     assert.ok(req.x.length > 50 && req.z.length > 10);
@@ -127,12 +127,18 @@ test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", as
   }
 });
 
-test('animation: requestAnimationFrame only, no frame while paused or hidden; Space toggles play', async () => {
+// Frames are counted, not timed: the test waits a number of the page's own
+// animation frames (through the unwrapped requestAnimationFrame, so they are
+// not counted as the page's) and compares the scene's frame counter.
+const WINDOW = 30;
+
+test('animation: requestAnimationFrame only, a frame per display frame while playing, none while paused or hidden; Space toggles play', async () => {
   const context = await env.browser.newContext({ viewport: { width: 1280, height: 720 } });
-  // Counts requestAnimationFrame calls and any timer-driven drawing.
+  // Counts the page's requestAnimationFrame calls; the test's own go through __rawRaf.
   await context.addInitScript(() => {
     window.__raf = 0;
     const raf = window.requestAnimationFrame.bind(window);
+    window.__rawRaf = raf;
     window.requestAnimationFrame = (cb) => { window.__raf += 1; return raf(cb); };
     let hidden = false;
     Object.defineProperty(document, 'visibilityState', { get: () => (hidden ? 'hidden' : 'visible'), configurable: true });
@@ -143,25 +149,27 @@ test('animation: requestAnimationFrame only, no frame while paused or hidden; Sp
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') problems.push(m.text()); });
   page.on('pageerror', (e) => problems.push(e.message));
-  await page.goto(env.server.url);
+  await page.goto(`${env.server.url}${IDLE}`);
   await idle(page);
   await page.evaluate(() => tlpDebug.scene.settled());
   const snap = () => page.evaluate(() => ({ frames: tlpDebug.scene.state().frames, raf: window.__raf, t: tlpDebug.scene.state().t, playing: tlpDebug.scene.state().playing }));
-  const wait = (ms) => page.waitForTimeout(ms);
 
+  // Playing: the scene draws in (nearly) every one of WINDOW display frames,
+  // each frame requested through requestAnimationFrame.
   let a = await snap();
-  await wait(400);
+  await frames(page, WINDOW);
   let b = await snap();
   assert.ok(a.playing, 'plays by default');
-  assert.ok(b.frames - a.frames >= 3, `playing: ${b.frames - a.frames} frames in 400 ms`);
+  console.log(`playing: ${b.frames - a.frames} scene frames in ${WINDOW} display frames`);
+  assert.ok(b.frames - a.frames >= WINDOW - 2, `playing: ${b.frames - a.frames} scene frames in ${WINDOW} display frames`);
   assert.ok(b.raf - a.raf >= b.frames - a.frames, 'every frame was requested through requestAnimationFrame');
   assert.ok(b.t > a.t, 'time advances');
 
   // Pause (the button): no frames, no rAF requests, time stands still.
   await page.click('#scene-play');
-  await wait(100);
+  await frames(page, 2);
   a = await snap();
-  await wait(600);
+  await frames(page, WINDOW);
   b = await snap();
   assert.equal(a.playing, false);
   assert.equal(b.frames, a.frames, 'no frame while paused');
@@ -172,21 +180,22 @@ test('animation: requestAnimationFrame only, no frame while paused or hidden; Sp
   await page.evaluate(() => document.activeElement && document.activeElement.blur());
   await page.keyboard.press('Space');
   a = await snap();
-  await wait(400);
+  await frames(page, WINDOW);
   b = await snap();
-  assert.ok(b.playing && b.frames - a.frames >= 3, 'Space resumes the animation');
+  assert.ok(b.playing && b.frames - a.frames >= WINDOW - 2, `Space resumes the animation: ${b.frames - a.frames} frames`);
 
-  // Hidden tab: nothing drawn; visible again: it resumes.
+  // Hidden tab: nothing drawn, nothing requested; visible again: it resumes.
   await page.evaluate(() => window.__setHidden(true));
-  await wait(100);
+  await frames(page, 2);
   a = await snap();
-  await wait(600);
+  await frames(page, WINDOW);
   b = await snap();
   assert.equal(b.frames, a.frames, 'no frame while hidden');
+  assert.equal(b.raf, a.raf, 'no requestAnimationFrame while hidden');
   await page.evaluate(() => window.__setHidden(false));
-  await wait(400);
+  await frames(page, WINDOW);
   const c = await snap();
-  assert.ok(c.frames - b.frames >= 3, 'visible again: animation resumes');
+  assert.ok(c.frames - b.frames >= WINDOW - 2, `visible again: animation resumes (${c.frames - b.frames} frames)`);
 
   // Arrow keys step the selected period along the curve's grid.
   const before = await page.evaluate(() => tlpDebug.view().at);
@@ -200,14 +209,97 @@ test('animation: requestAnimationFrame only, no frame while paused or hidden; Sp
   await context.close();
 });
 
+/**
+ * The scene's simulated time per second of frame time over `n` display
+ * frames: Δt / Δ(rAF timestamp), both read in the test's own frame callbacks
+ * (the scene advances t by the same timestamps times its speed).
+ */
+const sceneRate = (page, n = 60) => page.evaluate((k) => new Promise((r) => {
+  const s = [];
+  const step = (now) => {
+    s.push([now, tlpDebug.scene.state().t]);
+    if (s.length < k) requestAnimationFrame(step);
+    else r((s[k - 1][1] - s[1][1]) / ((s[k - 1][0] - s[1][0]) / 1000));
+  };
+  requestAnimationFrame(step);
+}), n);
+
+test('scene controls: speed scales the time, show picks the drawn solution (canvas pixels), waves sets the span, the period slider picks the period', async () => {
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#at=9`);
+  await page.evaluate(() => tlpDebug.scene.settled());
+
+  // Speed: t runs at speed × frame time (timestamps, not a wall clock):
+  // measured to 1e-4 and better; 2 % leaves room for a frame where the
+  // test's and the scene's callbacks run in the other order.
+  for (const speed of [0.25, 2, 1]) {
+    await page.selectOption('#scene-speed', String(speed));
+    const rate = await sceneRate(page);
+    console.log(`speed ${speed}: scene time rate ${rate.toFixed(6)}`);
+    assert.ok(Math.abs(rate - speed) <= 0.02 * speed, `speed ${speed}: t advances at ${rate} s per s of frame time`);
+  }
+
+  // Show: the platform's drawn left edge (black outline, read from the
+  // canvas) sits at E·Re S of the chosen solution at t = 0.
+  const f = await page.evaluate(() => tlpDebug.scene.field());
+  let d = await page.evaluate(() => tlpDebug.scene.drawAt(0));
+  const apart = Math.abs(f.drag.surge.re - f.no_drag.surge.re) * d.sx;
+  const E = EXAGGERATIONS.find((e) => e * apart >= 6) || 500;
+  await page.selectOption('#scene-exag', String(E));
+  assert.ok(E * apart >= 6, `drag and no-drag offsets ${E * apart} px apart at ×${E}`);
+  for (const [show, key, S] of [['no_drag', 'no_drag', f.no_drag.surge], ['drag', 'drag', f.drag.surge], ['both', 'drag', f.drag.surge]]) {
+    await page.selectOption('#scene-show', show);
+    d = await page.evaluate(() => tlpDebug.scene.drawAt(0));
+    const expected = d.restLeft + E * S.re * d.sx;
+    const edge = await platformEdgePx(page);
+    assert.ok(edge != null && Math.abs(edge - expected) <= 1.0 * d.dpr + 0.5, `show ${show}: drawn left edge ${edge} px, expected ${expected} px`);
+    assert.equal(!!d.no_drag, show !== 'drag', `show ${show}: the no-drag solution drawn or not`);
+    assert.equal(!!d.drag, show !== 'no_drag', `show ${show}: the drag solution drawn or not`);
+    if (show === 'both') assert.ok(Math.abs(d.no_drag.platformLeft - (d.restLeft + E * f.no_drag.surge.re * d.sx)) < 1e-6, 'both: the no-drag outline at its own offset');
+  }
+
+  // Waves: the field's x samples span n wavelengths each side of the platform.
+  for (const n of [3, 1, 2]) {
+    await page.selectOption('#scene-waves', String(n));
+    await idle(page);
+    await page.evaluate(() => tlpDebug.scene.settled());
+    const r = await page.evaluate(() => ({ req: tlpDebug.scene.request(), f: tlpDebug.scene.field() }));
+    const span = r.f.x[r.f.x.length - 1] - r.f.half_width;
+    assert.ok(Math.abs(span - n * r.f.wavelength) < 1e-9 * r.f.wavelength, `waves ${n}: x reaches b + ${span / r.f.wavelength} λ`);
+    assert.ok(Math.abs(-r.f.x[0] - r.f.x[r.f.x.length - 1]) < 1e-12, 'symmetric span');
+    assert.deepEqual(r.f.x, r.req.x);
+  }
+
+  // The period slider (grid index): selects that grid period for the view and the scene.
+  const periods = await page.evaluate(() => tlpDebug.lastPoints.map((p) => p.period).sort((x, y) => x - y));
+  const slider = await page.evaluate(() => ({ max: Number(document.getElementById('scene-period').max), value: Number(document.getElementById('scene-period').value) }));
+  assert.equal(slider.max, periods.length - 1, 'one slider step per grid period');
+  assert.equal(periods[slider.value], await page.evaluate(() => tlpDebug.scene.field().period), 'the slider shows the scene\'s period');
+  const k = Math.round(periods.length * 0.8);
+  await page.evaluate((i) => {
+    const el = document.getElementById('scene-period');
+    el.value = String(i);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, k);
+  await idle(page);
+  await page.evaluate(() => tlpDebug.scene.settled());
+  const picked = await page.evaluate(() => ({ at: tlpDebug.view().at, field: tlpDebug.scene.field().period, profile: tlpDebug.lastProfile.period, label: document.getElementById('scene-period-val').textContent }));
+  assert.equal(picked.at, periods[k], 'the selected period');
+  assert.equal(picked.field, periods[k], 'the scene\'s field');
+  assert.equal(picked.profile, periods[k], 'the tether profile');
+  assert.equal(picked.label, `${+periods[k].toPrecision(4)} s`);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
 test('dist/tlp-surge.html (file://): the scene gets its field and animates', async () => {
   const { page, problems, context } = await open(env.browser, distUrl());
   await page.evaluate(() => tlpDebug.scene.settled());
   const f = await page.evaluate(() => tlpDebug.scene.field());
   assert.ok(f && f.drag.surge && f.x.length > 50, 'field in the single-file page');
   const a = await page.evaluate(() => tlpDebug.scene.state().frames);
-  await page.waitForTimeout(300);
-  assert.ok((await page.evaluate(() => tlpDebug.scene.state().frames)) > a, 'animating');
+  await frames(page, WINDOW);
+  const b = await page.evaluate(() => tlpDebug.scene.state().frames);
+  assert.ok(b - a >= WINDOW - 2, `animating: ${b - a} frames in ${WINDOW}`);
   assert.deepEqual(problems, []);
   await context.close();
 });
