@@ -3,7 +3,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, setNumber, cli, close, ensureOut, TLP } from './helpers.mjs';
+import { useBrowser, open, idle, setNumber, cli, close, ensureOut, TLP, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -20,7 +20,7 @@ function assertNoNaN(data) {
 }
 
 test('slack tethers: message beside the mass input, last curves kept greyed, no NaN', async () => {
-  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60`);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=60`);
   const good = await allData(page);
   await setNumber(page, 'mass', 20000);
   const row = page.locator('.param[data-key=mass]');
@@ -43,6 +43,11 @@ test('slack tethers: message beside the mass input, last curves kept greyed, no 
   assert.ok(!(await page.locator('#plots').evaluate((el) => el.classList.contains('stale'))));
   await page.click('#more summary');
   for (const [key, value] of [['draft', 25], ['inset', 9], ['diameter', 0], ['modes', 0]]) {
+    // N is read (and sent) only under plain matching (state.js toInputs).
+    if (key === 'modes') {
+      await page.check('#in-paper');
+      await idle(page);
+    }
     const old = await page.inputValue(`#in-${key}-num`);
     await setNumber(page, key, value);
     const err = await page.evaluate(() => tlpDebug.error);
@@ -52,6 +57,10 @@ test('slack tethers: message beside the mass input, last curves kept greyed, no 
     assertNoNaN(await allData(page));
     await setNumber(page, key, old);
     assert.equal(await page.evaluate(() => tlpDebug.error), null);
+    if (key === 'modes') {
+      await page.uncheck('#in-paper');
+      await idle(page);
+    }
   }
   assert.deepEqual(problems, []);
   await context.close();
@@ -60,7 +69,7 @@ test('slack tethers: message beside the mass input, last curves kept greyed, no 
 const PRESET_COUNTS = { fig3: 6, fig4: 4, fig6: 4, fig8: 4, fig10: 5, fig11: 3, fig13: 3, fig15: 4 };
 
 test('every preset draws its figure\'s curves', async () => {
-  const { page, problems, context } = await open(env.browser, env.server.url);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}`);
   for (const [id, n] of Object.entries(PRESET_COUNTS)) {
     await page.click(`button[data-preset=${id}]`);
     await page.waitForFunction((k) => tlpDebug.pins().length === k && tlpDebug.isIdle, n);
@@ -97,7 +106,7 @@ test('every preset draws its figure\'s curves', async () => {
 });
 
 test('pins persist across slider moves; clear pins removes them', async () => {
-  const { page, context } = await open(env.browser, `${env.server.url}#points=50`);
+  const { page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=50`);
   const first = await page.evaluate(() => tlpDebug.lastPoints);
   await page.fill('#pin-label', 'base');
   await page.click('#pin');
@@ -120,8 +129,70 @@ test('pins persist across slider moves; clear pins removes them', async () => {
   await context.close();
 });
 
+test('Enter in the pin label pins the current curve under that label', async () => {
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=30&mass=2200`);
+  const cur = await page.evaluate(() => tlpDebug.lastPoints);
+  await page.fill('#pin-label', 'typed label');
+  await page.press('#pin-label', 'Enter');
+  await idle(page);
+  const r = await page.evaluate(() => ({ pins: tlpDebug.pins(), labels: tlpDebug.plots.response.series.map((s) => s.label), box: document.getElementById('pin-label').value, hash: location.hash }));
+  assert.equal(r.pins.length, 1, 'one pin');
+  assert.equal(r.pins[0].label, 'typed label');
+  assert.equal(r.pins[0].state.mass, 2200);
+  assert.deepEqual(r.pins[0].points, cur, 'the pin holds the current curve');
+  assert.ok(r.labels.includes('typed label'), 'drawn on the response plot');
+  assert.equal(r.box, '', 'the label box is emptied');
+  assert.deepEqual(new URLSearchParams(r.hash.slice(1)).getAll('pin').map((p) => JSON.parse(p).label), ['typed label'], 'the pin is in the link');
+  // Enter in another box pins nothing.
+  await page.click('#more summary');
+  await page.press('#in-points-num', 'Enter');
+  await idle(page);
+  assert.equal(await page.evaluate(() => tlpDebug.pins().length), 1);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('Copy link: the clipboard holds the address with the state and pins; opening it restores them', async () => {
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=30`);
+  await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: env.server.url.replace(/\/$/, '') });
+  await setNumber(page, 'draft', 3);
+  await page.fill('#pin-label', 'deep');
+  await page.click('#pin');
+  await idle(page);
+  await setNumber(page, 'mass', 2500);
+  // A slider that moved without its change event has not written the hash yet: Copy link writes it.
+  await page.evaluate(() => {
+    const el = document.getElementById('in-amplitude');
+    el.value = '0.3';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await idle(page);
+  await page.click('#link');
+  await page.waitForFunction(() => /Link copied|address bar/.test(document.getElementById('status').textContent));
+  assert.equal(await page.locator('#status').textContent(), 'Link copied.');
+  const copied = await page.evaluate(() => navigator.clipboard.readText());
+  assert.equal(copied, page.url(), 'the clipboard holds the page address');
+  const q = new URLSearchParams(new URL(copied).hash.slice(1));
+  for (const [k, v] of [['draft', '3'], ['mass', '2500'], ['amplitude', '0.3'], ['points', '30']]) assert.equal(q.get(k), v, `${k} in the copied link`);
+  assert.deepEqual(q.getAll('pin').map((p) => JSON.parse(p).label), ['deep']);
+  const mine = await page.evaluate(() => ({ state: tlpDebug.state(), pins: tlpDebug.pins(), points: tlpDebug.lastPoints }));
+  const other = await open(env.browser, copied);
+  const theirs = await other.page.evaluate(() => ({ state: tlpDebug.state(), pins: tlpDebug.pins(), points: tlpDebug.lastPoints }));
+  assert.deepEqual(theirs.state, mine.state, 'the link restores the state');
+  // The same curves (to the drag iteration's tolerance: the copied page's
+  // curve was warm-started from the previous one, the link's is solved afresh).
+  assert.equal(theirs.points.length, mine.points.length);
+  theirs.points.forEach((p, i) => assert.ok(close(p.response, mine.points[i].response), `curve point ${i}`));
+  assert.deepEqual(theirs.pins.map((p) => [p.label, p.state]), mine.pins.map((p) => [p.label, p.state]), 'and the pins');
+  theirs.pins[0].points.forEach((p, i) => assert.ok(close(p.response, mine.pins[0].points[i].response), `pin point ${i}`));
+  assert.deepEqual(other.problems, []);
+  await other.context.close();
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
 test('CSV export matches the plotted data (current curve and pins)', async () => {
-  const { page, context } = await open(env.browser, `${env.server.url}#points=30&mass=2000`);
+  const { page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=30&mass=2000`);
   await page.click('#pin');
   await setNumber(page, 'amplitude', 0.3);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#csv')]);
@@ -153,7 +224,7 @@ test('CSV export matches the plotted data (current curve and pins)', async () =>
 });
 
 test('URL state round-trips: a link reproduces the view', async () => {
-  const { page, context } = await open(env.browser, `${env.server.url}#points=40`);
+  const { page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40`);
   await setNumber(page, 'draft', 3);
   await setNumber(page, 'mass', 2000);
   await page.selectOption('#in-material', 'gfrp');
@@ -184,7 +255,7 @@ test('URL state round-trips: a link reproduces the view', async () => {
 });
 
 test('x axes: ω, kh and ω²h/g are computed from the plotted points', async () => {
-  const { page, context } = await open(env.browser, `${env.server.url}#points=25&depth=15`);
+  const { page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=25&depth=15`);
   for (const x of ['omega', 'kh', 'nondim', 'T']) {
     await page.selectOption('#in-x', x);
     await idle(page);
@@ -200,7 +271,7 @@ test('x axes: ω, kh and ω²h/g are computed from the plotted points', async ()
 });
 
 test('clicking a curve picks the period of the tether profile', async () => {
-  const { page, context } = await open(env.browser, `${env.server.url}#points=50`);
+  const { page, context } = await open(env.browser, `${env.server.url}${IDLE}#points=50`);
   const box = await page.locator('#plot-response .u-over').boundingBox();
   await page.mouse.move(box.x + box.width * 0.75, box.y + box.height / 2);
   await page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);
@@ -216,7 +287,7 @@ test('clicking a curve picks the period of the tether profile', async () => {
 });
 
 test('defaults, units and slider ranges come from / lie inside the solver\'s table of fields', async () => {
-  const { page, context, problems } = await open(env.browser, `${env.server.url}#points=20`);
+  const { page, context, problems } = await open(env.browser, `${env.server.url}${IDLE}#points=20`);
   const fields = JSON.parse(execFileSync(TLP, ['fields'], { encoding: 'utf8' }));
   const byName = Object.fromEntries(fields.map((f) => [f.name, f]));
   const r = await page.evaluate(() => ({
@@ -245,7 +316,7 @@ test('defaults, units and slider ranges come from / lie inside the solver\'s tab
 });
 
 test('the material choice and its values are the solver\'s presets (materials(), the CLI\'s help)', async () => {
-  const { page, context, problems } = await open(env.browser, `${env.server.url}#points=20`);
+  const { page, context, problems } = await open(env.browser, `${env.server.url}${IDLE}#points=20`);
   // The presets as the CLI prints them (src/params.rs MATERIALS through native code).
   const help = execFileSync(TLP, ['--help'], { encoding: 'utf8' });
   const cliPresets = [...help.matchAll(/^\s+([a-z]+): E ([0-9.e+]+) GPa, ([0-9.e+]+) kg\/m\^3$/gm)].map((m) => ({ name: m[1], youngs: Number(m[2]) * 1e9, density: Number(m[3]) }));
@@ -284,14 +355,14 @@ test('the material choice and its values are the solver\'s presets (materials(),
 });
 
 test('a truncated gap series is named in the notes; the converged one is not', async () => {
-  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=12&inset=0.002`);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=12&inset=0.002`);
   const notes = () => page.evaluate(() => document.getElementById('point-notes').textContent);
   assert.match(await notes(), /Drag results not converged in the gap modes: inset below/);
   assert.ok(await page.evaluate(() => tlpDebug.lastPoints.every((p) => p.gap_truncated === true)));
   assert.deepEqual(problems, []);
   await context.close();
   // The page's smallest inset on its slider: converged, no note.
-  const b = await open(env.browser, `${env.server.url}#points=12&inset=0.01`);
+  const b = await open(env.browser, `${env.server.url}${IDLE}#points=12&inset=0.01`);
   assert.doesNotMatch(await b.page.evaluate(() => document.getElementById('point-notes').textContent), /not converged in the gap modes/);
   assert.ok(await b.page.evaluate(() => tlpDebug.lastPoints.every((p) => p.gap_truncated === false)));
   assert.deepEqual(b.problems, []);

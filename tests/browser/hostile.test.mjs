@@ -1,36 +1,30 @@
 // Hostile links and inputs: every state read from the URL, a number box or a
 // pin passes the solver's own validation before any work; a refused one
-// shows the parameter's name and valid range; the page is idle within 2 s
-// of the solver being ready (the workers' start-up, wasm compilation, is
-// not counted: it depends on the machine's load, not on the link), with no
-// console error, and nothing outside the state changes. The work is bounded
-// too: fluid solves are counted, not timed.
+// shows the parameter's name and valid range, with no console error, and
+// nothing outside the state changes. The work is bounded by counting: a
+// refused link solves no fluid problem and draws no point; a valid one
+// solves at most one fluid problem per period and geometry. Nothing is
+// timed: the page is awaited until idle (a generous timeout guards a hang
+// only). The sea and convergence views are left idle (?idle).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, idle, setNumber, TLP } from './helpers.mjs';
+import { useBrowser, idle, setNumber, TLP, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
-// A refused link does no solver work: idle within 2 s. A link whose current
-// state is valid solves its curves (and pins) first; that is bounded by
-// counting fluid solves, and timed only against a hang (on a loaded 2-core
-// machine a 40-period converged curve can take over a second).
-const LIMIT_MS = Number(process.env.TLP_HOSTILE_MS || 2000);
-const SOLVING_LIMIT_MS = Number(process.env.TLP_HOSTILE_SOLVING_MS || 20000);
+const HANG_MS = 120000;
 const pin = (o) => `pin=${encodeURIComponent(typeof o === 'string' ? o : JSON.stringify(o))}`;
 
-/** Opens `hash`, requires idle within 2 s of the load event; returns what the page shows. */
-async function hostile(hash, limit = SOLVING_LIMIT_MS) {
+/** Opens `hash` (the sea and convergence views idle), waits until the page is idle; returns what it shows. */
+async function hostile(hash) {
   const context = await env.browser.newContext({ viewport: { width: 1280, height: 720 } });
   const page = await context.newPage();
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') problems.push(`console ${m.type()}: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  await page.goto(`${env.server.url}${hash}`, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.tlpDebug && tlpDebug.ready, null, { timeout: 60000, polling: 20 });
-  const t0 = Date.now();
-  await page.waitForFunction(() => tlpDebug.isIdle, null, { timeout: limit, polling: 20 });
-  const ms = Date.now() - t0;
+  await page.goto(`${env.server.url}${IDLE}${hash}`, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.tlpDebug && tlpDebug.ready, null, { timeout: HANG_MS, polling: 20 });
+  await page.waitForFunction(() => tlpDebug.isIdle, null, { timeout: HANG_MS, polling: 20 });
   const r = await page.evaluate(() => ({
     error: tlpDebug.error,
     banner: document.getElementById('error').hidden ? '' : document.getElementById('error').textContent,
@@ -43,7 +37,7 @@ async function hostile(hash, limit = SOLVING_LIMIT_MS) {
     fluid: tlpDebug.client.fluid_solves,
     invalidRows: [...document.querySelectorAll('.param.invalid')].map((e) => e.dataset.key),
   }));
-  return { page, context, problems, ms, ...r };
+  return { page, context, problems, ...r };
 }
 
 const CASES = [
@@ -60,7 +54,7 @@ const CASES = [
 
 for (const [hash, parameter, re] of CASES) {
   test(`hostile link ${hash}: refused, naming ${parameter}`, async () => {
-    const r = await hostile(hash, LIMIT_MS);
+    const r = await hostile(hash);
     assert.equal(r.error?.parameter, parameter, JSON.stringify(r.error));
     assert.match(r.error.message, re);
     assert.match(r.banner, new RegExp(parameter.replace('_', '.')));

@@ -2,7 +2,7 @@
 // preview shown while a converged curve is computed, and the final label.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser, open, idle, setSlider, cli, close } from './helpers.mjs';
+import { useBrowser, open, idle, setSlider, cli, close, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -19,7 +19,7 @@ function assertMatchesCli(points, inputs) {
 }
 
 test('default is the converged solver, labelled final, equal to tlp curve --method galerkin', async () => {
-  const { page, problems } = await open(env.browser, `${env.server.url}#points=40`);
+  const { page, problems } = await open(env.browser, `${env.server.url}${IDLE}#points=40`);
   const d = await page.evaluate(() => ({ final: tlpDebug.final, inputs: tlpDebug.lastInputs, points: tlpDebug.lastPoints }));
   assert.equal(d.inputs.method, 'galerkin');
   assert.equal(d.final, true);
@@ -29,7 +29,7 @@ test('default is the converged solver, labelled final, equal to tlp curve --meth
 });
 
 test('a geometry change shows a plain N = 15 preview first, then the converged curve as final', async () => {
-  const { page } = await open(env.browser, `${env.server.url}#points=40`);
+  const { page } = await open(env.browser, `${env.server.url}${IDLE}#points=40`);
   const before = await page.evaluate(() => tlpDebug.previews);
   await setSlider(page, 'draft', 3);
   const d = await page.evaluate(() => ({ final: tlpDebug.final, previews: tlpDebug.previews, inputs: tlpDebug.lastInputs, points: tlpDebug.lastPoints }));
@@ -45,7 +45,7 @@ test('a geometry change shows a plain N = 15 preview first, then the converged c
 });
 
 test("the paper's-truncation toggle switches to plain matching with N modes and back", async () => {
-  const { page } = await open(env.browser, `${env.server.url}#points=40`);
+  const { page } = await open(env.browser, `${env.server.url}${IDLE}#points=40`);
   const conv = await page.evaluate(() => tlpDebug.lastPoints);
   await page.check('#in-paper');
   await idle(page);
@@ -62,7 +62,7 @@ test("the paper's-truncation toggle switches to plain matching with N modes and 
   await idle(page);
   assert.equal(await page.evaluate(() => tlpDebug.lastInputs.method), 'galerkin');
   // The URL reproduces the plain view.
-  const { page: p2 } = await open(env.browser, `${env.server.url}${d.hash}`);
+  const { page: p2 } = await open(env.browser, `${env.server.url}${IDLE}${d.hash}`);
   assert.equal(await p2.evaluate(() => tlpDebug.lastInputs.method), 'plain');
   assert.ok(await p2.isChecked('#in-paper'));
 });
