@@ -1,7 +1,7 @@
 // Projector mode, phones and tablets, offline after one visit.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser, open, idle, ensureOut, serve } from './helpers.mjs';
+import { useBrowser, open, idle, ensureOut, serve, until, IDLE } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -21,12 +21,16 @@ const metrics = (page) => page.evaluate(() => {
 });
 
 test('projector mode (P key and button): larger type, thick lines, scene + response fit 1280x720 with no scrollbars', async () => {
-  const { page, problems, context } = await open(env.browser, env.server.url);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}`);
   await page.evaluate(() => tlpDebug.scene.settled());
   const normal = await metrics(page);
   await page.keyboard.press('p');
   await idle(page);
-  await page.waitForTimeout(300);
+  // The plots are resized after a debounce: poll for the projector layout
+  // (thick lines, no scrollbars), then measure.
+  await until(page, (w) => tlpDebug.projector && tlpDebug.plots.response.series[1].width >= 2 * w
+    && document.documentElement.scrollWidth <= innerWidth && document.documentElement.scrollHeight <= innerHeight
+    && document.querySelector('#plot-response').getBoundingClientRect().width >= 1000, normal.seriesWidth);
   const pm = await metrics(page);
   assert.equal(await page.evaluate(() => tlpDebug.projector), true);
   assert.ok(pm.fontPx >= 1.25 * normal.fontPx, `type ${normal.fontPx} -> ${pm.fontPx} px`);
@@ -54,7 +58,11 @@ for (const [w, h, name] of [[390, 844, 'phone'], [768, 1024, 'tablet']]) {
   test(`${name} ${w}x${h}: no sideways scrolling, plots at least 330 px wide, controls stacked`, async () => {
     const { page, problems, context } = await open(env.browser, env.server.url, { viewport: { width: w, height: h } });
     await page.evaluate(() => tlpDebug.scene.settled());
-    await page.waitForTimeout(200);
+    // Poll for the plots' resize (debounced) to this width: every canvas inside it.
+    await until(page, (width) => ['#plot-response', '#plot-rt', '#plot-profile'].every((sel) => {
+      const c = document.querySelector(`${sel} canvas`);
+      return c && c.getBoundingClientRect().width >= 330 && c.getBoundingClientRect().width <= width;
+    }) && document.documentElement.scrollWidth <= width, w);
     const m = await metrics(page);
     assert.ok(m.scrollW <= w && m.bodyScrollW <= w, `no sideways scroll: ${m.scrollW} / ${m.bodyScrollW} > ${w}`);
     assert.ok(m.scene.width >= 330, `scene ${m.scene.width} px`);
@@ -80,7 +88,7 @@ test('phone: a tap on a slider (touch input) sets the parameter and redraws', as
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') problems.push(m.text()); });
   page.on('pageerror', (e) => problems.push(e.message));
-  await page.goto(`${env.server.url}#points=60`);
+  await page.goto(`${env.server.url}${IDLE}#points=60`);
   await idle(page);
   const slider = page.locator('#in-draft');
   await slider.scrollIntoViewIfNeeded();
