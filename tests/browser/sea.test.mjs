@@ -8,9 +8,9 @@
 // range; no console error. Screenshots: desktop, projector, phone.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile, writeFile, copyFile } from 'node:fs/promises';
+import { readFile, writeFile } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, setSlider, setNumber, close, flagOf, ensureOut, TLP, ROOT } from './helpers.mjs';
+import { useBrowser, open, idle, setSlider, setNumber, close, flagOf, ensureOut, TLP } from './helpers.mjs';
 
 // As the slider tests (sliders.test.mjs): wasm's and the native libm differ
 // in the last bits, which the solver amplifies to about 1e-8 without drag and
@@ -22,10 +22,10 @@ const worst = {};
 const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), 1e-300);
 const note = (k, a, b) => { worst[k] = Math.max(worst[k] || 0, rel(a, b)); };
 
-let page, context, problems;
+let page, context, problems, requests;
 const env = useBrowser(async (e) => {
   // Fewer periods keep the page quick; the sea's own frequencies are the solver's.
-  ({ page, context, problems } = await open(e.browser, `${e.server.url}#points=40`));
+  ({ page, context, problems, requests } = await open(e.browser, `${e.server.url}#points=40`));
   await settled(page);
 });
 let times = null;
@@ -301,11 +301,67 @@ test('a bad Hs is refused naming hs and its range, the last valid numbers stay; 
   assert.deepEqual(problems, []);
 });
 
+test('a pin of another geometry gets its sea numbers on request (its own table), equal to `tlp sea`', async () => {
+  const pinned = { label: 'draft 3', draft: 3, points: 40 };
+  const link = await open(env.browser, `${env.server.url}#points=40&pin=${encodeURIComponent(JSON.stringify(pinned))}`);
+  await settled(link.page);
+  const before = await link.page.evaluate(() => ({ pins: tlpSea.pins(), buttons: document.querySelectorAll('#sea-pins-table .sea-pin-solve').length, shown: tlpSea.shown() }));
+  assert.equal(before.pins[0], null, 'another geometry: not solved without asking');
+  assert.equal(before.buttons, 1, 'a compute button on the pin\'s row');
+  await link.page.click('#sea-pins-table .sea-pin-solve');
+  await settled(link.page);
+  const r = await link.page.evaluate(() => ({ pin: tlpSea.pins()[0], cur: tlpSea.result(), row: [...document.querySelectorAll('#sea-pins-table tr')][2].textContent }));
+  assert.ok(r.pin && r.pin.surge, JSON.stringify(r.pin && r.pin.error));
+  assert.equal(r.pin.sea.hs, r.cur.sea.hs);
+  // The pin's inputs: the current curve's with the pin's draft.
+  const ref = cliSea({ ...before.shown.inputs, draft: 3 }, before.shown.sea);
+  for (const k of ['m0', 'significant_amplitude', 'mpm']) {
+    note(`pin.surge.${k}`, r.pin.surge[k], ref.surge[k]);
+    assert.ok(close(r.pin.surge[k], ref.surge[k], DRAG_RTOL, 0), `pin surge.${k}: page ${r.pin.surge[k]} CLI ${ref.surge[k]}`);
+    assert.ok(close(r.pin.surge_no_drag[k], ref.surge_no_drag[k], RTOL, 0), `pin surge_no_drag.${k}`);
+  }
+  assert.ok(!close(r.pin.surge.m0, r.cur.surge.m0, 1e-3, 0), 'the pin\'s geometry gives other numbers than the current one');
+  assert.ok(r.row.includes(fmt(r.pin.surge.significant_amplitude, 4)), `the pin's row shows its numbers: ${r.row}`);
+  assert.deepEqual(link.problems, []);
+  await link.context.close();
+});
+
+test('a geometry change while the sea table is built restarts the sea worker; the numbers are the last geometry\'s', async () => {
+  const r0 = await page.evaluate(() => tlpSea.restarts());
+  const wasm0 = requests.filter((u) => u.endsWith('.wasm')).length;
+  // The second move is made the moment the page reports the first table's build.
+  const armed = page.evaluate(() => new Promise((resolve) => {
+    const box = document.getElementById('sea-progress');
+    const obs = new MutationObserver(() => {
+      if (!/building the fluid table/.test(box.textContent)) return;
+      obs.disconnect();
+      const el = document.getElementById('in-draft');
+      el.value = '3.5';
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+      resolve(true);
+    });
+    obs.observe(box, { childList: true, characterData: true, subtree: true });
+  }));
+  await setSlider(page, 'draft', 2.5);
+  assert.equal(await armed, true, 'the first table build was reported');
+  await idle(page);
+  await settled(page);
+  const s = await shown();
+  assert.equal(await page.evaluate(() => tlpSea.restarts()), r0 + 1, 'the lane was restarted once');
+  assert.equal(requests.filter((u) => u.endsWith('.wasm')).length, wasm0 + 1, 'a new sea worker loaded the wasm');
+  assert.equal(s.request.inputs.draft, 3.5, 'the sea numbers are for the last geometry');
+  assert.equal(s.inputs.draft, 3.5);
+  assertMatchesCli(s);
+  assertTransfer(s);
+  assert.deepEqual(problems, []);
+});
+
 test('screenshots: desktop, projector and phone; the view fits the phone without sideways scrolling', async () => {
   const dir = await ensureOut();
   await page.locator('#view-sea').scrollIntoViewIfNeeded();
+  // test-output/ only: docs/sea.png is updated on purpose by ./build.sh screenshots.
   await page.screenshot({ path: `${dir}/sea-desktop.png` });
-  await copyFile(`${dir}/sea-desktop.png`, `${ROOT}/docs/sea.png`);
   await page.click('#projector');
   await settled(page);
   assert.ok(await page.evaluate(() => tlpDebug.projector));
