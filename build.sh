@@ -6,6 +6,8 @@
 #   ./build.sh dist     build, then write the self-contained dist/tlp-surge.html
 #   ./build.sh test     install what is missing, run the native, wasm and browser tests
 #   ./build.sh bench    build, run www/bench.html in headless Chromium, then cargo bench
+#   ./build.sh screenshots  build, then update the screenshots in docs/ (the tests
+#                       write theirs to test-output/ only)
 #
 # Idempotent; works as root on a fresh Debian machine with cargo, node and npm.
 set -euo pipefail
@@ -241,11 +243,19 @@ cmd_bench() {
     printf '%s\n' "$json"
 }
 
+# The docs/ images, on purpose (tests/browser/screenshots.mjs).
+cmd_screenshots() {
+    build_page
+    ensure_chromium
+    CHROMIUM="$CHROMIUM" node tests/browser/screenshots.mjs
+}
+
 case "${1:-build}" in
     build|"") cmd_build ;;
     serve) cmd_serve ;;
     dist) cmd_dist ;;
     test) cmd_test ;;
     bench) cmd_bench ;;
-    *) echo "usage: $0 [build|serve|dist|test|bench]" >&2; exit 2 ;;
+    screenshots) cmd_screenshots ;;
+    *) echo "usage: $0 [build|serve|dist|test|bench|screenshots]" >&2; exit 2 ;;
 esac
