@@ -228,11 +228,15 @@ cmd_bench() {
           "pool_galerkin_geometry/pool_geometry": ratio(j.pool_galerkin_geometry_ms_median, j.pool_geometry_ms_median, 2),
           "pool_galerkin_dynamics/pool_geometry": ratio(j.pool_galerkin_dynamics_ms_median, j.pool_geometry_ms_median, 0.5),
           "native galerkin_full_recompute_M9/full_recompute_N15": ratio(m9, n15, 2),
-          "pool_dynamics/native full_recompute_N15": ratio(j.pool_dynamics_ms_median, n15, 0.125),
-          // Sea-state change (hs, tp; fluid table cached) against the plain
-          // N = 15 geometry change, both on one thread; no target.
-          "sea/geometry": ratio(j.sea_ms_median, j.geometry_ms_median, null),
-          "sea_plain/geometry": ratio(j.sea_plain_ms_median, j.geometry_ms_median, null),
+          // The worker pool against one thread, the same geometry changes.
+          "pool_geometry/geometry": ratio(j.pool_geometry_ms_median, j.geometry_ms_median, 0.65),
+          "pool_galerkin_geometry/galerkin_geometry": ratio(j.pool_galerkin_geometry_ms_median, j.galerkin_geometry_ms_median, 0.65),
+          // The full page (every view open): mass slider to the redrawn curve.
+          "page_dynamics/pool_galerkin_dynamics": ratio(j.page_dynamics_ms_median, j.pool_galerkin_dynamics_ms_median, 2),
+          // Sea state: an Hs/Tp move (fluid table cached), and the first
+          // sea statistics after a geometry change (the table built).
+          "sea/pool_geometry": ratio(j.sea_ms_median, j.pool_geometry_ms_median, 4),
+          "sea_first/pool_galerkin_geometry": ratio(j.sea_first_ms_median, j.pool_galerkin_geometry_ms_median, 10),
         };
         console.log(JSON.stringify(j, null, 2));
     ' <<<"$json")"

@@ -15,10 +15,13 @@ use crate::sweep::Solver;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+mod worker;
+pub use worker::{share, TlpWorker};
+
 /// An `Error` with `message`, `parameter` (the field name) and, when the
 /// table of fields has the parameter, `range` (its valid range in words,
 /// [`crate::inputs::range_of`]).
-fn js_error(parameter: &str, message: &str) -> JsValue {
+pub(crate) fn js_error(parameter: &str, message: &str) -> JsValue {
     let e = js_sys::Error::new(message);
     let _ = js_sys::Reflect::set(&e, &JsValue::from_str("parameter"), &JsValue::from_str(parameter));
     if let Some(range) = range_of(parameter) {
@@ -37,24 +40,96 @@ impl From<ParamError> for JsValue {
 }
 
 /// The field names, comma-separated (for error messages).
+/// A field request `undefined`/`null` or `{x?: number[], z?: number[]}`.
+pub(crate) fn field_request(request: JsValue) -> Result<crate::field::FieldRequest, JsValue> {
+    if request.is_undefined() || request.is_null() {
+        return Ok(Default::default());
+    }
+    // As for the inputs: serde-wasm-bindgen ignores unknown fields.
+    if request.is_object() {
+        for key in js_sys::Object::keys(&js_sys::Object::from(request.clone())).iter() {
+            let key = key.as_string().unwrap_or_default();
+            if key != "x" && key != "z" {
+                return Err(js_error("request", &format!("request: unknown field `{key}`, expected x, z")));
+            }
+        }
+    }
+    serde_wasm_bindgen::from_value(request).map_err(|e| js_error("request", &format!("request: {e}; expected {{x?: number[], z?: number[]}}")))
+}
+
+/// A sea state `{hs, tp, gamma, duration?}` (a missing field takes its
+/// default from [`crate::inputs::SEA_FIELDS`]); a value that is not a number
+/// is refused naming the field and its valid range. The solver judges the
+/// numbers (NaN included) itself.
+pub(crate) fn sea_state(sea_js: &JsValue) -> Result<crate::sea::SeaState, JsValue> {
+    let names = || crate::inputs::SEA_FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ");
+    if !sea_js.is_object() || js_sys::Array::is_array(sea_js) {
+        return Err(js_error("sea", &format!("sea: {} is not a sea state; expected {{{}}}", js_type(sea_js), names())));
+    }
+    let mut sea = crate::sea::SeaState::default();
+    for key in js_sys::Object::keys(&js_sys::Object::from(sea_js.clone())).iter() {
+        let key = key.as_string().unwrap_or_default();
+        let value = js_sys::Reflect::get(sea_js, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
+        let Some(spec) = crate::inputs::SEA_FIELDS.iter().find(|f| f.name == key) else {
+            return Err(js_error("sea", &format!("sea: unknown field `{key}`, expected one of {}", names())));
+        };
+        if value.is_undefined() && key == "duration" {
+            continue;
+        }
+        match value.as_f64() {
+            Some(v) => sea.set(spec.name, v).expect("SEA_FIELDS are the SeaState's fields"),
+            None => return Err(js_error(spec.name, &format!("{}: {} is not a number; valid range is {}", spec.name, js_type(&value), spec.range))),
+        }
+    }
+    Ok(sea)
+}
+
 fn field_names() -> String {
     FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
 }
 
-/// A short description of a JS value's type for error messages.
-fn js_type(v: &JsValue) -> String {
+/// How a JS value that has the wrong type is named in a message: `null`,
+/// `missing`, `an array`, `an object`, `the text "…"` (24 characters at
+/// most), or the value itself.
+pub(crate) fn js_type(v: &JsValue) -> String {
     if v.is_null() {
         "null".into()
     } else if v.is_undefined() {
-        "undefined".into()
+        "missing".into()
     } else if js_sys::Array::is_array(v) {
         "an array".into()
     } else if let Some(s) = v.as_string() {
-        let short: String = s.chars().take(40).collect();
-        format!("the string {short:?}")
+        let short: String = s.chars().take(24).collect();
+        let more = if s.chars().count() > 24 { "…" } else { "" };
+        format!("the text \"{short}{more}\"")
+    } else if v.is_object() {
+        "an object".into()
+    } else if let Some(b) = v.as_bool() {
+        b.to_string()
     } else {
         format!("a value of type {}", v.js_typeof().as_string().unwrap_or_default())
     }
+}
+
+/// "; valid range is …" (or "; valid values are …" for a name) of the field `key`.
+fn valid_range(key: &str, kind: FieldKind) -> String {
+    match (range_of(key), kind) {
+        (Some(r), FieldKind::Text) => format!("; valid values are {r}"),
+        (Some(r), _) => format!("; valid range is {r}"),
+        (None, _) => String::new(),
+    }
+}
+
+/// Counts the JS input objects converted to [`Inputs`] (each one is one
+/// validation) in this wasm instance: the page's tests read it to count one
+/// validation per request.
+static VALIDATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// Validations of JS input objects so far in this wasm instance (one per
+/// `inputs` object converted; see [`TlpWorker::run`]).
+#[wasm_bindgen]
+pub fn validations() -> f64 {
+    VALIDATIONS.load(std::sync::atomic::Ordering::Relaxed) as f64
 }
 
 fn inputs(v: JsValue) -> Result<Inputs, JsValue> {
@@ -62,9 +137,10 @@ fn inputs(v: JsValue) -> Result<Inputs, JsValue> {
 }
 
 /// Converts a JS object to [`Inputs`]: every own key must be a field, and each
-/// value must have the field's type (the error names the field); a `periods`
-/// array longer than `cap` is refused before it is copied.
-fn inputs_capped(v: JsValue, cap: Option<usize>) -> Result<Inputs, JsValue> {
+/// value must have the field's type (the error names the field and its valid
+/// range); a `periods` array longer than `cap` is refused before it is copied.
+pub(crate) fn inputs_capped(v: JsValue, cap: Option<usize>) -> Result<Inputs, JsValue> {
+    VALIDATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     if v.is_undefined() || v.is_null() {
         return Ok(Inputs::default());
     }
@@ -85,14 +161,14 @@ fn inputs_capped(v: JsValue, cap: Option<usize>) -> Result<Inputs, JsValue> {
             FieldKind::Text => value.as_string().is_some(),
             FieldKind::OptionalNumbers => value.is_null() || value.is_undefined() || js_sys::Array::is_array(&value),
         };
-        let wanted = match kind {
-            FieldKind::Number => "a number",
-            FieldKind::OptionalNumber => "a number or null",
-            FieldKind::Text => "a string",
-            FieldKind::OptionalNumbers => "an array of numbers (s)",
-        };
         if !fits {
-            return Err(js_error(&key, &format!("{key}: expected {wanted}, got {}", js_type(&value))));
+            let what = match kind {
+                FieldKind::Text => "is not a name".to_string(),
+                FieldKind::OptionalNumbers => format!("is not a list of periods; valid range is 1 to {} periods", cap.unwrap_or(crate::params::MAX_POINTS)),
+                _ => "is not a number".to_string(),
+            };
+            let range = if kind == FieldKind::OptionalNumbers { String::new() } else { valid_range(&key, kind) };
+            return Err(js_error(&key, &format!("{key}: {} {what}{range}", js_type(&value))));
         }
         if kind == FieldKind::OptionalNumbers && js_sys::Array::is_array(&value) {
             let list = js_sys::Array::from(&value);
@@ -101,14 +177,14 @@ fn inputs_capped(v: JsValue, cap: Option<usize>) -> Result<Inputs, JsValue> {
                 return Err(js_error("periods", &format!("periods: {n} periods exceed the cap of {cap} periods per request; valid range is 1 to {cap} periods")));
             }
             if let Some(bad) = list.iter().find(|t| t.as_f64().is_none()) {
-                return Err(js_error("periods", &format!("periods: expected numbers, valid range (0, 1e4] s each, got {}", js_type(&bad))));
+                return Err(js_error("periods", &format!("periods: {} is not a number{}", js_type(&bad), valid_range("periods", kind))));
             }
         }
     }
     serde_wasm_bindgen::from_value(v).map_err(|e| js_error("inputs", &format!("inputs: {e}")))
 }
 
-fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsValue> {
+pub(crate) fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsValue> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| js_error("output", &format!("output: {e}")))
 }
@@ -214,20 +290,7 @@ impl TlpSolver {
     /// is one of the inputs' periods after `curve`.
     pub fn field(&mut self, inputs_js: JsValue, period: f64, request: JsValue) -> Result<JsValue, JsValue> {
         let (g, d, p) = inputs(inputs_js)?.resolve()?;
-        let req: crate::field::FieldRequest = if request.is_undefined() || request.is_null() {
-            Default::default()
-        } else {
-            // As for the inputs: serde-wasm-bindgen ignores unknown fields.
-            if request.is_object() {
-                for key in js_sys::Object::keys(&js_sys::Object::from(request.clone())).iter() {
-                    let key = key.as_string().unwrap_or_default();
-                    if key != "x" && key != "z" {
-                        return Err(js_error("request", &format!("request: unknown field `{key}`, expected x, z")));
-                    }
-                }
-            }
-            serde_wasm_bindgen::from_value(request).map_err(|e| js_error("request", &format!("request: {e}; expected {{x?: number[], z?: number[]}}")))?
-        };
+        let req = field_request(request)?;
         let f = self.inner.field(&g, &d, &p, period, &req)?;
         let out = to_js(&f)?;
         js_sys::Reflect::set(&out, &JsValue::from_str("fluid_solves"), &JsValue::from_f64(self.inner.fluid_solves as f64))?;
@@ -244,25 +307,7 @@ impl TlpSolver {
         let i = inputs(inputs_js)?;
         let g = i.geometry()?;
         let d = i.dynamics(&g)?;
-        let mut sea = crate::sea::SeaState::default();
-        if !sea_js.is_object() || js_sys::Array::is_array(&sea_js) {
-            return Err(js_error("sea", &format!("sea: expected an object {{hs, tp, gamma, duration?}}, got {}", js_type(&sea_js))));
-        }
-        for key in js_sys::Object::keys(&js_sys::Object::from(sea_js.clone())).iter() {
-            let key = key.as_string().unwrap_or_default();
-            let value = js_sys::Reflect::get(&sea_js, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
-            let Some(spec) = crate::inputs::SEA_FIELDS.iter().find(|f| f.name == key) else {
-                let names = crate::inputs::SEA_FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ");
-                return Err(js_error("sea", &format!("sea: unknown field `{key}`, expected {names}")));
-            };
-            if value.is_undefined() && key == "duration" {
-                continue;
-            }
-            match value.as_f64() {
-                Some(v) => sea.set(spec.name, v).expect("SEA_FIELDS are the SeaState's fields"),
-                None => return Err(js_error(spec.name, &format!("{}: expected a number, got {}", spec.name, js_type(&value)))),
-            }
-        }
+        let sea = sea_state(&sea_js)?;
         let periods: Vec<f64> = if periods_js.is_undefined() || periods_js.is_null() {
             Vec::new()
         } else if js_sys::Array::is_array(&periods_js) {

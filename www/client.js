@@ -1,99 +1,57 @@
-// Solver client: Web Workers owning TlpSolvers (two on a 2-core machine,
-// cores - 1 on larger ones, at most four; `?workers=K` overrides), each solving
-// a contiguous part of the period list with its own fluid cache; the parts
-// are merged, so the page sees one curve. Or one solver on the main thread
-// (`?direct`). Periods are solved independently (the split changes no
-// number) except in a Galerkin part of 100 periods or more, which the solver
-// interpolates in frequency over its own range: there the split moves the
-// numbers within the fit's 1e-8 (README, "Speed"). Interactive requests are coalesced: while one is
-// being solved only the newest waiting one is kept, so intermediate slider
-// positions may be skipped but the final one never is. Queued
-// (non-coalesced) requests, e.g. the curves of a preset, all run in order.
-import init, { TlpSolver, validate_inputs, defaults, fields, materials } from './pkg/tlp_surge.js';
-import { compute, checkInputs, nearestIndex } from './engine.js';
+// Solver client: Web Workers each owning one solver set (work.js; two on a
+// 2-core machine, cores - 1 on larger ones, at most four; `?workers=K`
+// overrides), or one set on the main thread (`?direct`). A curve (or hydro)
+// request goes to every worker at once as part k of K: the solver validates
+// it there, as part of the work, takes its share of the period list
+// (src/bindings/worker.rs `share`: interleaved for plain matching, so each
+// part costs the same; contiguous for Galerkin, whose parts interpolate in
+// frequency over their own range and move the numbers within the fit's
+// 1e-8) and answers with its points and their indices in the whole list;
+// the parts are merged here, so the page sees one curve. A field request
+// goes to the worker whose part holds its period (its cached solution).
+// No check, no period list and no cache key in JS: a refused request comes
+// back as the work's own error, naming the parameter and its range.
+//
+// Stages: a request's result comes in stages as the workers post them (a
+// converged curve's quick preview when its fluid problem is new, the
+// curve, then its tether profile); `onStage(result)` sees each merged stage
+// at once, the request resolves with the last one. Requests go through the
+// page's one queue (queue.js): interactive ones are coalesced.
+import { createSolverSet, runRequest } from './work.js';
+import { errorOf } from './page-helpers.js';
+import { RequestQueue } from './queue.js';
 import { MAX_PERIODS } from './state.js';
 
-// Every request with `inputs` first passes the solver's own check
-// (engine.js checkInputs: wasm `validate_inputs`, no fluid solve), in worker
-// 0 (or on this thread with ?direct), which also returns the period list,
-// at most MAX_PERIODS long; only then is it split and sent. So no list is
-// ever built here from an unchecked `points`, and a refused request starts
-// no work. The main thread loads no wasm in worker mode.
-
-/**
- * Splits a curve request into one per worker (contiguous halves of the
- * periods, the profile asked of the part that holds the nearest period), or
- * returns null when the request is better sent whole (invalid ranges keep
- * their own error messages).
- */
-function split(req, parts, periods) {
-  if (parts < 2 || !periods || periods.length < 2 * parts) return null;
-  const size = Math.ceil(periods.length / parts);
-  const near = req.profile ? nearestIndex(periods, req.profile.at) : 0;
-  const out = [];
-  for (let k = 0; k < parts; k++) {
-    const part = periods.slice(k * size, (k + 1) * size);
-    if (!part.length) break;
-    const inputs = { ...req.inputs, periods: part };
-    delete inputs.period_min;
-    delete inputs.period_max;
-    delete inputs.points;
-    const holds = near >= k * size && near < (k + 1) * size;
-    out.push({ ...req, inputs, profile: req.profile && holds ? req.profile : null, part: k });
-  }
-  return out;
-}
-
-/**
- * A field request goes whole to the one worker whose part of the curve's
- * periods holds `period`, with that part as its period list, so the worker's
- * cached fluid solution of the curve is reused. Returns {piece, worker}.
- */
-function routeField(req, parts, periods) {
-  if (parts < 2 || !periods || periods.length < 2 * parts) return { piece: { ...req, part: 0 }, worker: 0 };
-  const size = Math.ceil(periods.length / parts);
-  const near = nearestIndex(periods, req.period);
-  const k = Math.floor(near / size);
-  const inputs = { ...req.inputs, periods: periods.slice(k * size, (k + 1) * size) };
-  delete inputs.period_min;
-  delete inputs.period_max;
-  delete inputs.points;
-  return { piece: { ...req, inputs, part: 0 }, worker: k };
-}
-
-/** Merges the per-worker results of one split request. */
-function merge(id, results, counters) {
-  const fluid_solves = counters.reduce((a, b) => a + b, 0);
-  const bad = results.find((r) => !r.ok);
-  if (bad) return { ...bad, id, fluid_solves };
-  const withProfile = results.find((r) => r.profile || r.profileError);
-  return {
-    id, ok: true, points: results.flatMap((r) => r.points),
-    profile: withProfile ? withProfile.profile : null, profileError: withProfile ? withProfile.profileError : null,
-    fluid_solves, ms: Math.max(...results.map((r) => r.ms)),
-  };
-}
-
 const DIST = globalThis.__TLP_DIST || null;
+const SPLIT = new Set(['curve', 'hydro']);
+
+/** A part's answers so far (one per stage) for the request in flight. */
+function mergedPoints(parts, stage) {
+  const out = [];
+  for (const p of parts) {
+    const r = p.st[stage];
+    r.points.forEach((pt, j) => { out[r.indices[j]] = pt; });
+  }
+  return out.filter((pt) => pt !== undefined);
+}
 
 export class SolverClient {
   constructor(mode) {
     this.mode = mode;
-    this.queue = [];
-    this.pending = null;
-    this.inflight = null;
     this.nextId = 1;
-    this.fluid_solves = 0;
-    this.skipped = 0;
-    // The solver's default inputs (wasm `defaults()`), e.g. its basis size,
-    // and its table of input fields (wasm `fields()`: name, unit, range,
-    // bounds, default, help), from which the page builds its defaults and
-    // units (state.js setSolverFields), and its material presets (wasm
-    // `materials()`: name, label, youngs, density). In worker mode the
-    // workers send them with 'ready' (the main thread loads no wasm).
+    this.queue = new RequestQueue((req, hooks) => this.solve(req, hooks));
+    // The solver's default inputs, table of input fields and material
+    // presets (wasm `defaults()`, `fields()`, `materials()`), from which the
+    // page builds its controls (state.js setSolverFields).
     this.defaults = null;
     this.fields = null;
     this.materials = null;
+    this.counters = [0];
+    this.validationCounts = [0];
+    this.messages = 0;
+    this.current = null;
+    // Per worker: the periods its part of the last curve holds (field routing).
+    this.held = [];
   }
 
   /**
@@ -108,134 +66,149 @@ export class SolverClient {
   static async create(mode, { workers } = {}) {
     const c = new SolverClient(mode);
     if (mode === 'direct') {
-      await init(DIST ? { module_or_path: DIST.wasm() } : undefined);
-      c.solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), sea: new TlpSolver(), seaPins: new TlpSolver(), validate: validate_inputs, fields: fields() };
-      c.defaults = defaults();
-      c.fields = c.solvers.fields;
-      c.materials = materials();
-      c.send = (req) => {
-        const chk = req.inputs ? checkInputs(req.inputs, validate_inputs, MAX_PERIODS, c.solvers.fields) : { ok: true };
-        if (!chk.ok) return c.refuse(req, chk.error);
-        return setTimeout(() => c.receive(compute(c.solvers, req)), 0);
-      };
-    } else {
-      const url = DIST ? DIST.workerUrl() : new URL('./worker.js', import.meta.url);
-      const count = Math.max(1, Math.min(4, Math.floor(workers || SolverClient.defaultWorkers())));
-      c.workers = [];
-      c.counters = new Array(count).fill(0);
-      for (let k = 0; k < count; k++) {
-        const w = new Worker(url, DIST ? undefined : { type: 'module' });
-        await new Promise((resolve, reject) => {
-          w.onmessage = (ev) => {
-            if (ev.data.type === 'ready') {
-              c.defaults = ev.data.defaults;
-              c.fields = ev.data.fields;
-              c.materials = ev.data.materials;
-              resolve();
-            }
-            else if (ev.data.type === 'failed') reject(new Error(ev.data.message));
-          };
-          w.onerror = (ev) => reject(new Error(ev.message || 'worker failed to start'));
-          w.postMessage({ type: 'init', wasm: DIST ? DIST.wasm() : null });
-        });
-        w.onmessage = (ev) => c.receivePart(k, ev.data.result);
-        c.workers.push(w);
-      }
-      c.worker = c.workers[0];
-      c.parts = null;
-      // First the check (worker 0, which is idle: one request is in flight
-      // at a time), then the work, split by the checked period list.
-      c.send = (req) => {
-        if (!req.inputs) return c.dispatch(req, null);
-        c.checking = req;
-        c.workers[0].postMessage({ kind: 'validate', id: req.id, part: 'check', inputs: req.inputs, max: MAX_PERIODS });
-        return undefined;
-      };
-      c.dispatch = (req, periods) => {
-        if (req.kind === 'field') {
-          const { piece, worker } = routeField(req, c.workers.length, periods);
-          c.parts = { id: req.id, results: [null], left: 1 };
-          c.workers[worker].postMessage(piece);
-          return;
-        }
-        // A hydro request is split exactly like the curve of the same inputs,
-        // so each worker finds its part of the periods in its fluid cache.
-        const whole = [{ ...req, part: 0 }];
-        const pieces = ['curve', 'hydro'].includes(req.kind || 'curve') ? split(req, c.workers.length, periods) || whole : whole;
-        c.parts = { id: req.id, results: new Array(pieces.length), left: pieces.length };
-        pieces.forEach((piece) => c.workers[piece.part].postMessage(piece));
-      };
+      const set = await createSolverSet(DIST ? DIST.wasm() : undefined);
+      Object.assign(c, { defaults: set.defaults, fields: set.fields, materials: set.materials });
+      c.post = (k, msg) => runRequest(set, msg, (r) => c.onResult(0, r), (fn) => setTimeout(fn, 0));
+      c.count = 1;
+      return c;
     }
+    const url = DIST ? DIST.workerUrl() : new URL('./worker.js', import.meta.url);
+    c.count = Math.max(1, Math.min(4, Math.floor(workers || SolverClient.defaultWorkers())));
+    c.workers = [];
+    c.counters = new Array(c.count).fill(0);
+    c.validationCounts = new Array(c.count).fill(0);
+    for (let k = 0; k < c.count; k++) {
+      const w = new Worker(url, DIST ? undefined : { type: 'module' });
+      await new Promise((resolve, reject) => {
+        w.onmessage = (ev) => {
+          if (ev.data.type === 'ready') {
+            Object.assign(c, { defaults: ev.data.defaults, fields: ev.data.fields, materials: ev.data.materials });
+            resolve();
+          } else if (ev.data.type === 'failed') reject(new Error(ev.data.message));
+        };
+        w.onerror = (ev) => reject(new Error(ev.message || 'worker failed to start'));
+        w.postMessage({ type: 'init', wasm: DIST ? DIST.wasm() : null });
+      });
+      w.onmessage = (ev) => c.onResult(k, ev.data.result);
+      c.workers.push(w);
+    }
+    c.post = (k, msg) => c.workers[k].postMessage(msg);
     return c;
   }
 
-  /** The check's answer for the request in flight: refuse it, or send the work. */
-  checked(result) {
-    const req = this.checking;
-    if (!req || result.id !== req.id) return;
-    this.checking = null;
-    if (!result.ok) this.receive({ id: req.id, ok: false, error: result.error, fluid_solves: this.fluid_solves });
-    else this.dispatch(req, result.periods);
+  /** Fluid problems the workers' main solvers have solved. */
+  get fluid_solves() {
+    return this.counters.reduce((a, b) => a + b, 0);
   }
 
-  /** Answers a request the check refused, in turn (no work was started). */
-  refuse(req, error) {
-    setTimeout(() => this.receive({ id: req.id, part: req.part, ok: false, error, fluid_solves: this.fluid_solves }), 0);
+  /** Validations of input objects in the solvers so far (one per message). */
+  get validations() {
+    return this.validationCounts.reduce((a, b) => a + b, 0);
   }
 
   get busy() {
-    return !!(this.inflight || this.pending || this.queue.length);
+    return this.queue.busy;
   }
 
-  /** Resolves with the result, or with {superseded: true} if skipped. */
-  request(req, { coalesce = false } = {}) {
+  get skipped() {
+    return this.queue.skipped;
+  }
+
+  /**
+   * Resolves with the result, or with {superseded: true} if skipped;
+   * `coalesce`: an interactive request (only the newest waits); `onStage`:
+   * sees each merged stage (preview, curve) before the request resolves.
+   */
+  request(req, { coalesce = false, onStage } = {}) {
+    return this.queue.request({ ...req, id: this.nextId++ }, { coalesce, onStage });
+  }
+
+  /** The worker whose part of the last curve holds `period` (else 0). */
+  holderOf(period) {
+    const k = this.held.findIndex((set) => set && set.has(period));
+    return k < 0 ? 0 : k;
+  }
+
+  /** Sends `req` to its workers; resolves when every part is done. */
+  solve(req, hooks = {}) {
+    const kind = req.kind || 'curve';
+    const K = this.count;
+    const base = { ...req, max_periods: MAX_PERIODS };
+    let targets;
+    if (SPLIT.has(kind) && K > 1) targets = [...Array(K).keys()].map((k) => [k, { ...base, part: k, parts: K }]);
+    else if (kind === 'field' && K > 1) {
+      const k = this.holderOf(req.period);
+      targets = [[k, { ...base, part: k, parts: K }]];
+    } else targets = [[0, { ...base, part: 0, parts: 1 }]];
     return new Promise((resolve) => {
-      const item = { req: { ...req, id: this.nextId++ }, resolve };
-      if (coalesce) {
-        if (this.pending) {
-          this.skipped += 1;
-          this.pending.resolve({ superseded: true });
-        }
-        this.pending = item;
-      } else {
-        this.queue.push(item);
+      this.current = { id: req.id, kind, hooks, resolve, t0: performance.now(), parts: targets.map(([k]) => ({ worker: k, finished: false, st: {} })), emitted: {}, profile: null, profileError: null };
+      for (const [k, msg] of targets) {
+        this.messages += 1;
+        this.post(k, msg);
       }
-      this.pump();
     });
   }
 
-  pump() {
-    if (this.inflight) return;
-    let item = null;
-    if (this.pending) {
-      item = this.pending;
-      this.pending = null;
-    } else if (this.queue.length) {
-      item = this.queue.shift();
+  /** One worker's answer to one stage of the request in flight. */
+  onResult(k, r) {
+    if (typeof r.fluid_solves === 'number') this.counters[k] = r.fluid_solves;
+    if (typeof r.validations === 'number') this.validationCounts[k] = r.validations;
+    const cur = this.current;
+    if (!cur || r.id !== cur.id) return;
+    const part = cur.parts.find((p) => p.worker === k);
+    if (!part) return;
+    if (!r.ok) part.error = r;
+    else if (r.stage === 'profile') {
+      cur.profile = r.profile || null;
+      cur.profileError = r.profile_error ? { ...errorOf(r.profile_error), period: r.profile_error.period } : null;
+    } else part.st[r.stage] = r;
+    if (!r.more) part.finished = true;
+    this.emitStages(cur);
+    if (cur.parts.every((p) => p.finished)) {
+      this.current = null;
+      cur.resolve(this.finish(cur));
     }
-    if (!item) return;
-    this.inflight = item;
-    this.send(item.req);
   }
 
-  /** One worker's part of the request in flight. */
-  receivePart(k, result) {
-    if (result.part === 'check') return this.checked(result);
-    if (typeof result.fluid_solves === 'number') this.counters[k] = result.fluid_solves;
-    const p = this.parts;
-    if (!p || result.id !== p.id) return;
-    p.results[result.part ?? k] = result;
-    p.left -= 1;
-    if (p.left > 0) return;
-    this.parts = null;
-    this.receive(p.results.length === 1 ? { ...p.results[0], fluid_solves: this.counters.reduce((a, b) => a + b, 0) } : merge(p.id, p.results, this.counters));
+  /** Hands the merged preview and curve stages to onStage as soon as every part has one. */
+  emitStages(cur) {
+    if (!cur.hooks.onStage || cur.parts.some((p) => p.error)) return;
+    for (const stage of ['preview', 'curve']) {
+      if (cur.emitted[stage] || !cur.parts.every((p) => p.st[stage])) continue;
+      cur.emitted[stage] = true;
+      cur.hooks.onStage(this.merge(cur, stage));
+    }
   }
 
-  receive(result) {
-    const item = this.inflight;
-    this.inflight = null;
-    if (typeof result.fluid_solves === 'number') this.fluid_solves = result.fluid_solves;
-    if (item) item.resolve(result);
-    this.pump();
+  /** The merged result of `stage` of every part. */
+  merge(cur, stage) {
+    const parts = cur.parts;
+    const rs = parts.map((p) => p.st[stage]);
+    const cache = {
+      fluid: rs.some((r) => r.cache && r.cache.fluid === 'miss') ? 'miss' : 'hit',
+      fluid_solves: rs.reduce((a, r) => a + ((r.cache && r.cache.fluid_solves) || 0), 0),
+      sea_table: rs[0].cache ? rs[0].cache.sea_table : undefined,
+    };
+    const out = { ...rs[0], id: cur.id, ok: true, stage, cache, fluid_solves: this.fluid_solves, ms: performance.now() - cur.t0 };
+    if (rs[0].points && rs[0].indices) out.points = mergedPoints(parts, stage);
+    delete out.indices;
+    delete out.part;
+    if (stage === 'curve') {
+      out.profile = cur.profile;
+      out.profileError = cur.profileError;
+      this.held = [];
+      parts.forEach((p) => { this.held[p.worker] = new Set(p.st.curve.points.map((pt) => pt.period)); });
+    }
+    return out;
+  }
+
+  /** The request's final result: the first error, else its last stage. */
+  finish(cur) {
+    const bad = cur.parts.find((p) => p.error);
+    if (bad) return { ...bad.error, id: cur.id, fluid_solves: this.fluid_solves };
+    const st = cur.parts[0].st;
+    const stage = st.curve ? 'curve' : st.done ? 'done' : 'preview';
+    if (!cur.parts.every((p) => p.st[stage])) return { id: cur.id, ok: false, error: { message: 'a worker gave no result', parameter: null, range: null }, fluid_solves: this.fluid_solves };
+    return this.merge(cur, stage);
   }
 }

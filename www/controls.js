@@ -5,13 +5,13 @@
 import {
   app, debug, $, begin, end, writeHash, emit,
   MATERIALS, PARAMS, DEFAULTS, VIEW_DEFAULTS, toInputs, decodeHash, PRESETS, presetStates,
-  geometryKey, previewInputs, seaOf, PAPER_MODES,
+  seaOf, PAPER_MODES,
 } from './state.js';
-import { redraw } from './plots.js';
-import { nearestIndex, rangeText } from './engine.js';
+import { redraw, redrawProfile } from './plots.js';
+import { nearestIndex, rangeText } from './page-helpers.js';
+import { PIN_COLORS } from './palette.js';
 
 const PROFILE_POINTS = 101;
-const PIN_COLORS = ['#8e44ad', '#16a085', '#c0392b', '#2c3e50', '#d35400', '#7f8c8d', '#27ae60', '#b7950b', '#1f618d', '#a04000'];
 
 const attr = (s) => String(s).replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 
@@ -155,19 +155,35 @@ function methodLabel(state, final) {
   return final ? `converged (Galerkin, M = ${state.basis ?? app.client?.defaults?.basis})` : `preview: plain matching N = ${PAPER_MODES}, refining to the converged solution…`;
 }
 
+// The curve is drawn as soon as it arrives; its profile (the request's
+// last stage) keeps the previous one until it comes.
 function show(res, state, inputs, final) {
   app.error = null;
   debug.error = null;
-  app.current = { state, inputs, points: res.points, profile: res.profile, profileError: res.profileError, final };
+  const keep = app.current && res.stage !== 'preview' && res.profile === undefined ? app.current : null;
+  app.current = {
+    state, inputs, points: res.points, final, seaTable: res.cache && res.cache.sea_table,
+    profile: keep ? keep.profile : res.profile, profileError: keep ? keep.profileError : res.profileError,
+  };
   debug.lastInputs = inputs;
   debug.lastPoints = res.points;
-  debug.lastProfile = res.profile;
+  debug.lastCache = res.cache || null;
   debug.final = final;
   $('#method-state').textContent = methodLabel(state, final);
   $('#method-state').classList.toggle('preview', !final);
   showError(null);
   redraw(false);
-  if (final) emit('result', { state, inputs, points: res.points });
+  debug.curveDrawn(inputs, final);
+}
+
+/** The request's last stage: the profile of the curve shown, then the views' turn. */
+function showProfile(res, state, inputs, final) {
+  if (!app.current || app.current.inputs !== inputs) return;
+  app.current.profile = res.profile;
+  app.current.profileError = res.profileError;
+  debug.lastProfile = res.profile;
+  redrawProfile();
+  if (final) emit('result', { state, inputs, points: res.points, seaTable: app.current.seaTable });
 }
 
 function fail(res) {
@@ -176,31 +192,28 @@ function fail(res) {
   showError(res.error);
 }
 
-// A converged (Galerkin) curve after a geometry change costs more than a
-// frame, so a plain N = 15 preview (its own solver and fluid cache) is drawn
-// first and labelled as such; the converged curve replaces it. Only the
-// newest request's converged result is labelled final.
+// One request per change, in stages (client.js): a converged (Galerkin)
+// curve whose fluid problem the solver does not hold yet costs more than a
+// frame, so the solver first answers with a plain N = 15 preview (its own
+// solver and fluid cache), drawn and labelled as such; then the converged
+// curve, drawn at once; then its profile. Only the newest request's
+// converged result is labelled final, and only it hands the curve to the
+// views ('result'), after the curve is drawn.
 export async function solveCurrent() {
   const seq = ++app.seq;
   begin();
   try {
     const state = { ...app.state };
     const inputs = toInputs(state);
-    const key = geometryKey(state);
-    if (state.method !== 'plain' && key !== app.finalGeometry) {
-      const pre = await app.client.request({ kind: 'curve', solver: 'preview', inputs: previewInputs(inputs), profile: profileReq() }, { coalesce: true });
-      if (pre.superseded) {
-        debug.skipped += 1;
-        return;
+    const onStage = (r) => {
+      if (r.stage === 'preview') {
+        debug.previews += 1;
+        if (seq === app.seq) show(r, state, inputs, false);
+      } else {
+        show(r, state, inputs, seq === app.seq);
       }
-      debug.previews += 1;
-      if (!pre.ok) {
-        fail(pre);
-        return;
-      }
-      if (seq === app.seq) show(pre, state, inputs, false);
-    }
-    const res = await app.client.request({ kind: 'curve', inputs, profile: profileReq() }, { coalesce: true });
+    };
+    const res = await app.client.request({ kind: 'curve', inputs, preview: PAPER_MODES, profile: profileReq() }, { coalesce: true, onStage });
     if (res.superseded) {
       debug.skipped += 1;
       return;
@@ -211,18 +224,18 @@ export async function solveCurrent() {
       fail(res);
       return;
     }
-    app.finalGeometry = key;
-    show(res, state, inputs, seq === app.seq);
+    showProfile(res, state, inputs, seq === app.seq);
   } finally {
     end();
   }
 }
 
+/** A pin's curve: {points, seaTable} (the solver's key of its sea table). */
 async function solveState(state) {
   const res = await app.client.request({ kind: 'curve', inputs: toInputs(state) });
   debug.fluid_solves = res.fluid_solves;
   if (!res.ok) throw Object.assign(new Error(res.error.message), res.error);
-  return res.points;
+  return { points: res.points, seaTable: res.cache && res.cache.sea_table };
 }
 
 /** Selects the period shown by the profile and the scene (click, slider, keys). */
@@ -233,9 +246,9 @@ export function pickPeriod(period) {
 }
 
 // ------------------------------------------------------------------ pins, presets
-function addPin(label, state, points) {
+function addPin(label, state, { points, seaTable }) {
   const color = PIN_COLORS[app.pins.length % PIN_COLORS.length];
-  app.pins.push({ label, state: { ...state }, points, color });
+  app.pins.push({ label, state: { ...state }, points, seaTable, color });
 }
 
 function pinCurrent() {
@@ -245,7 +258,7 @@ function pinCurrent() {
   const s = { ...app.current.state, ...seaOf(app.state) };
   const label = $('#pin-label').value.trim() || autoLabel(s);
   $('#pin-label').value = '';
-  addPin(label, s, app.current.points);
+  addPin(label, s, app.current);
   redraw(true);
   writeHash();
   emit('pins');
@@ -329,6 +342,7 @@ export async function loadHash() {
     $('#status').textContent = msgs.join(' ');
     for (const p of pins) {
       try {
+        if (p.error) throw p.error;
         addPin(p.label, p.state, await solveState(p.state));
       } catch (e) {
         msgs.push(`Pin "${p.label}" not restored: ${e.message}`);

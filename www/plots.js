@@ -1,13 +1,11 @@
 // The uPlot curve plots: the surge response |S|/A, R and T, the tether
 // deflection profile |χ(z)|, the selected-period marker (a click on a curve
 // picks the period), the point notes and the pin list.
-import uPlot from './vendor/uPlot.esm.js';
+import { chart, joinTables } from './chart.js';
 import { app, debug, XAXES, $ } from './state.js';
-import { nearestPoint } from './engine.js';
+import { nearestPoint } from './page-helpers.js';
+import { C_DRAG, C_NODRAG, C_GREEN, C_RED, C_GREY, C_NOT_CONVERGED, C_INK, MARKER, MARKER_STRONG } from './palette.js';
 
-export const C_DRAG = '#1f4e9c';
-export const C_NODRAG = '#e67e22';
-export const C_SEA = '#2e8b57';
 export const SEA_LABEL = 'sea state, Rd = β/ω';
 
 function xOf(points, state) {
@@ -28,12 +26,6 @@ const RT = (p) => (p.reflection == null || p.transmission == null ? null : p.ref
 const markNotConverged = (p) => (p.status !== 'converged' && p.status !== 'tether_resonance' ? p.response : null);
 const markResonance = (p) => (p.status === 'tether_resonance' ? 0 : null);
 
-function joinTables(tables) {
-  // Real gaps (null: tether resonance) stay gaps (NULL_RETAIN); the
-  // alignment fill between curves on different x grids is undefined and spanned.
-  return uPlot.join(tables);
-}
-
 function selectedX() {
   if (!app.current) return null;
   const pts = app.current.points;
@@ -51,7 +43,7 @@ function markerPlugin() {
         if (cx < u.bbox.left || cx > u.bbox.left + u.bbox.width) return;
         const { ctx } = u;
         ctx.save();
-        ctx.strokeStyle = app.projector ? 'rgba(0,0,0,0.8)' : 'rgba(0,0,0,0.45)';
+        ctx.strokeStyle = app.projector ? MARKER_STRONG : MARKER;
         ctx.setLineDash([4, 4]);
         ctx.lineWidth = (app.projector ? 3 : 1.5) * devicePixelRatio;
         ctx.beginPath();
@@ -127,17 +119,17 @@ function makeSeries(cur, pins, kind) {
   if (kind === 'response') {
     s.push(line('with drag', C_DRAG));
     s.push(line('no drag', C_NODRAG, { dash: [6, 4] }));
-    s.push(marks('not converged', '#d62728', 'hollow'));
-    s.push(marks('resonance', '#000', 'solid'));
+    s.push(marks('not converged', C_NOT_CONVERGED, 'hollow'));
+    s.push(marks('resonance', C_INK, 'solid'));
     pins.forEach((p) => s.push(line(`${p.label}`, p.color + 'b0', { width: lw(1.6) })));
     // The sea state's linearised transfer (sea.js), last so the pins keep their places.
-    s.push(line(SEA_LABEL, C_SEA, { dash: [2, 3], width: lw(2.2) }));
+    s.push(line(SEA_LABEL, C_GREEN, { dash: [2, 3], width: lw(2.2) }));
   } else {
     s.push(line('R', C_DRAG));
-    s.push(line('T', '#2e8b57'));
-    s.push(line('R² + T²', '#777', { width: lw(1.5), dash: [2, 3] }));
+    s.push(line('T', C_GREEN));
+    s.push(line('R² + T²', C_GREY, { width: lw(1.5), dash: [2, 3] }));
     s.push(line('R no drag', C_DRAG + '80', { width: lw(1.2), dash: [6, 4] }));
-    s.push(line('T no drag', '#2e8b5780', { width: lw(1.2), dash: [6, 4] }));
+    s.push(line('T no drag', C_GREEN + '80', { width: lw(1.2), dash: [6, 4] }));
     pins.forEach((p) => {
       s.push(line(`R ${p.label}`, p.color + 'b0', { width: lw(1.6) }));
       s.push(line(`T ${p.label}`, p.color + 'b0', { width: lw(1.2), dash: [3, 3] }));
@@ -163,7 +155,7 @@ function buildData(kind) {
 }
 
 function axisFont() {
-  return app.projector ? { font: 'bold 17px system-ui, sans-serif', labelFont: 'bold 18px system-ui, sans-serif', size: 58, labelSize: 26, stroke: '#000' } : {};
+  return app.projector ? { font: 'bold 17px system-ui, sans-serif', labelFont: 'bold 18px system-ui, sans-serif', size: 58, labelSize: 26, stroke: C_INK } : {};
 }
 
 function makePlot(kind, el, data) {
@@ -175,12 +167,9 @@ function makePlot(kind, el, data) {
     scales: { x: { time: false }, y: { range: (u, min, max) => [0, Math.max(kind === 'response' ? 0.5 : 1.05, max * 1.05)] } },
     axes: [{ label: XAXES[app.view.x].label, ...ax }, { label: kind === 'response' ? '|S|/A' : 'R, T', ...ax }],
     cursor: { drag: { x: true, y: false } },
-    legend: { live: true },
     plugins: [markerPlugin()],
   };
-  const box = el.querySelector('.canvas-box');
-  box.innerHTML = '';
-  const u = new uPlot(opts, data, box);
+  const u = chart(el.querySelector('.canvas-box'), opts, data);
   fitLegend(u);
   return u;
 }
@@ -193,15 +182,13 @@ function makeProfilePlot(el, data) {
     series: [
       { label: 'z (m)', value: fmtLegend },
       { label: 'tether 1', stroke: C_DRAG, width: lw(2), value: fmtLegend },
-      { label: 'tether 2', stroke: '#c0392b', width: lw(2), dash: [6, 4], value: fmtLegend },
+      { label: 'tether 2', stroke: C_RED, width: lw(2), dash: [6, 4], value: fmtLegend },
     ],
     scales: { x: { time: false, ori: 1, dir: 1 }, y: { ori: 0, dir: 1, range: (u, min, max) => [0, max > 0 ? max * 1.08 : 1] } },
     axes: [{ label: 'z (m)', side: 3, ...ax }, { label: '|χ| (m)', side: 2, ...ax }],
-    legend: { live: true },
+    cursor: { drag: { x: true, y: false } },
   };
-  const box = el.querySelector('.canvas-box');
-  box.innerHTML = '';
-  const u = new uPlot(opts, data, box);
+  const u = chart(el.querySelector('.canvas-box'), opts, data);
   fitLegend(u);
   return u;
 }
@@ -237,6 +224,14 @@ function redrawPlots(rebuild) {
       app.plots[kind].setData(data);
     }
   }
+  drawProfile(rebuild);
+  app.plotShape = shape;
+  debug.redraws += 1;
+  updateNotes();
+  updatePinList();
+}
+
+function drawProfile(rebuild) {
   const pd = profileData();
   if (rebuild && app.plots.profile) {
     app.plots.profile.destroy();
@@ -244,10 +239,13 @@ function redrawPlots(rebuild) {
   }
   if (!app.plots.profile) app.plots.profile = makeProfilePlot($('#plot-profile'), pd);
   else app.plots.profile.setData(pd);
-  app.plotShape = shape;
-  debug.redraws += 1;
+}
+
+/** Redraws the profile plot and its caption only (the profile arrives after its curve). */
+export function redrawProfile() {
+  if (!app.current) return;
+  drawProfile(false);
   updateNotes();
-  updatePinList();
 }
 
 function updateNotes() {

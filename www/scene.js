@@ -19,15 +19,16 @@
 // hidden (document.visibilityState); a paused scene is redrawn once when its
 // data, size or settings change.
 import { app, debug, on, $, begin, end } from './state.js';
-import { C_DRAG, C_NODRAG } from './plots.js';
-import { nearestPoint } from './engine.js';
+import { C_DRAG, C_NODRAG } from './palette.js';
+import { nearestPoint } from './page-helpers.js';
 
 const Z_SAMPLES = 41;
 const X_PER_WAVELENGTH = 40;
 const EXAGGERATIONS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000];
 
 const scene = {
-  field: null, // last field result (contracts.md §1)
+  outstanding: 0, // field requests not answered yet
+  field: null, // last field result (the JSON of `tlp field`)
   error: null,
   request: null, // the inputs/period/x/z of `field`
   playing: true,
@@ -85,19 +86,19 @@ function want() {
   const inputs = cur.inputs;
   const lambda = 2 * Math.PI / p.k;
   const request = { x: sampleX(inputs.half_width, lambda, scene.wavelengths, inputs.depth), z: sampleZ(inputs.depth, inputs.draft) };
-  scene.wanted = { kind: 'field', inputs, period: p.period, request };
-  pump();
+  solveField({ kind: 'field', inputs, period: p.period, request });
 }
 
-async function pump() {
-  if (scene.inflight || !scene.wanted) return;
-  const req = scene.wanted;
-  scene.wanted = null;
-  scene.inflight = true;
+// The page's queue coalesces the scene's requests in their own slot
+// ('field', after the curve's): only the newest waits.
+async function solveField(req) {
+  scene.outstanding += 1;
   debug.sceneRequests = (debug.sceneRequests || 0) + 1;
   begin();
+  let res;
   try {
-    const res = await app.client.request(req);
+    res = await app.client.request(req, { coalesce: 'field' });
+    if (res.superseded) return;
     if (res.ok) {
       scene.field = res.field;
       scene.error = null;
@@ -107,12 +108,11 @@ async function pump() {
       scene.error = res.error;
     }
   } finally {
-    scene.inflight = false;
+    scene.outstanding -= 1;
     end();
   }
   updateBar();
-  if (scene.wanted) pump();
-  else {
+  if (scene.outstanding === 0) {
     requestDraw();
     for (const w of waiters.splice(0)) w();
   }
@@ -487,7 +487,7 @@ export function mountScene() {
       scene.t = t;
       return new Promise((r) => requestAnimationFrame((now) => { draw(now); r(scene.drawn); }));
     },
-    settled: () => (!scene.inflight && !scene.wanted ? Promise.resolve() : new Promise((r) => waiters.push(r))),
+    settled: () => (scene.outstanding === 0 ? Promise.resolve() : new Promise((r) => waiters.push(r))),
     play: (p) => togglePlay(p),
   };
   start();

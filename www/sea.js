@@ -1,73 +1,66 @@
 // The "Sea state" view: the platform in an irregular (JONSWAP) sea, from the
-// solver's `sea` (TlpSolver.sea, the same JSON as `tlp sea`; contracts.md §1):
-// Hs, Tp and γ sliders that redraw live, one log-y plot of the wave spectrum
-// S_η and the surge spectra S_ζ with and without tether drag, the statistics
-// as numbers (significant surge amplitude 2√m0, mean zero-crossing period Tz,
-// most probable maximum in the storm, with and without drag; β_j, converged
-// or not), and on the response plot the sea state's linearised transfer
-// |S|/A with Rd_j = β_j/ω beside the regular-wave curve.
+// solver's 'sea' request (the same JSON as `tlp sea`): Hs, Tp and γ sliders
+// that redraw live, one log-y plot of the wave spectrum S_η and the surge
+// spectra S_ζ with and without tether drag, the statistics as numbers
+// (significant surge amplitude 2√m0, mean zero-crossing period Tz, most
+// probable maximum in the storm, with and without drag; β_j, converged or
+// not), and on the response plot the sea state's linearised transfer |S|/A
+// with Rd_j = β_j/ω beside the regular-wave curve.
 //
 // Units: ω in rad/s, spectra one-sided per rad/s (m²·s), amplitudes in m,
 // periods in s, β in m/s. Every number is the solver's; this module only
 // draws and formats.
 //
 // Work: the sea has its own solver lane, a SolverClient with one Web Worker
-// of its own (also with ?direct), so a sea solve never holds up a curve:
-// the first sea solve of a geometry builds the solver's fluid table, which
-// takes seconds (thousands of fluid solves under Galerkin). In that worker
-// the current state's requests go to its `sea` TlpSolver, whose table
-// depends on the geometry, method and tether inset only: moving Hs, Tp or γ
-// solves no fluid problem. Requests are sent after every final curve result
-// (the transfer is asked at that curve's periods) and on every Hs/Tp/γ move,
-// coalesced here (one in flight, only the newest waits). A request that
-// needs another table than the one being built supersedes it: the lane's
-// worker is terminated and started again (the build cannot be interrupted
-// otherwise), and a new table is started only after the curve inputs have
-// rested for TABLE_DELAY_MS (not on every step of a drag). The lane's
-// fluid solves are its own, never added to the curve's counter. Pins of the
-// current table's geometry get their sea numbers at once; other pins on
-// request (a button: each needs its own table, on the `seaPins` solver).
-// The view's outstanding work is counted by tlpSea.settled(), not by
-// tlpDebug.idle() (the curve's work is unchanged).
+// of its own (also with ?direct), so a sea solve never holds up a curve.
+// In that worker the current state's requests go to the `sea` lane of its
+// TlpWorker, whose fluid table depends on the geometry, method and tether
+// inset only: moving Hs, Tp or γ solves no fluid problem. Which table a
+// request needs is the solver's key (`seaTable` of the curve's result,
+// src/bindings/worker.rs), compared here, never computed. The curves come
+// first: a request after a new curve waits until the curve inputs have
+// rested for SEA_DELAY_MS; Hs/Tp/γ moves are sent at once; the page's one
+// queue (queue.js) keeps one job in flight and only the newest current-state
+// job waiting. A job that needs another table than the one being built
+// supersedes it: the lane's worker is terminated and started again (the
+// build cannot be interrupted otherwise). The lane's fluid solves are its
+// own, never added to the curve's counter. Pins of the current table get
+// their sea numbers at once; other pins on request (a button: each needs
+// its own table, on the `sea_pins` lane). The view's outstanding work is
+// counted by tlpSea.settled(), not by tlpDebug.idle().
 import { app, debug, on, writeHash, toInputs, SEA_KEYS, SEA_PARAMS, seaOf } from './state.js';
 import { SolverClient } from './client.js';
-import { rangeText } from './engine.js';
+import { RequestQueue } from './queue.js';
+import { rangeText } from './page-helpers.js';
 import { redraw } from './plots.js';
 import { V, el, fmt, plotBox, lineSeries, draw } from './views-plot.js';
 import { SEA_CAPTION } from './views-text.js';
+import { C_GREEN as C_ETA, C_DRAG, C_NODRAG } from './palette.js';
 
-const C_ETA = '#2e8b57';
-const C_DRAG = '#1f4e9c';
-const C_NODRAG = '#e67e22';
 
-const TABLE_DELAY_MS = 250;
+// A sea request after a new curve waits until the curve inputs have rested this long.
+const SEA_DELAY_MS = 250;
 // The spectra plot's lowest value, relative to its largest (six decades).
 export const SPECTRUM_DECADES_FLOOR = 1e-6;
 
 export const sea = {
-  result: null, // the last sea result of the current state (contracts.md §1)
+  result: null, // the last sea result of the current state (contracts: the JSON of `tlp sea`)
   shown: null, // the request {inputs, sea, periods} of `result`
   error: null, // the last refusal {parameter, message}, null after a success
-  wanted: null, // the newest current-state request waiting while one is in flight
-  inflight: null, // the request in flight
+  inflight: null, // the job in flight {send, seaTable, building, pin}
   requests: 0,
   restarts: 0, // lane workers terminated to supersede a table build
   times: [], // {ms, fluid_solves, built} of the current state's solves (in the worker)
-  curve: null, // the last final curve result {state, inputs, points}
+  curve: null, // the last final curve result {state, inputs, points, seaTable}
   waiters: [],
   pinResults: new Map(), // pin object -> sea result, or {error}, or {pending}
   pinWanted: new Set(), // pins of other geometries asked for by the button
-  tableKey: null, // the table the lane's `sea` solver holds (or is building)
+  tableKey: null, // the solver's key of the table the lane's `sea` solver holds (or is building)
   timer: 0,
   lane: null, // Promise of the lane's SolverClient
   abort: null,
+  queue: null, // the view's RequestQueue (queue.js): the current state coalesced, pins in order
 };
-
-/** What the sea solver's fluid table depends on: the geometry, the method and the tether inset. */
-export function tableKey(inputs) {
-  return JSON.stringify([inputs.depth, inputs.draft, inputs.half_width, inputs.gravity, inputs.method,
-    inputs.method === 'plain' ? inputs.modes : inputs.basis ?? null, inputs.inset]);
-}
 
 function lane() {
   sea.lane ??= SolverClient.create('worker', { workers: 1 }).catch(() => SolverClient.create('direct'));
@@ -83,7 +76,7 @@ export function startSeaLane() {
   return lane();
 }
 
-/** Terminates the lane's worker (a table build in flight is abandoned) and resolves the waiting request. */
+/** Terminates the lane's worker (a table build in flight is abandoned) and resolves the job in flight. */
 async function restartLane() {
   const old = sea.lane;
   sea.lane = null;
@@ -95,100 +88,98 @@ async function restartLane() {
 }
 
 // ------------------------------------------------------------------ requests
-/** The sea request for the page's current state at the last final curve's inputs and periods. */
-function currentRequest() {
+/** The sea job of the page's current state at the last final curve's inputs and periods. */
+function currentJob() {
   const cur = sea.curve;
   if (!cur) return null;
-  return { kind: 'sea', inputs: cur.inputs, sea: seaOf(app.state), periods: cur.points.map((p) => p.period) };
+  return { send: { kind: 'sea', inputs: cur.inputs, sea: seaOf(app.state), periods: cur.points.map((p) => p.period) }, seaTable: cur.seaTable, pin: null };
 }
 
-/** Asks for the sea response of the current state (coalesced: only the newest waits). */
-export function wantSea() {
-  const req = currentRequest();
-  if (!req) return;
+/**
+ * Asks for the sea response of the current state. After a new curve the
+ * request waits until the curve inputs have rested for SEA_DELAY_MS (the
+ * curves come first: no sea work while a curve slider is dragged); a move
+ * of Hs, Tp or γ (`now`) is sent at once. A job that needs another table
+ * than the one being built abandons that build (the lane's worker is
+ * restarted). Only the newest current-state job waits (the queue coalesces).
+ */
+export function wantSea({ now = false } = {}) {
+  if (!sea.curve) return;
   clearTimeout(sea.timer);
-  sea.timer = 0;
-  sea.wanted = req;
-  const key = tableKey(req.inputs);
-  if (key === sea.tableKey) {
-    pump();
-    return;
-  }
-  // A new table: after the inputs have rested; a build of another table in flight is abandoned.
   sea.timer = setTimeout(() => {
     sea.timer = 0;
-    if (sea.inflight && tableKey(sea.inflight.inputs) !== key) restartLane();
-    pump();
-  }, TABLE_DELAY_MS);
+    const job = currentJob();
+    const f = sea.inflight;
+    if (f && f.building && !f.pin && f.seaTable !== job.seaTable) restartLane();
+    sea.queue.request(job, { coalesce: true }).then(settle);
+  }, now ? 0 : SEA_DELAY_MS);
 }
 
 /** The next pin to solve: one of the current table's geometry, or one asked for by the button. */
 function nextPin() {
   if (!sea.curve) return null;
-  const key = tableKey(sea.curve.inputs);
-  return app.pins.find((p) => !sea.pinResults.has(p) && (sea.pinWanted.has(p) || tableKey(toInputs(p.state)) === key)) || null;
+  return app.pins.find((p) => !sea.pinResults.has(p) && (sea.pinWanted.has(p) || p.seaTable === sea.curve.seaTable)) || null;
+}
+
+/** Queues the pins that want their sea numbers (after the current state's). */
+function queuePins() {
+  for (let pin = nextPin(); pin; pin = nextPin()) {
+    const sameTable = pin.seaTable === sea.curve.seaTable;
+    sea.pinResults.set(pin, { pending: true });
+    const send = { kind: 'sea', solver: sameTable ? undefined : 'pins', inputs: toInputs(pin.state), sea: seaOf(pin.state), periods: pin.points.map((p) => p.period) };
+    sea.queue.request({ send, seaTable: pin.seaTable, pin }).then(settle);
+  }
 }
 
 function idle() {
-  return !sea.inflight && !sea.wanted && !sea.timer && !nextPin();
+  return !sea.queue.busy && !sea.timer && !nextPin();
 }
 
 function settle() {
+  queuePins();
   if (!idle()) return;
   const w = sea.waiters;
   sea.waiters = [];
   w.forEach((r) => r());
 }
 
-// One request at a time: the current state's first (the newest wanted one),
-// then the pins' (each with its own inputs, sea state and periods).
-async function pump() {
-  if (sea.inflight || sea.timer) return;
-  const req = sea.wanted;
-  const pin = req ? null : nextPin();
-  if (!req && !pin) {
-    settle();
-    return;
-  }
-  sea.wanted = null;
-  const inputs = pin ? toInputs(pin.state) : req.inputs;
-  const sameTable = tableKey(inputs) === (sea.curve ? tableKey(sea.curve.inputs) : null);
-  const send = req || { kind: 'sea', solver: sameTable ? undefined : 'pins', inputs, sea: seaOf(pin.state), periods: pin.points.map((p) => p.period) };
-  sea.inflight = send;
+/** Runs one job on the lane: the current state's (coalesced) or a pin's. */
+async function runJob(job) {
+  const { send, pin } = job;
+  job.building = !send.solver && job.seaTable !== sea.tableKey;
+  sea.inflight = job;
   sea.requests += 1;
-  if (pin) sea.pinResults.set(pin, { pending: true });
-  const building = !send.solver && tableKey(inputs) !== sea.tableKey;
-  progress(req ? (building ? 'Solving the sea state: building the fluid table of this geometry (thousands of fluid solves, seconds)…' : 'Solving the sea state…') : `Solving the sea state of pin "${pin.label}"…`);
+  progress(!pin ? (job.building ? 'Solving the sea state: building the fluid table of this geometry…' : 'Solving the sea state…') : `Solving the sea state of pin "${pin.label}"…`);
   try {
     const aborted = new Promise((r) => { sea.abort = () => r({ aborted: true }); });
     const failed = (e) => ({ ok: false, error: { parameter: null, message: `The sea solver failed to start: ${(e && e.message) || e}` } });
     const client = await Promise.race([lane(), aborted]).catch(failed);
-    if (!send.solver) sea.tableKey = tableKey(inputs);
+    if (!send.solver) sea.tableKey = job.seaTable;
     const res = client.request ? await Promise.race([client.request(send), aborted]) : client;
-    sea.abort = null;
     if (res.aborted) {
       if (pin) sea.pinResults.delete(pin);
-    } else if (req) {
-      sea.times.push({ ms: res.ms, fluid_solves: res.sea ? res.sea.fluid_solves : null, built: building });
+    } else if (!pin) {
+      sea.times.push({ ms: res.ms, fluid_solves: res.sea ? res.sea.fluid_solves : null, built: job.building });
       if (res.ok) {
         sea.result = res.sea;
-        sea.shown = req;
+        sea.shown = send;
         sea.error = null;
       } else {
         sea.error = res.error;
       }
       debug.seaError = sea.error;
-      if (!sea.wanted) render();
+      if (!sea.queue.pending) render();
     } else {
       sea.pinResults.set(pin, res.ok ? res.sea : { error: res.error });
       renderTable();
     }
   } finally {
+    sea.abort = null;
     sea.inflight = null;
     progress('');
   }
-  pump();
 }
+sea.queue = new RequestQueue(runJob);
 
 function progress(text) {
   const p = document.getElementById('sea-progress');
@@ -328,7 +319,7 @@ function renderTable() {
       b.addEventListener('click', () => {
         sea.pinWanted.add(pin);
         renderTable();
-        pump();
+        settle();
       });
       wide.appendChild(b);
       tr.appendChild(wide);
@@ -399,7 +390,7 @@ function labelRow(p) {
 function setSea(key, value) {
   app.state[key] = value;
   writeHash();
-  wantSea();
+  wantSea({ now: true });
 }
 
 function buildView(root) {
@@ -452,7 +443,7 @@ export function mountSea() {
   on('pins', () => {
     adoptPins();
     renderTable();
-    pump();
+    settle();
   });
   on('projector', () => {
     delete V.plots['vp-sea'];

@@ -158,9 +158,6 @@ export function toInputs(s) {
     inp.material = s.material;
   }
   inp.method = s.method || FIELDS.method.default;
-  // A pin from a link that was not a JSON object: refused by the check
-  // before any work (client.js), naming `pin`.
-  if (has(s, 'pin')) inp.pin = s.pin;
   return inp;
 }
 
@@ -199,7 +196,7 @@ function urlNumber(v) {
  * text, objects, arrays, null) is kept as it is, so that the check before
  * any work (client.js) refuses the pin with the parameter's name and valid
  * range. Unknown keys (`__proto__`, `constructor`, ... included) are ignored.
- * Text that is not a JSON object gives a pin whose state names `pin`.
+ * Text that is not a JSON object gives a pin with `error` (naming `pin`) and no state.
  */
 export function parsePin(text) {
   let o;
@@ -209,7 +206,9 @@ export function parsePin(text) {
     o = undefined;
   }
   if (!o || typeof o !== 'object' || Array.isArray(o)) {
-    return { label: 'pin', state: { ...DEFAULTS, pin: text } };
+    const short = text.length > 24 ? `${text.slice(0, 24)}…` : text;
+    const message = `pin: the text "${short}" is not a pin; expected {"label": "…", "<parameter>": <number>, …}`;
+    return { label: 'pin', error: { parameter: 'pin', message, range: null } };
   }
   const label = typeof o.label === 'string' || typeof o.label === 'number' ? String(o.label).slice(0, 80) : 'pin';
   const state = { ...DEFAULTS };
@@ -283,16 +282,6 @@ export function presetStates(preset) {
   };
 }
 
-/** The inputs that decide the fluid problem (a change needs a fluid solve). */
-export function geometryKey(s) {
-  return JSON.stringify([s.depth, s.draft, s.half_width, s.gravity, s.period_min, s.period_max, s.points, s.method, s.method === 'plain' ? s.modes : 0]);
-}
-
-/** The quick preview of a converged (Galerkin) request: plain matching, N = PAPER_MODES (15). */
-export function previewInputs(inputs) {
-  return { ...inputs, method: 'plain', modes: PAPER_MODES };
-}
-
 // ------------------------------------------------------------------ app state
 // The one mutable page state shared by the modules (controls, plots, scene,
 // views, export): what is shown, the pins, the solver client, the plots.
@@ -309,7 +298,6 @@ export const app = {
   idleWaiters: [],
   lastHash: '',
   seq: 0, // solveCurrent calls; only the newest result is labelled final
-  finalGeometry: null, // geometryKey of the last converged (main-solver) result
   projector: false,
   listeners: { result: [], period: [], projector: [], state: [], pins: [] },
 };
@@ -354,6 +342,19 @@ export const debug = {
   state: () => ({ ...app.state }),
   view: () => ({ ...app.view }),
   idle: () => (app.work === 0 && debug.ready ? Promise.resolve() : new Promise((r) => app.idleWaiters.push(r))),
+  // The page's own timing hook: nextCurve(test) resolves with the
+  // performance.now() at which a curve whose (inputs, final) pass `test`
+  // has been drawn (controls.js calls curveDrawn after each redraw).
+  drawWaiters: [],
+  nextCurve: (test) => new Promise((resolve) => debug.drawWaiters.push({ test, resolve })),
+  curveDrawn(inputs, final) {
+    const at = performance.now();
+    debug.drawWaiters = debug.drawWaiters.filter((w) => {
+      if (!w.test(inputs, final)) return true;
+      w.resolve(at);
+      return false;
+    });
+  },
 };
 if (typeof window !== 'undefined') window.tlpDebug = debug;
 

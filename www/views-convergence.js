@@ -1,12 +1,13 @@
 // Convergence, live: R and |S|/A of the paper's plain matching against N =
 // 1..60 at the selected period and the period range's quarter points, with
 // the converged (Galerkin) value as a line. Computed in the worker on its own
-// TlpSolver (engine.js 'convergence'), in chunks of about equal cost, after
+// lane (the wasm TlpWorker's 'convergence' solver), in chunks of about equal cost, after
 // the inputs have been still for DEBOUNCE_MS; a newer result or period
 // abandons the running sweep after its current chunk.
 import { PAPER_MODES } from './state.js';
-import { nearestPoint } from './engine.js';
+import { nearestPoint } from './page-helpers.js';
 import { V, draw, lineSeries, fmt, clean, busy } from './views-plot.js';
+import { PERIOD_COLORS as C_PERIODS, MARKER_PAPER_N, MARKER_OWN_N } from './palette.js';
 
 export const N_MAX = 60;
 // The convergence job's requests: N = 1..60 split so that each chunk costs
@@ -29,7 +30,6 @@ export const N_CHUNKS = (() => {
   return out;
 })();
 const DEBOUNCE_MS = 300;
-const C_PERIODS = ['#1f4e9c', '#c0392b', '#2e8b57'];
 
 export const conv = { token: 0, timer: 0, job: null, pending: false, last: null };
 
@@ -95,8 +95,8 @@ async function runConvergence() {
 function nMarker(u) {
   // The paper's N = 15, and the page's own N when it shows plain matching.
   const job = conv.job;
-  const marks = [[PAPER_MODES, [3, 3], 'rgba(0,0,0,0.55)']];
-  if (job && job.state.method === 'plain' && job.state.modes !== PAPER_MODES) marks.push([job.state.modes, [1, 3], 'rgba(179,89,0,0.9)']);
+  const marks = [[PAPER_MODES, [3, 3], MARKER_PAPER_N]];
+  if (job && job.state.method === 'plain' && job.state.modes !== PAPER_MODES) marks.push([job.state.modes, [1, 3], MARKER_OWN_N]);
   const { ctx } = u;
   for (const [x, dash, colour] of marks) {
     const cx = u.valToPos(x, 'x', true);

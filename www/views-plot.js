@@ -2,7 +2,8 @@
 // small uPlot line plots sized to their box, tables sorted by the page's x
 // axis, number formatting, and the views' outstanding-work count (tests wait
 // on it through tlpViews.settled()).
-import uPlot from './vendor/uPlot.esm.js';
+import { chart } from './chart.js';
+import { C_AXIS } from './palette.js';
 import { app, XAXES, has } from './state.js';
 
 export const V = { ctx: null, plots: {}, waiters: [], outstanding: 0 };
@@ -46,20 +47,17 @@ export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, y
   }
   if (u) u.destroy();
   const canvas = box.querySelector('.vplot-canvas');
-  canvas.innerHTML = '';
   const big = V.ctx.projector();
   const font = big ? '16px system-ui, sans-serif' : '12px system-ui, sans-serif';
-  const ax = { font, labelFont: font, size: big ? 56 : 44, stroke: '#1b1f24' };
-  u = new uPlot({
+  const ax = { font, labelFont: font, size: big ? 56 : 44, stroke: C_AXIS };
+  u = chart(canvas, {
     ...sizeOf(box),
     series,
     // yLog: a base-10 log y scale (the values must be positive or null).
-    scales: { x: { time: false }, y: { ...(yRange ? { range: yRange } : {}), ...(yLog ? { distr: 3, log: 10 } : {}) } },
+    scales: { y: { ...(yRange ? { range: yRange } : {}), ...(yLog ? { distr: 3, log: 10 } : {}) } },
     axes: [{ label: xLabel, ...ax }, { label: yLabel, ...ax, size: big ? 70 : 56, ...(yValues ? { values: yValues } : {}) }],
-    legend: { live: true },
-    cursor: { drag: { x: false, y: false } },
     plugins: hooks ? [{ hooks }] : [],
-  }, data, canvas);
+  }, data);
   u._shape = shape;
   V.plots[id] = u;
   return u;

@@ -1,7 +1,7 @@
 // Teaching views below the curve plots: where the energy goes (R², T² and
 // 1 - R² - T²), the hydrodynamic coefficients (the solver's `hydro`, from
 // the cached fluid solutions of the curve: no extra fluid solve), convergence
-// in N, live (plain matching N = 1..60 in the worker on its own TlpSolver,
+// in N, live (plain matching N = 1..60 in the worker on its own solver lane,
 // in small chunks, restarted when the inputs change), and the "what am I
 // seeing" captions (views-text.js) with the symbol table. Convergence lives
 // in views-convergence.js, the shared plot helpers in views-plot.js.
@@ -12,11 +12,9 @@ import { on, XAXES } from './state.js';
 import { CAPTIONS, VIEW_NAMES, SYMBOLS, ENERGY_SIGN_NOTE, hydroCaption } from './views-text.js';
 import { V, el, fmt, lineSeries, plotBox, sizeOf, draw, table, xAxis, busy } from './views-plot.js';
 import { conv, scheduleConvergence, drawConvergence } from './views-convergence.js';
+import { C_DRAG as C_R2, C_GREEN as C_T2, C_RED as C_ABS, C_PURPLE, C_ORANGE } from './palette.js';
 
 
-const C_R2 = '#1f4e9c';
-const C_T2 = '#2e8b57';
-const C_ABS = '#c0392b';
 
 V.last = null; // the last final curve result {state, inputs, points}
 V.hydro = { token: 0, points: null, state: null, inputs: null, error: null, dimless: false, fluid_solves: null };
@@ -94,11 +92,11 @@ function drawHydro() {
   const xl = XAXES[xAxis()].label;
   const x0 = { label: xl, value: (u, v) => fmt(v, 6) };
   const zero = (u, min, max) => [Math.min(0, min), max > 0 ? max * 1.08 : 1];
-  draw('vp-added', [x0, lineSeries(d ? 'μa/(ρw·2bd)' : 'μa (kg/m)', '#1f4e9c')], table(H.points, s, [val('added_mass')]),
+  draw('vp-added', [x0, lineSeries(d ? 'μa/(ρw·2bd)' : 'μa (kg/m)', C_R2)], table(H.points, s, [val('added_mass')]),
     { xLabel: xl, yLabel: d ? 'μa/(ρw·2bd)' : 'μa (kg/m)', yRange: zero });
-  draw('vp-damping', [x0, lineSeries(d ? 'λr/(ρw·σ·2bd)' : 'λr (N s/m²)', '#8e44ad')], table(H.points, s, [val('radiation_damping')]),
+  draw('vp-damping', [x0, lineSeries(d ? 'λr/(ρw·σ·2bd)' : 'λr (N s/m²)', C_PURPLE)], table(H.points, s, [val('radiation_damping')]),
     { xLabel: xl, yLabel: d ? 'λr/(ρw·σ·2bd)' : 'λr (N s/m²)', yRange: zero });
-  draw('vp-exc', [x0, lineSeries(d ? '|F_exc/A|/(ρw·g·2d)' : '|F_exc|/A (N/m²)', '#d35400')], table(H.points, s, [val('excitation_force')]),
+  draw('vp-exc', [x0, lineSeries(d ? '|F_exc/A|/(ρw·g·2d)' : '|F_exc|/A (N/m²)', C_ORANGE)], table(H.points, s, [val('excitation_force')]),
     { xLabel: xl, yLabel: d ? '|F_exc/A|/(ρw g 2d)' : '|F_exc|/A (N/m²)', yRange: zero });
   draw('vp-fixed', [x0, lineSeries('R fixed body', C_R2), lineSeries('T fixed body', C_T2, { dash: [6, 4] })],
     table(H.points, s, [(p) => p.fixed_reflection, (p) => p.fixed_transmission]),

@@ -1,23 +1,22 @@
-// Web Worker owning the TlpSolvers (each with its own fluid cache): main,
-// preview, convergence (the convergence view's N = 1..60 sweeps, kept
-// apart so that they never evict the curve's cached fluid solutions) and
-// sea (the sea-state view's; its fluid solves are not the curve's).
-import init, { TlpSolver, validate_inputs, defaults, fields, materials } from './pkg/tlp_surge.js';
-import { compute } from './engine.js';
+// Web Worker owning one solver set (work.js: the wasm TlpWorker and its
+// lanes, each with its own caches). Messages in: {type: 'init', wasm?},
+// then requests {id, part, kind, ...}; out: {type: 'ready', defaults,
+// fields, materials} or {type: 'failed', message}, then one
+// {type: 'result', result} per stage of each request.
+import { createSolverSet, runRequest } from './work.js';
 
-let solvers = null;
+let set = null;
 
 self.onmessage = async (ev) => {
   const msg = ev.data;
   if (msg.type === 'init') {
     try {
-      await init(msg.wasm ? { module_or_path: msg.wasm } : undefined);
-      solvers = { main: new TlpSolver(), preview: new TlpSolver(), convergence: new TlpSolver(), sea: new TlpSolver(), seaPins: new TlpSolver(), validate: validate_inputs, fields: fields() };
-      self.postMessage({ type: 'ready', defaults: defaults(), fields: solvers.fields, materials: materials() });
+      set = await createSolverSet(msg.wasm);
+      self.postMessage({ type: 'ready', defaults: set.defaults, fields: set.fields, materials: set.materials });
     } catch (e) {
       self.postMessage({ type: 'failed', message: String((e && e.message) || e) });
     }
     return;
   }
-  self.postMessage({ type: 'result', result: compute(solvers, msg) });
+  runRequest(set, msg, (result) => self.postMessage({ type: 'result', result }));
 };
