@@ -7,16 +7,17 @@
 // part costs the same; contiguous for Galerkin, whose parts interpolate in
 // frequency over their own range and move the numbers within the fit's
 // 1e-8) and answers with its points and their indices in the whole list;
-// the parts are merged here, so the page sees one curve. A field request
-// goes to the worker whose part holds its period (its cached solution).
+// the parts are merged here, so the page sees one curve. A field or profile
+// request goes to the worker whose part holds its period (its cached
+// solution, the curve's own Rd).
 // No check, no period list and no cache key in JS: a refused request comes
 // back as the work's own error, naming the parameter and its range.
 //
-// Stages: a request's result comes in stages as the workers post them (a
-// converged curve's quick preview when its fluid problem is new, the
-// curve, then its tether profile); `onStage(result)` sees each merged stage
-// at once, the request resolves with the last one. Requests go through the
-// page's one queue (queue.js): interactive ones are coalesced.
+// Stages: a converged curve whose fluid problem is new comes in two stages
+// as the workers post them (a quick preview, then the curve);
+// `onStage(result)` sees each merged stage at once, the request resolves
+// with the last one. Requests go through the page's one queue (queue.js):
+// interactive ones are coalesced, the views' wait until the curves rest.
 import { createSolverSet, runRequest } from './work.js';
 import { errorOf } from './page-helpers.js';
 import { RequestQueue } from './queue.js';
@@ -24,6 +25,9 @@ import { MAX_PERIODS } from './state.js';
 
 const DIST = globalThis.__TLP_DIST || null;
 const SPLIT = new Set(['curve', 'hydro']);
+// The views' requests wait until no curve has been asked for this long
+// (queue.js `background`): the curves come first.
+export const VIEWS_REST_MS = 150;
 
 /** A part's answers so far (one per stage) for the request in flight. */
 function mergedPoints(parts, stage) {
@@ -39,7 +43,9 @@ export class SolverClient {
   constructor(mode) {
     this.mode = mode;
     this.nextId = 1;
-    this.queue = new RequestQueue((req, hooks) => this.solve(req, hooks));
+    this.queue = new RequestQueue((req, hooks) => this.solve(req, hooks), { restMs: VIEWS_REST_MS });
+    // By kind, the worker-side times (ms from the start) of the stages of the last request done.
+    this.lastStages = {};
     // The solver's default inputs, table of input fields and material
     // presets (wasm `defaults()`, `fields()`, `materials()`), from which the
     // page builds its controls (state.js setSolverFields).
@@ -117,10 +123,11 @@ export class SolverClient {
   /**
    * Resolves with the result, or with {superseded: true} if skipped;
    * `coalesce`: an interactive request (only the newest waits); `onStage`:
-   * sees each merged stage (preview, curve) before the request resolves.
+   * sees each merged stage (preview, curve) before the request resolves;
+   * `background`: a view's request, started once the curves have rested.
    */
-  request(req, { coalesce = false, onStage } = {}) {
-    return this.queue.request({ ...req, id: this.nextId++ }, { coalesce, onStage });
+  request(req, { coalesce = false, onStage, background = false } = {}) {
+    return this.queue.request({ ...req, id: this.nextId++ }, { coalesce, onStage, background });
   }
 
   /** The worker whose part of the last curve holds `period` (else 0). */
@@ -136,12 +143,12 @@ export class SolverClient {
     const base = { ...req, max_periods: MAX_PERIODS };
     let targets;
     if (SPLIT.has(kind) && K > 1) targets = [...Array(K).keys()].map((k) => [k, { ...base, part: k, parts: K }]);
-    else if (kind === 'field' && K > 1) {
+    else if ((kind === 'field' || kind === 'profile') && K > 1) {
       const k = this.holderOf(req.period);
       targets = [[k, { ...base, part: k, parts: K }]];
     } else targets = [[0, { ...base, part: 0, parts: 1 }]];
     return new Promise((resolve) => {
-      this.current = { id: req.id, kind, hooks, resolve, t0: performance.now(), parts: targets.map(([k]) => ({ worker: k, finished: false, st: {} })), emitted: {}, profile: null, profileError: null };
+      this.current = { stages: {}, id: req.id, kind, hooks, resolve, t0: performance.now(), parts: targets.map(([k]) => ({ worker: k, finished: false, st: {} })), emitted: {} };
       for (const [k, msg] of targets) {
         this.messages += 1;
         this.post(k, msg);
@@ -157,15 +164,14 @@ export class SolverClient {
     if (!cur || r.id !== cur.id) return;
     const part = cur.parts.find((p) => p.worker === k);
     if (!part) return;
+    if (r.stage) cur.stages[r.stage] = Math.max(cur.stages[r.stage] || 0, r.ms);
     if (!r.ok) part.error = r;
-    else if (r.stage === 'profile') {
-      cur.profile = r.profile || null;
-      cur.profileError = r.profile_error ? { ...errorOf(r.profile_error), period: r.profile_error.period } : null;
-    } else part.st[r.stage] = r;
+    else part.st[r.stage] = r;
     if (!r.more) part.finished = true;
     this.emitStages(cur);
     if (cur.parts.every((p) => p.finished)) {
       this.current = null;
+      this.lastStages[cur.kind] = cur.stages;
       cur.resolve(this.finish(cur));
     }
   }
@@ -194,8 +200,6 @@ export class SolverClient {
     delete out.indices;
     delete out.part;
     if (stage === 'curve') {
-      out.profile = cur.profile;
-      out.profileError = cur.profileError;
       this.held = [];
       parts.forEach((p) => { this.held[p.worker] = new Set(p.st.curve.points.map((pt) => pt.period)); });
     }
@@ -209,6 +213,11 @@ export class SolverClient {
     const st = cur.parts[0].st;
     const stage = st.curve ? 'curve' : st.done ? 'done' : 'preview';
     if (!cur.parts.every((p) => p.st[stage])) return { id: cur.id, ok: false, error: { message: 'a worker gave no result', parameter: null, range: null }, fluid_solves: this.fluid_solves };
-    return this.merge(cur, stage);
+    const out = this.merge(cur, stage);
+    if (cur.kind === 'profile') {
+      out.profile = out.profile || null;
+      out.profileError = out.profile_error ? { ...errorOf(out.profile_error), period: out.profile_error.period } : null;
+    }
+    return out;
   }
 }

@@ -8,7 +8,7 @@ import {
   seaOf, PAPER_MODES,
 } from './state.js';
 import { redraw, redrawProfile } from './plots.js';
-import { nearestIndex, rangeText } from './page-helpers.js';
+import { nearestIndex, nearestPoint, rangeText } from './page-helpers.js';
 import { PIN_COLORS } from './palette.js';
 
 const PROFILE_POINTS = 101;
@@ -146,24 +146,21 @@ function showError(err) {
 }
 
 // ------------------------------------------------------------------ solving
-function profileReq() {
-  return { at: app.view.at, npoints: PROFILE_POINTS };
-}
 
 function methodLabel(state, final) {
   if (state.method === 'plain') return `plain matching, N = ${state.modes} (the paper's truncation)`;
   return final ? `converged (Galerkin, M = ${state.basis ?? app.client?.defaults?.basis})` : `preview: plain matching N = ${PAPER_MODES}, refining to the converged solution…`;
 }
 
-// The curve is drawn as soon as it arrives; its profile (the request's
-// last stage) keeps the previous one until it comes.
+// The curve is drawn as soon as it arrives; the profile plot keeps the
+// previous profile until the new one comes (requestProfile).
 function show(res, state, inputs, final) {
   app.error = null;
   debug.error = null;
-  const keep = app.current && res.stage !== 'preview' && res.profile === undefined ? app.current : null;
+  const prev = app.current;
   app.current = {
     state, inputs, points: res.points, final, seaTable: res.cache && res.cache.sea_table,
-    profile: keep ? keep.profile : res.profile, profileError: keep ? keep.profileError : res.profileError,
+    profile: prev ? prev.profile : null, profileError: prev ? prev.profileError : null,
   };
   debug.lastInputs = inputs;
   debug.lastPoints = res.points;
@@ -174,16 +171,35 @@ function show(res, state, inputs, final) {
   showError(null);
   redraw(false);
   debug.curveDrawn(inputs, final);
+  if (final) emit('result', { state, inputs, points: res.points, seaTable: app.current.seaTable });
 }
 
-/** The request's last stage: the profile of the curve shown, then the views' turn. */
-function showProfile(res, state, inputs, final) {
-  if (!app.current || app.current.inputs !== inputs) return;
-  app.current.profile = res.profile;
-  app.current.profileError = res.profileError;
-  debug.lastProfile = res.profile;
-  redrawProfile();
-  if (final) emit('result', { state, inputs, points: res.points, seaTable: app.current.seaTable });
+/**
+ * The tether profile of the curve shown, at its grid period nearest the
+ * selected one, from that curve's own solution (the worker that solved the
+ * period); a background request, so a dragged slider's curves come first
+ * and the profile follows when the slider rests.
+ */
+async function requestProfile() {
+  const cur = app.current;
+  const best = cur && cur.final ? nearestPoint(cur.points, app.view.at) : null;
+  if (!best) return;
+  begin();
+  try {
+    const res = await app.client.request({ kind: 'profile', inputs: cur.inputs, period: best.period, npoints: PROFILE_POINTS }, { coalesce: 'profile', background: true });
+    if (res.superseded || app.current !== cur) return;
+    if (!res.ok) {
+      // stale: a newer curve has replaced this one (its own profile follows).
+      if (res.error.parameter !== 'stale') cur.profileError = { ...res.error, period: best.period };
+    } else {
+      cur.profile = res.profile;
+      cur.profileError = res.profileError;
+    }
+    debug.lastProfile = cur.profile;
+    redrawProfile();
+  } finally {
+    end();
+  }
 }
 
 function fail(res) {
@@ -196,9 +212,9 @@ function fail(res) {
 // curve whose fluid problem the solver does not hold yet costs more than a
 // frame, so the solver first answers with a plain N = 15 preview (its own
 // solver and fluid cache), drawn and labelled as such; then the converged
-// curve, drawn at once; then its profile. Only the newest request's
-// converged result is labelled final, and only it hands the curve to the
-// views ('result'), after the curve is drawn.
+// curve, drawn at once. Only the newest request's converged result is
+// labelled final, and only it hands the curve to the views ('result'),
+// after the curve is drawn; then its profile is asked for.
 export async function solveCurrent() {
   const seq = ++app.seq;
   begin();
@@ -213,7 +229,7 @@ export async function solveCurrent() {
         show(r, state, inputs, seq === app.seq);
       }
     };
-    const res = await app.client.request({ kind: 'curve', inputs, preview: PAPER_MODES, profile: profileReq() }, { coalesce: true, onStage });
+    const res = await app.client.request({ kind: 'curve', inputs, preview: PAPER_MODES }, { coalesce: true, onStage });
     if (res.superseded) {
       debug.skipped += 1;
       return;
@@ -224,7 +240,7 @@ export async function solveCurrent() {
       fail(res);
       return;
     }
-    showProfile(res, state, inputs, seq === app.seq);
+    if (seq === app.seq) requestProfile();
   } finally {
     end();
   }

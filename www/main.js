@@ -38,7 +38,8 @@ async function main() {
     onResult: (cb) => on('result', cb),
     selectedPeriod: () => app.view.at,
     onPeriod: (cb) => on('period', cb),
-    request: (req) => app.client.request(req),
+    // The views' requests wait until the curves have rested (client.js).
+    request: (req) => app.client.request(req, { background: true }),
     projector: () => app.projector,
   });
   // The sea-state view goes first among the views (it prepends itself).

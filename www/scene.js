@@ -97,7 +97,7 @@ async function solveField(req) {
   begin();
   let res;
   try {
-    res = await app.client.request(req, { coalesce: 'field' });
+    res = await app.client.request(req, { coalesce: 'field', background: true });
     if (res.superseded) return;
     if (res.ok) {
       scene.field = res.field;

@@ -3,16 +3,16 @@
 //! uses, each with its own caches, and one entry point per request,
 //! [`TlpWorker::run`], which validates the request once (its `inputs`
 //! object is converted to [`Inputs`] once; the error names the parameter
-//! and its valid range) and does the work; [`TlpWorker::next`] gives the
-//! later stages of the same request (a curve's converged result after its
-//! preview, its profile after the curve), so the page can draw each as it
-//! comes without a second validation.
+//! and its valid range) and does the work; [`TlpWorker::next_result`] (JS
+//! `next`) gives the converged curve after its preview, so the page draws
+//! each as it comes without a second validation.
 //!
 //! Solvers (lanes): `main` (the curve, its hydro coefficients and fields),
 //! `preview` (the quick plain N = `preview` curve drawn while a converged
 //! curve is solved: only when `main` does not hold the fluid problem),
-//! `profile` (the tether profile at one period, exact, cached per geometry
-//! and period, so a dynamics change re-solves no fluid problem), `convergence`
+//! `profile` (the exact fluid solution at the profile's period, cached per
+//! geometry and period: the profile is the curve's own Rd there, so a
+//! dynamics change solves no fluid problem and runs no iteration), `convergence`
 //! (the N sweeps of the convergence view), `sea` and `sea_pins` (the sea
 //! state of the current curve and of pins of other geometries). None evicts
 //! another's cache.
@@ -110,20 +110,15 @@ struct Parsed {
     /// This part's periods (s) and their indices in the whole list.
     periods: Vec<f64>,
     indices: Vec<usize>,
-    /// The whole period list (s).
-    all: Vec<f64>,
 }
 
-/// The later stages of a curve request.
+/// The converged curve of a request still to solve after its preview.
 struct Pending {
+    inputs: Inputs,
     geometry: Geometry,
     dynamics: Dynamics,
     periods: Vec<f64>,
     indices: Vec<usize>,
-    /// The converged curve still to solve (after its preview).
-    curve: bool,
-    /// The profile still to solve: (grid period, heights).
-    profile: Option<(f64, usize)>,
 }
 
 #[derive(Serialize)]
@@ -147,6 +142,8 @@ pub struct TlpWorker {
     sea: Lane,
     sea_pins: Lane,
     pending: Option<Pending>,
+    /// The inputs of the main lane's last curve (whose responses a profile uses).
+    last_curve: Option<Inputs>,
 }
 
 /// `req[key]`.
@@ -195,32 +192,21 @@ impl TlpWorker {
         let all = i.period_list_capped(max)?;
         let indices = share(all.len(), part, parts, matches!(g.method, FluidMethod::Plain));
         let periods = indices.iter().map(|&k| all[k]).collect();
-        Ok(Parsed { inputs: i, geometry: g, periods, indices, all })
+        Ok(Parsed { inputs: i, geometry: g, periods, indices })
     }
 
     fn curve_out(&self, stage: &'static str, points: &[CurvePoint], indices: &[usize], cache: Cache) -> Result<JsValue, JsValue> {
         to_js(&CurveOut { stage, points, indices, cache, fluid_solves: self.main.solver.fluid_solves, validations: super::validations() })
     }
 
-    /// 'curve': {inputs, part?, parts?, max_periods?, preview?: N,
-    /// profile?: {at, npoints}}. The first stage: the preview (plain
-    /// matching with N = `preview` modes, only for a converged curve whose
-    /// fluid problem the main solver does not hold) or the curve. The
-    /// profile is at the grid period nearest `at` (of the whole list: the
-    /// part that holds it solves it; no extra fluid period).
+    /// 'curve': {inputs, part?, parts?, max_periods?, preview?: N}. The
+    /// first stage: the preview (plain matching with N = `preview` modes,
+    /// only for a converged curve whose fluid problem the main solver does
+    /// not hold) or the curve.
     fn curve(&mut self, req: &JsValue) -> Result<JsValue, JsValue> {
-        let Parsed { inputs: i, geometry: g, periods, indices, all } = Self::parse(req)?;
+        let Parsed { inputs: i, geometry: g, periods, indices, .. } = Self::parse(req)?;
         let d = i.dynamics(&g)?;
         let preview = whole(req, "preview", 0, 0, crate::params::MAX_MODES)?;
-        let profile_req = get(req, "profile");
-        let profile = if profile_req.is_object() {
-            let at = get(&profile_req, "at").as_f64().filter(|t| t.is_finite()).unwrap_or(f64::NAN);
-            let n = whole(&profile_req, "npoints", 101, 2, 10_000)?;
-            let near = (0..all.len()).min_by(|&a, &b| (all[a] - at).abs().total_cmp(&(all[b] - at).abs()));
-            near.filter(|k| indices.contains(k)).map(|k| (all[k], n))
-        } else {
-            None
-        };
         if periods.is_empty() {
             // A list shorter than the parts: this part has nothing to solve.
             return self.curve_out("curve", &[], &[], Cache::since(0, 0));
@@ -232,48 +218,71 @@ impl TlpWorker {
             pi.modes = preview as f64;
             let pg = pi.geometry()?;
             let (points, cache) = self.preview.curve(&pg, &d, &periods)?;
-            self.pending = Some(Pending { geometry: g, dynamics: d, periods, indices: indices.clone(), curve: true, profile });
+            self.pending = Some(Pending { inputs: i, geometry: g, dynamics: d, periods, indices: indices.clone() });
+            self.last_curve = None;
             return self.curve_out("preview", &points, &indices, cache);
         }
+        self.last_curve = None;
         let (points, mut cache) = self.main.curve(&g, &d, &periods)?;
+        self.last_curve = Some(i);
         cache.sea_table = Some(sea_table_key(&g, &d));
-        self.pending = profile.map(|p| Pending { geometry: g, dynamics: d, periods, indices: indices.clone(), curve: false, profile: Some(p) });
         self.curve_out("curve", &points, &indices, cache)
     }
 
-    /// The profile at grid period `t`: from the main solver's cached exact
-    /// solution when it has one, else from the profile lane's exact solve
-    /// of that period (cached there per geometry and period).
+    /// The tether profiles at grid period `t` of the last main curve, from
+    /// that curve's own solution (its Rd at `t`) and the exact fluid
+    /// solution at `t` (the profile lane's, cached per geometry and period):
+    /// no drag iteration, and a dynamics change solves no fluid problem.
     fn profile(&mut self, g: &Geometry, d: &Dynamics, periods: &[f64], t: f64, n: usize) -> Result<crate::sweep::Profile, ParamError> {
-        if self.main.holds(g, periods) && self.main.solver.frequency_fit().is_none() {
-            return self.main.solver.profile(g, d, periods, t, n);
-        }
-        let out = self.profile.solver.profile(g, d, &[t], t, n);
-        self.profile.holds = out.as_ref().ok().map(|_| (*g, vec![t]));
-        out
+        let resonance = || ParamError { parameter: "period", message: format!("{t} s is a tether string resonance; the undamped tether has no bounded deflection there (add tether damping or pick another period)") };
+        let j = periods.iter().position(|&p| p == t).expect("t is one of this part's periods");
+        let point = self.main.solver.last_responses().get(j).cloned().ok_or_else(resonance)?;
+        let mut fluid = self.profile.solver.fluid(g, &[t])?[0].clone();
+        self.profile.holds = Some((*g, vec![t]));
+        fluid.ensure_gap_modes(fluid.wanted_gap_modes(d.inset));
+        let setup = crate::platform::DynamicSetup::new(g, d);
+        let (h, depth_top) = (g.depth, g.draft);
+        let z: Vec<f64> = (0..n).map(|i| -h + (h - depth_top) * i as f64 / (n - 1) as f64).collect();
+        let profile = |k| crate::platform::tether_profile(&fluid, &setup, &point, k, &z).map_err(|_| resonance());
+        let (z1, z2) = (profile(0)?, profile(1)?);
+        Ok(crate::sweep::Profile {
+            period: t,
+            tether1: z1.iter().map(|v| v.norm()).collect(),
+            tether2: z2.iter().map(|v| v.norm()).collect(),
+            tether1_re: z1.iter().map(|v| v.re).collect(),
+            tether2_re: z2.iter().map(|v| v.re).collect(),
+            surge: point.surge.norm(),
+            z,
+        })
     }
 
-    /// The next stage of the last curve request, or `undefined` when done.
+    /// The converged curve after a preview, or `undefined` when done.
     fn next_stage(&mut self) -> Result<JsValue, JsValue> {
-        let Some(mut p) = self.pending.take() else {
+        let Some(p) = self.pending.take() else {
             return Ok(JsValue::UNDEFINED);
         };
-        if p.curve {
-            let (points, mut cache) = self.main.curve(&p.geometry, &p.dynamics, &p.periods)?;
-            cache.sea_table = Some(sea_table_key(&p.geometry, &p.dynamics));
-            p.curve = false;
-            let out = self.curve_out("curve", &points, &p.indices, cache);
-            if p.profile.is_some() {
-                self.pending = Some(p);
-            }
-            return out;
+        self.last_curve = None;
+        let (points, mut cache) = self.main.curve(&p.geometry, &p.dynamics, &p.periods)?;
+        self.last_curve = Some(p.inputs);
+        cache.sea_table = Some(sea_table_key(&p.geometry, &p.dynamics));
+        self.curve_out("curve", &points, &p.indices, cache)
+    }
+
+    /// 'profile': {inputs, part?, parts?, period, npoints?}: the tether
+    /// profiles at `period`, a grid period of this part, after the main
+    /// lane's curve of the same `inputs` (else an error naming `stale`: a
+    /// newer curve has replaced it); {profile} or {profile_error} (a tether
+    /// resonance at that period, naming `period`).
+    fn profile_request(&mut self, req: &JsValue) -> Result<JsValue, JsValue> {
+        let Parsed { inputs: i, geometry: g, periods, .. } = Self::parse(req)?;
+        let d = i.dynamics(&g)?;
+        let t = get(req, "period").as_f64().unwrap_or(f64::NAN);
+        let n = whole(req, "npoints", 101, 2, 10_000)?;
+        if self.last_curve.as_ref() != Some(&i) || !self.main.holds(&g, &periods) || !periods.contains(&t) {
+            return Err(js_error("stale", "stale: the solver now holds another curve; a newer one is on its way"));
         }
-        let Some((t, n)) = p.profile else {
-            return Ok(JsValue::UNDEFINED);
-        };
         let out = js_sys::Object::new();
-        js_sys::Reflect::set(&out, &"stage".into(), &"profile".into())?;
-        match self.profile(&p.geometry, &p.dynamics, &p.periods, t, n) {
+        match self.profile(&g, &d, &periods, t, n) {
             Ok(prof) => js_sys::Reflect::set(&out, &"profile".into(), &to_js(&prof)?)?,
             Err(e) => {
                 let err: JsValue = e.into();
@@ -395,8 +404,8 @@ impl TlpWorker {
         TlpWorker::default()
     }
 
-    /// One request `{kind, ...}` (kinds: curve, hydro, field, convergence,
-    /// sea; see each), validated once, solved: the result of its first
+    /// One request `{kind, ...}` (kinds: curve, profile, hydro, field,
+    /// convergence, sea; see each), validated once, solved: the result of its first
     /// stage (`stage` "preview" or "curve" for a curve, "done" otherwise).
     /// A new request drops the stages left of the last one.
     pub fn run(&mut self, req: JsValue) -> Result<JsValue, JsValue> {
@@ -407,18 +416,19 @@ impl TlpWorker {
         let kind = get(&req, "kind").as_string().unwrap_or_else(|| "curve".into());
         let out = match kind.as_str() {
             "curve" => return self.curve(&req),
+            "profile" => self.profile_request(&req),
             "hydro" => self.hydro(&req),
             "field" => self.field(&req),
             "convergence" => self.convergence(&req),
             "sea" => self.sea(&req),
-            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, hydro, field, convergence, sea"))),
+            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea"))),
         }?;
         js_sys::Reflect::set(&out, &"stage".into(), &"done".into())?;
         Ok(out)
     }
 
-    /// The next stage of the last request ({stage: "curve"} after a preview,
-    /// then {stage: "profile", profile | profile_error}), or `undefined`.
+    /// The next stage of the last request ({stage: "curve"} after a
+    /// preview), or `undefined`.
     #[wasm_bindgen(js_name = next)]
     pub fn next_result(&mut self) -> Result<JsValue, JsValue> {
         self.next_stage()
@@ -427,7 +437,7 @@ impl TlpWorker {
     /// Whether the last request has stages left ([`TlpWorker::next`]).
     #[wasm_bindgen(getter)]
     pub fn more(&self) -> bool {
-        self.pending.as_ref().is_some_and(|p| p.curve || p.profile.is_some())
+        self.pending.is_some()
     }
 
     /// Fluid problems the main solver has solved.
