@@ -116,6 +116,11 @@ export class SolverClient {
     return this.queue.busy;
   }
 
+  /** Whether a curve (not a view's request) is in flight or waiting. */
+  get curvesBusy() {
+    return this.queue.foregroundBusy;
+  }
+
   get skipped() {
     return this.queue.skipped;
   }

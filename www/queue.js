@@ -6,9 +6,9 @@
 // the order the slots were first used (the curves' slot, then the scene's
 // fields), then the queued requests. A `background` request (a view's: the
 // hydrodynamic coefficients, the scene's field, the convergence sweeps) is
-// started only when no foreground one (a curve) has been asked for in the
-// last `restMs`, so the views never hold up a dragged slider's curve: they
-// catch up when it rests. Used by the solver client (client.js) and by the
+// started only when no foreground one (a curve) has been asked for or
+// answered in the last `restMs`, so the views never hold up a dragged
+// slider's curve: they catch up when it rests. Used by the solver client (client.js) and by the
 // sea view (sea.js) for its jobs on its own lane.
 export class RequestQueue {
   /** `run(req, hooks)` starts one request and resolves with its result. */
@@ -27,6 +27,11 @@ export class RequestQueue {
   /** Whether a coalesced foreground request is waiting. */
   get pending() {
     return [...this.slots.values()].some(Boolean);
+  }
+
+  /** Whether a foreground request (a curve) is in flight or waiting. */
+  get foregroundBusy() {
+    return !!((this.inflight && !this.inflight.background) || this.pending || this.queue.length);
   }
 
   get busy() {
@@ -80,7 +85,9 @@ export class RequestQueue {
       this.timer = setTimeout(() => this.pump(), wait);
       return null;
     }
-    return RequestQueue.take(this.background);
+    const bg = RequestQueue.take(this.background);
+    if (bg) bg.background = true;
+    return bg;
   }
 
   pump() {
@@ -88,8 +95,10 @@ export class RequestQueue {
     const item = this.next();
     if (!item) return;
     this.inflight = item;
+    const foreground = !item.background;
     Promise.resolve(this.run(item.req, item.hooks)).then((res) => {
       this.inflight = null;
+      if (foreground) this.lastForeground = performance.now();
       item.resolve(res);
       this.pump();
     });

@@ -38,8 +38,9 @@ import { SEA_CAPTION } from './views-text.js';
 import { C_GREEN as C_ETA, C_DRAG, C_NODRAG } from './palette.js';
 
 
-// A sea request after a new curve waits until the curve inputs have rested this long.
-const SEA_DELAY_MS = 250;
+// A sea request after a new curve waits until the curve inputs have rested
+// this long and the curves' client has nothing in flight or waiting.
+const SEA_DELAY_MS = 400;
 // The spectra plot's lowest value, relative to its largest (six decades).
 export const SPECTRUM_DECADES_FLOOR = 1e-6;
 
@@ -106,7 +107,11 @@ function currentJob() {
 export function wantSea({ now = false } = {}) {
   if (!sea.curve) return;
   clearTimeout(sea.timer);
-  sea.timer = setTimeout(() => {
+  sea.timer = setTimeout(function send() {
+    if (!now && app.client && app.client.curvesBusy) {
+      sea.timer = setTimeout(send, SEA_DELAY_MS);
+      return;
+    }
     sea.timer = 0;
     const job = currentJob();
     const f = sea.inflight;
