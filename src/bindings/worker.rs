@@ -312,8 +312,8 @@ impl TlpWorker {
         to_js(&Out { points: &points, indices: &indices, cache: Cache::since(n, n) })
     }
 
-    /// 'field': {inputs, part?, parts?, period, request?: {x?, z?}}: the
-    /// scene's fields from the main solver (its cached solution when
+    /// 'field': {inputs, part?, parts?, period, request?: {x?, z?}}:
+    /// {field, cache}, the scene's fields (the JSON of `tlp field`) from the main solver (its cached solution when
     /// `period` is one of this part's periods).
     fn field(&mut self, req: &JsValue) -> Result<JsValue, JsValue> {
         let Parsed { inputs: i, geometry: g, periods, .. } = Self::parse(req)?;
@@ -322,9 +322,10 @@ impl TlpWorker {
         let request = super::field_request(get(req, "request"))?;
         let before = self.main.solver.fluid_solves;
         let f = self.main.solver.field(&g, &d, &periods, period, &request)?;
-        let out = to_js(&f)?;
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"field".into(), &to_js(&f)?)?;
         js_sys::Reflect::set(&out, &"cache".into(), &to_js(&Cache::since(before, self.main.solver.fluid_solves))?)?;
-        Ok(out)
+        Ok(out.into())
     }
 
     /// 'convergence': {inputs, periods, modes: [N...], converged?}: plain
