@@ -1,4 +1,4 @@
-//! Galerkin Rd against the gap-mode count at a small inset: the former
+//! Galerkin Rd against the gap-mode count at a small inset: a
 //! 1200-mode cap against the converged count ceil(20ℓ/(πε)) (the Solver's
 //! default below 50 000 modes), each on its own tether grid, direct map.
 //! `cargo run --release --example gap_mode_convergence -- INSET PERIOD [DEPTH]`

@@ -1,5 +1,5 @@
 //! Timing report (not a test): the base case's drag iteration on the
-//! Solver's tether grid against the former ripple grid, and how far the
+//! Solver's tether grid against the inset-blind ripple grid, and how far the
 //! answers moved. `cargo run --release --example grid_cost`.
 use tlp_surge::inputs::Inputs;
 use std::f64::consts::PI;
@@ -8,7 +8,7 @@ use tlp_surge::platform::DynamicSetup;
 use tlp_surge::tether::TetherGrid;
 
 /// Cost of the base case's drag iteration on the Solver's grid against
-/// the former one (5add396: 230 gap modes, `TetherGrid::new`, 488 nodes), both in
+/// the inset-blind one (230 gap modes, `TetherGrid::new`, 488 nodes), both in
 /// this process, alternating, over a 200-period sweep 2–20 s: the prepared
 /// tables are built outside the timing (a dynamics-only change). Prints
 /// nodes, evaluations and the timed ratio; asserts nothing (a measurement). Also prints how far the base case's answers
@@ -63,7 +63,7 @@ fn main() {
         ps.iter().enumerate().filter(|(i, p)| tlp_surge::platform::layer_grid(&fs(*i), &setup, grid, p.rd).is_some()).count()
     };
     eprintln!(
-        "former grid: {old_modes} modes, {} nodes, {ea} evaluations, median {:.1} ms (layer-refined points {})",
+        "inset-blind grid: {old_modes} modes, {} nodes, {ea} evaluations, median {:.1} ms (layer-refined points {})",
         grid_old.len(),
         1e3 * t_old[3],
         refined(&grid_old, &pa, &|i| old[i].0.clone())
@@ -81,5 +81,5 @@ fn main() {
         ds = ds.max((b.surge.norm() - a.surge.norm()).abs() / a.surge.norm());
         dr = dr.max((0..2).map(|j| ((b.rd[j] - a.rd[j]) / a.rd[j]).abs()).fold(0.0, f64::max));
     }
-    eprintln!("answers moved (this vs the former modes and grid, base case, 200 periods): |S|/A by at most {ds:.2e} relative, Rd by at most {dr:.2e}");
+    eprintln!("answers moved (this vs the inset-blind modes and grid, base case, 200 periods): |S|/A by at most {ds:.2e} relative, Rd by at most {dr:.2e}");
 }

@@ -1,4 +1,4 @@
-//! The sampled fields behind the page's animated scene (issue 8), from the
+//! The sampled fields behind the page's animated scene, from the
 //! same fluid solution and drag fixed point the curves come from: the free
 //! surface η(x) on both sides of the body, both tethers' deflections
 //! Z_1(z), Z_2(z) and the surge S, with and without tether drag.

@@ -182,8 +182,8 @@ pub enum Interpolation {
 /// (checks included; 20-60 s 21, 2-60 s 89), and a fit may spend at most
 /// half the periods (else every period is solved exactly), so sweeps from
 /// about 100 periods gain (200 periods: 45 solves, the geometry change
-/// 0.68-0.71 of the exact sweep's on the smooth tether grid, 0.75-0.87 on
-/// the former one, examples/interp_timing.rs); shorter ones
+/// 0.68-0.71 of the exact sweep's on the smooth tether grid,
+/// examples/interp_timing.rs); shorter ones
 /// are solved exactly. Plain matching is never interpolated by `Auto`: its
 /// solves are cheap enough that the fit costs more than it saves (measured
 /// 1.33-1.45x the exact plain curve at 200 periods).

@@ -470,7 +470,7 @@ fn fast_band_agrees_with_exact_sums() {
 
 /// The converged default's Rd does not move when the gap series is doubled,
 /// down to the page's smallest inset (ε = 0.01 m) at h = 20 and 60 m, where
-/// ceil(20ℓ/(πε)) is 11 460 and 36 924 modes (with the former 1200-mode cap
+/// ceil(20ℓ/(πε)) is 11 460 and 36 924 modes (with a 1200-mode cap
 /// Rd was off by 2e-4 and 2e-3 relative there). Solver (its own grid and
 /// tables) against the direct map with twice the modes on its own grid;
 /// tolerance 1e-9 relative.

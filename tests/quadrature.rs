@@ -1,4 +1,4 @@
-//! Issue 9's quadrature test: the Rd the Solver reports (its own tether grid,
+//! The quadrature test: the Rd the Solver reports (its own tether grid,
 //! `TetherGrid::for_inset`, refined for the end layers) against an
 //! independent dense Gauss reference, over a fixed-seed set of inputs that
 //! spans the inset ε from 1e-3 b to 0.99 b, Galerkin (converged series and
@@ -10,7 +10,7 @@
 //! a fixed point of its own map to 1e-12, so this is the quadrature error of
 //! one map evaluation at the converged point (the error model of
 //! src/tether/grid.rs puts it below 1e-9: measured worst 5.7e-10; the test
-//! asks for issue 9's 1e-9).
+//! asks for 1e-9).
 //!
 //! The reference shares nothing with the Solver's quadrature: 20-point
 //! Gauss–Legendre on max(λ_max ℓ/2, 2|a|ℓ, 60) equal panels (λ_max h ≤ 2
@@ -172,7 +172,7 @@ fn cases() -> Vec<(String, Inputs, f64)> {
         ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
         // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
         ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
-        // Issue 9's small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        // A small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
         ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
         ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
         // Plain matching with few modes at a small inset (ripple ≈ flow).
@@ -226,7 +226,7 @@ fn cases() -> Vec<(String, Inputs, f64)> {
     out
 }
 
-/// Every case within 1e-9 of the dense reference (issue 9). Measured at
+/// Every case within 1e-9 of the dense reference. Measured at
 /// commit time: worst 5.7e-10 (a random draw, plain N = 17); 3.5e-10 at
 /// b = 5 mm, ε = 1 mm, Galerkin at the cap;
 /// before the ripple rule's table was widened 8.2e-7 there, and 1e-7 at

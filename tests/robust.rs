@@ -1,5 +1,5 @@
 //! Robustness of the drag fixed point (src/platform.rs) far from the base
-//! case: the example of issue 9 that the former iteration gave up on, and a
+//! case: a published-range example that a plain relaxed iteration gives up on, and a
 //! regression set of extreme but valid inputs drawn with a fixed seed, all of
 //! which must converge. The fixed point is checked against an independent
 //! relaxed iteration on the direct path (halving its relaxation when the step
@@ -83,7 +83,7 @@ fn issue_example_converges_and_matches_a_relaxed_iteration() {
     // Independent: the relaxed iteration on the direct path, from the no-drag start.
     let start = no_drag_start(&f, &setup, &grid).expect("damped string");
     let (rd, _) = relaxed(&f, &setup, &grid, start).expect("relaxed iteration converges");
-    // Issue 9 quotes the relaxed iteration's |S|/A = 7.1602, Rd ≈ 0.465 m.
+    // The relaxed iteration, run long enough, gives |S|/A = 7.1602, Rd ≈ 0.465 m.
     assert!((p.response.unwrap() - 7.1602).abs() < 1e-4, "|S|/A = {:?}", p.response);
     assert!(direct.converged());
     for j in 0..2 {
@@ -116,7 +116,7 @@ impl Draw {
     }
 }
 
-/// Extreme but valid inputs over issue 9's ranges: depth 0.3 m to 3 km, draft
+/// Extreme but valid inputs over these ranges: depth 0.3 m to 3 km, draft
 /// 0.1 % to 99.9 % of the depth, half-width 1 mm to 300 m, diameter 0.3 mm
 /// to 1 m, Cd up to 10, damping up to 1e4 N s/m², amplitude 1e-4 to 10 m,
 /// periods 0.2 to 200 s. Draws the validation refuses are skipped.
@@ -331,16 +331,16 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
     }
     let shown: Vec<&String> = failures.iter().take(8).collect();
     assert!(failures.is_empty(), "{} of {points_checked} points fail:\n{shown:#?}", failures.len());
-    // Every point converged (before the ray search of platform::iterate, 7
-    // of 15 000 at these seeds were not: the fixed point on the flank of a
+    // Every point converged (without the ray search of fixed_point::solve,
+    // 7 of 15 000 at these seeds are not: the fixed point on the flank of a
     // sharp damped string resonance).
     eprintln!("{} of {points_checked} points not converged", not_converged.len());
     assert!(not_converged.is_empty(), "{} of {points_checked} points not converged:\n{not_converged:#?}", not_converged.len());
 }
 
 /// The points the scale test (`ten_thousand_extreme_inputs_hold_the_physics`)
-/// left `not_converged` (7 of 15 000 with the ripple-resolving grid) before
-/// the ray search of `platform::iterate`: tiny half-widths and insets, the
+/// leaves `not_converged` (7 of 15 000 with the ripple-resolving grid)
+/// without the ray search of `fixed_point::solve`: tiny half-widths and insets, the
 /// fixed point on the flank of a sharp damped string resonance, far from
 /// where the 2-D iteration stalled (a scan of the map along Rd1 = Rd2 shows
 /// the sign change at 0.045 m where it stalled at 0.016 m; at 22-40 m where
@@ -429,7 +429,7 @@ fn dense_map(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] 
 
 /// The Solver's Rd (its own grid, `TetherGrid::for_inset` refined for the
 /// end layers, and its own tables) is a fixed point of the dense-quadrature
-/// map where the strings have thin end layers: the issue 9 example (|a| ≈ 3/m
+/// map where the strings have thin end layers: the relaxed-iteration example (|a| ≈ 3/m
 /// on a 406 m tether, which the unrefined grid does not resolve) and stiff,
 /// long or heavily damped tethers under the base case's flow. Every point
 /// must converge and be compared (19 points); the tolerance is about 2-3x the
@@ -475,7 +475,7 @@ fn rd_matches_a_dense_quadrature_reference() {
     eprintln!("{compared} of {expected} points compared; largest relative residual against the dense map: {:.2e}", worst.0);
     assert!(failures.is_empty(), "points not converged: {failures:#?}");
     assert_eq!(compared, expected, "every point is compared");
-    // Measured worst 1.25e-12 (the issue 9 example at T = 6.5463 s; the
+    // Measured worst 1.25e-12 (the relaxed-iteration example at T = 6.5463 s; the
     // inset-blind `TetherGrid::new` gives 2.4e-7 there).
     assert!(worst.0 < 3e-12, "{}", worst.1);
 }

@@ -69,7 +69,7 @@ fn galerkin_is_the_default_and_inset_changes_extend_gap_modes_without_a_fluid_so
     assert!(c2[1].response != c[1].response);
 }
 
-/// The Solver owns the fluid caches (issue 12): what it returns is
+/// The Solver owns the fluid caches: what it returns is
 /// bit-identical to the pure one-shot `fluid::solve`, whatever geometries and
 /// basis sizes it met before (a warm gap-Bessel table of another basis, the
 /// problem of another geometry), two Solvers share nothing, and the

@@ -117,7 +117,7 @@ fn tether_quadrature_is_converged() {
     let a = st.lorentz_rd(d.cd, &TetherGrid::new(m.length, u.len()), &u, &defl);
     let b = st.lorentz_rd(d.cd, &TetherGrid::with_panels(m.length, u.len(), 200), &u, &defl);
     // The default grid (8 Gauss points per panel, 16 panels for 15 modes:
-    // λ_max h ≤ FEW_MODES_STEP) agrees with 200 panels to issue 9's 1e-9.
+    // λ_max h ≤ FEW_MODES_STEP) agrees with 200 panels to 1e-9.
     assert!(rel(a, b) < 1e-9, "Rd {a} vs refined {b}");
 }
 
@@ -268,7 +268,7 @@ fn dense_residual(inp: &tlp_surge::inputs::Inputs, periods: &[f64]) -> (f64, usi
     worst
 }
 
-/// Issue 9's target: Rd within 1e-9 (relative) of a dense quadrature for the
+/// The quadrature target: Rd within 1e-9 (relative) of a dense quadrature for the
 /// converged default (Galerkin M = 9: 1146 gap modes at ε = 0.1 m on the
 /// smooth grid, 287 at ε = 0.4 m), plain matching with 15 and 40 modes,
 /// short and long periods (1.2 to 60 s). The full range (ε from 1e-3 b to

@@ -153,8 +153,8 @@ fn root_offsets_satisfy_the_dispersion_relation() {
     }
 }
 
-/// The x-form bracketed Newton on x + atan(c/x) = mπ in ((m-1/2)π, mπ), the
-/// former `evanescent_wavenumbers` (replaced by the ε form, which is 1.7–3×
+/// The x-form bracketed Newton on x + atan(c/x) = mπ in ((m-1/2)π, mπ): an
+/// independent root finder for `evanescent_wavenumbers` (the library's ε form is 1.7–3×
 /// faster, measured over 1600 roots at c = 0.05 to 300): kept here as an independent path.
 fn x_form_root(c: f64, m: usize) -> f64 {
     let n1 = m as f64 * PI;

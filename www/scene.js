@@ -7,7 +7,7 @@
 // left), z (m) up from the still-water line, time factor e^{-iσt}: a complex
 // amplitude a = re + i·im is at time t the physical value
 // re·cos(σt) + im·sin(σt). That one evaluation is all the JS does: η, S and
-// Z_j are the solver's `field` (contracts.md §1), under the active method.
+// Z_j are the solver's `field` (docs/architecture.md), under the active method.
 //
 // Scales: x and z are each linear and in metres; the depth is usually drawn
 // taller than the x scale would give (the stated "vertical ×V"), and every

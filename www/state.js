@@ -48,7 +48,7 @@ export const PARAMS = [
 ].map((p) => ({ unit: '', help: '', ...p }));
 
 // The sea state (the "Sea state" view, sea.js): significant wave height,
-// peak period and peak enhancement of a JONSWAP spectrum (contracts.md §1).
+// peak period and peak enhancement of a JONSWAP spectrum (src/sea/spectrum.rs).
 // Slider ranges are the page's; the solver validates every value. Defaults,
 // units and help come from the solver's table (its sea group, section
 // "sea", setSolverFields).

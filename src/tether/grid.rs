@@ -189,7 +189,7 @@ pub const RIPPLE_ACCEPT_STEP: f64 = 4.6;
 pub const SMOOTH_COARSE: usize = 2;
 
 impl TetherGrid {
-    /// The former default grid (before `for_inset`) for `modes` gap modes on a tether of length ℓ,
+    /// The inset-blind grid for `modes` gap modes on a tether of length ℓ,
     /// independent of the inset (the Solver uses [`TetherGrid::for_inset`];
     /// this one is kept for tests and as the cost reference of
     /// tests/quadrature.rs).
@@ -217,7 +217,7 @@ impl TetherGrid {
             Self::with_panels(gap_length, modes, panels)
         } else {
             let budget = MAX_TABLE_ENTRIES / modes.max(1) / GAUSS_ORDER;
-            // (The former default: its budget is the full table.)
+            // (Inset-blind: its budget is the full table.)
             let wanted = ((phase / RIPPLE_STEP).ceil() as usize).max(MIN_PANELS);
             // Beyond the budget (plain matching above ~1950 modes) the rule
             // cannot be met: the ripple stays aliased whatever the panel

@@ -6,7 +6,7 @@
 //! rule. `|V|³ = (|V|²)^{3/2}` is not: where |V| passes close to zero
 //! (|V| ≥ δ|V'| near s₀) it has branch points at s₀ ± iδ, and a panel much
 //! longer than δ integrates it with an error of order δ/h of the panel's
-//! share (issue 9: 2.4e-7 in Rd at T = 8 s in the base case on 9 m panels,
+//! share (2.4e-7 in Rd at T = 8 s in the base case on 9 m panels,
 //! where |V| dips to 0.7 % of its top value 1 m above the seabed).
 //!
 //! Error control (per panel, every evaluation, no new flow evaluations): the
@@ -31,8 +31,8 @@
 //! 1.8x as long as without it (CLI, shared machine). The bisection
 //! evaluates p by Horner's rule on its monomial form (built once per kinked
 //! panel) instead of the barycentric formula: a 200-period dynamics-only
-//! change then takes 0.79 (plain N = 15) and 0.90 (Galerkin) of the former
-//! instruction count (callgrind, base case). Nodes must arrive panel by panel, n per panel, in
+//! change then takes 0.79 (plain N = 15) and 0.90 (Galerkin) of the
+//! instruction count of the barycentric evaluation (callgrind, base case). Nodes must arrive panel by panel, n per panel, in
 //! order (as [`super::TetherGrid`] lists them).
 
 use super::grid::{gauss_legendre, GAUSS_ORDER};
