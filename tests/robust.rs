@@ -44,7 +44,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-fn issue_example() -> (Geometry, Dynamics) {
+fn slow_relaxation_example() -> (Geometry, Dynamics) {
     let inp = Inputs {
         method: "plain".into(),
         modes: 15.0,
@@ -66,8 +66,8 @@ fn issue_example() -> (Geometry, Dynamics) {
 }
 
 #[test]
-fn issue_example_converges_and_matches_a_relaxed_iteration() {
-    let (g, d) = issue_example();
+fn slow_relaxation_example_converges_and_matches_a_relaxed_iteration() {
+    let (g, d) = slow_relaxation_example();
     let t = 6.5463;
     let points = Solver::new().curve(&g, &d, &[t]).unwrap();
     let p = &points[0];
@@ -349,7 +349,7 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
 /// 1e-10). Continuation in Cd from a converged small-Cd start was tried
 /// first and converged none of them.
 #[test]
-fn former_not_converged_points_converge_by_the_ray_search() {
+fn stalled_points_converge_by_the_ray_search() {
     let cases: Vec<(f64, Inputs)> = vec![
         (2.4652115196524735, Inputs { depth: 2.059831456675379, draft: 0.030927855338186594, half_width: 0.005383191004811478, mass: 0.24128010298294017, amplitude: 0.00021666342048255234, diameter: 0.15118421337273116, cd: 8.44833666433716, cm: 0.17993346886036377, damping: 276.10287149444036, inset: 8.014868939599543e-5, modes: 7.0, material: "nylon".into(), method: "plain".into(), ..Inputs::default() }),
         (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 6.190482963082307, amplitude: 1.6769343316063645, diameter: 0.041076585997576014, cd: 9.389760313241899, cm: 2.372695366702686, damping: 1537.1378666205928, inset: 7.150194405528073e-6, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
@@ -436,7 +436,7 @@ fn dense_map(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2]) -> [f64; 2] 
 /// measured worst residual (printed).
 #[test]
 fn rd_matches_a_dense_quadrature_reference() {
-    let (g, d) = issue_example();
+    let (g, d) = slow_relaxation_example();
     let mut cases: Vec<(Geometry, Dynamics, Vec<f64>)> = vec![(g, d, vec![0.5, 6.5463, 30.0])];
     // Stiff, long or heavily damped strings (thin end layers) under the base
     // case's smooth gap flow (N = 15, inset 0.1 m from a 4 m half-width).

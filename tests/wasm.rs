@@ -546,8 +546,10 @@ fn sea_returns_the_contract_fields_and_reuses_the_fluid_cache() {
         worst_h = worst_h.max((h2 - want).abs() / want);
     }
     log_line(&format!("sea: |S/A|² without drag against the curve at {} nodes {worst_h:.1e}", nodes.len()));
-    // Measured 1.7e-12.
-    assert!(worst_h < 5e-12, "no-drag transfer off by {worst_h:e}");
+    // Measured 1.1e-11: the sea's fluid values come from its frequency fit
+    // (plain matching fitted to 1e-10, src/sea/frequencies.rs), the
+    // curve's from exact solves.
+    assert!(worst_h < 3e-11, "no-drag transfer off by {worst_h:e}");
     let transfer = get(&r, "transfer").dyn_into::<Array>().expect("transfer");
     assert_eq!(transfer.length(), 3);
     // The no-drag transfer equals the regular-wave curve's (same model, no drag).

@@ -59,8 +59,8 @@
 //!
 //! Cost (measured, tests/interp.rs, Galerkin M = 9): 2–20 s 45 exact solves
 //! (checks included; 25 support nodes), 20–60 s 21, shallow 37, deep draft
-//! 45, 2–60 s 89, instead of 159 over 2–20 s for the Chebyshev panels in σ
-//! used before; the AAA steps, checks and probe cost about 20 solves.
+//! 45, 2–60 s 89 (Chebyshev panels in σ would need 159 over 2–20 s); the AAA
+//! steps, checks and probe cost about 20 solves.
 //!
 //! Wide ranges (a sea state's 0.3 s to past 100 s) are fitted piecewise
 //! ([`PanelFit`], `interp/panels.rs`): checked fits on panels of x, a

@@ -227,11 +227,11 @@ pub struct SeaResponse {
     /// Estimated relative error of the significant amplitudes (quadrature
     /// and high-frequency tail; not the fluid interpolation, ≤ 1e-10).
     pub accuracy: f64,
-    /// Whether the Galerkin gap series at the tethers is truncated: this
-    /// table keeps at most `fluid::galerkin::TRUNCATED_GAP_MODES` modes, so
-    /// at insets below 20ℓ/(1200π) (0.095 m at ℓ = 18 m) β and the drag
-    /// statistics are not converged in the mode count (see the module
-    /// header). Always false for plain matching.
+    /// Whether the Galerkin gap series at the tethers is truncated, as for
+    /// the curve (`fluid::galerkin::gap_series_converged`): only at insets
+    /// below 20ℓ/(50 000π) (2.3 mm at ℓ = 18 m) are β and the drag
+    /// statistics not converged in the mode count. Always false for plain
+    /// matching.
     pub gap_truncated: bool,
     /// The response spectrum at the quadrature nodes.
     pub spectrum: Vec<SpectrumPoint>,

@@ -1,6 +1,6 @@
 //! The regression set of extreme inputs of the drag fixed point, shared by
 //! tests/fixed_point.rs and examples/fixed_point_stages.rs: the example of
-//! tests/robust.rs (`issue_example`), the points its ray search was built
+//! tests/robust.rs (`slow_relaxation_example`), the points its ray search was built
 //! for, the extreme draws of tests/robust.rs (same generator, same
 //! seed), the heavy-damping cases of tests/platform.rs; and the case list
 //! of tests/quadrature.rs.
@@ -96,7 +96,7 @@ pub fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
     out
 }
 
-/// The points of tests/robust.rs `former_not_converged_points_converge_by_the_ray_search`
+/// The points of tests/robust.rs `stalled_points_converge_by_the_ray_search`
 /// (fixed points on the flank of a damped string resonance, where the 2-D
 /// iteration stalls).
 pub fn ray_cases() -> Vec<(Geometry, Dynamics, f64)> {
