@@ -25,6 +25,9 @@
 
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
+#[path = "common/regression.rs"]
+mod regression;
+use regression::{quadrature_cases as cases, PAST_THE_TABLE};
 use tlp_surge::fluid::FluidSolution;
 use tlp_surge::inputs::Inputs;
 use tlp_surge::platform::{coupled_at, DynamicSetup, TetherFlow};
@@ -44,9 +47,6 @@ enum Panels {
     /// [`UNIFORM_MAX_MODES`], checked against `Uniform` at 2865 modes.
     Graded,
 }
-
-/// The case whose grid evaluates mode rows past the table.
-const PAST_THE_TABLE: &str = "N = 1205, ε = 1e-3 b (past the table)";
 
 /// Largest mode count for which the cases use the `Uniform` reference.
 const UNIFORM_MAX_MODES: usize = 4000;
@@ -134,96 +134,6 @@ fn dense_rd(f: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], kind: Panels)
         }
         4.0 * setup.dynamics.cd / (3.0 * PI * f.omega) * cube / square
     })
-}
-
-/// splitmix64: a fixed-seed source of uniform draws in [0, 1).
-struct Draw(u64);
-
-impl Draw {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
-    }
-    fn lin(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
-
-/// Named corners of the ranges, then random draws (fixed seed).
-fn cases() -> Vec<(String, Inputs, f64)> {
-    let plain = |n: f64, inp: Inputs| Inputs { method: "plain".into(), modes: n, ..inp };
-    let base = Inputs::default;
-    let mut out: Vec<(String, Inputs, f64)> = vec![
-        // The base case (Galerkin, 1146 modes, smooth grid), short and long.
-        ("base".into(), base(), 0.8),
-        ("base".into(), base(), 8.0),
-        ("base".into(), base(), 60.0),
-        // ε = 0.99 b (29 modes) and ε = 1e-3 b (the 1200-mode cap, modes
-        // that do not resolve ε: r = e^{-λ_max ε} ≈ 0.45).
-        ("ε = 0.99 b".into(), Inputs { inset: 3.96, ..base() }, 2.5),
-        ("ε = 1e-3 b".into(), Inputs { inset: 0.004, ..base() }, 8.0),
-        // The cap with a resolved inset (r = 2e-4).
-        ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
-        // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
-        ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
-        // A small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
-        ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
-        ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
-        // Plain matching with few modes at a small inset (ripple ≈ flow).
-        ("N = 100, ε = 0.02 m".into(), plain(100.0, Inputs { inset: 0.02, ..base() }), 8.0),
-        ("N = 15".into(), plain(15.0, base()), 2.0),
-        // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
-        ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
-        // Plain matching past the mode table, ε = 1e-3 b in the base
-        // geometry (r ≈ 0.43): at N = 1205, the fewest modes for which the
-        // ripple rule's grid goes past the table (its table-limited step
-        // would exceed RIPPLE_ACCEPT_STEP), the higher rows are evaluated on
-        // the fly (asserted below; 3e-6 at N = 2000 when the grid stopped
-        // at the table).
-        (PAST_THE_TABLE.into(), plain(1205.0, Inputs { inset: 0.004, ..base() }), 8.0),
-        // Soft, thin, heavily dragged tethers in deep water (end layers).
-        ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
-    ];
-    let materials = ["nylon", "polyethylene", "gfrp"];
-    let mut r = Draw(0x5eed_0009);
-    let mut i = 0usize;
-    while out.iter().filter(|c| c.0.starts_with("draw")).count() < 20 {
-        i += 1;
-        let depth = r.log(2.0, 3000.0);
-        let draft = depth * r.lin(0.02, 0.5);
-        let half_width = r.log(0.005, 50.0);
-        let inset = half_width * r.log(1e-3, 0.99);
-        let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
-        let galerkin = i.is_multiple_of(2);
-        let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
-        let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
-        let inp = Inputs {
-            depth,
-            draft,
-            half_width,
-            inset,
-            mass,
-            method: if galerkin { "galerkin" } else { "plain" }.into(),
-            modes,
-            material: materials[i % 3].into(),
-            diameter: r.log(0.005, 0.3),
-            cd: r.lin(0.3, 5.0),
-            damping,
-            amplitude: r.log(0.01, 2.0),
-            ..base()
-        };
-        let period = r.log(0.8, 60.0);
-        if inp.resolve().is_ok() {
-            out.push((format!("draw {i}"), inp, period));
-        }
-    }
-    out
 }
 
 /// Every case within 1e-9 of the dense reference. Measured at

@@ -9,6 +9,10 @@
 use tlp_surge::inputs::Inputs;
 use tlp_surge::params::{Dynamics, Geometry};
 
+/// Name of the quadrature case past the mode table (tests/quadrature.rs
+/// asserts that its grid is).
+pub const PAST_THE_TABLE: &str = "N = 1205, ε = 1e-3 b (past the table)";
+
 /// splitmix64: the fixed-seed draws of tests/robust.rs.
 struct Draw(u64);
 impl Draw {
@@ -136,7 +140,7 @@ pub fn quadrature_cases() -> Vec<(String, Inputs, f64)> {
         ("ε = 1e-2 b".into(), Inputs { inset: 0.04, ..base() }, 14.0),
         // Deep water: 3 km (kℓ = 1900 at 2.5 s), the cap, ε = 1e-3 b.
         ("h = 3000 m, ε = 1e-3 b".into(), Inputs { depth: 3000.0, inset: 0.004, ..base() }, 8.0),
-        // The smallest body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
+        // A small body: b = 5 mm, ε = 1 mm, h = 200 m (|a|ℓ = 134).
         ("b = 5 mm, ε = 1 mm".into(), Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }, 2.5),
         ("b = 5 mm, ε = 1 mm, N = 150".into(), plain(150.0, Inputs { depth: 200.0, half_width: 0.005, inset: 0.001, mass: 8.0, ..base() }), 2.5),
         // Plain matching with few modes at a small inset (ripple ≈ flow).
@@ -144,11 +148,13 @@ pub fn quadrature_cases() -> Vec<(String, Inputs, f64)> {
         ("N = 15".into(), plain(15.0, base()), 2.0),
         // Plain at 1200 modes, ε = 1e-3 b (r ≈ 0.45) on a small geometry.
         ("N = 1200, ε = 1e-3 b".into(), plain(1200.0, Inputs { depth: 5.0, draft: 0.5, half_width: 1.0, inset: 0.001, mass: 500.0, ..base() }), 3.0),
-        // Plain at 2000 modes (the most), ε = 1e-3 b in the base geometry
-        // (r ≈ 0.4): the ripple rule's grid is past the mode table, whose
-        // higher rows are evaluated on the fly (3e-6 when the grid stopped
+        // Plain matching past the mode table, ε = 1e-3 b in the base
+        // geometry (r ≈ 0.43): at N = 1205, the fewest modes for which the
+        // ripple rule's grid goes past the table (its table-limited step
+        // would exceed RIPPLE_ACCEPT_STEP), the higher rows are evaluated on
+        // the fly (asserted below; 3e-6 at N = 2000 when the grid stopped
         // at the table).
-        ("N = 2000, ε = 1e-3 b".into(), plain(2000.0, Inputs { inset: 0.004, ..base() }), 8.0),
+        (PAST_THE_TABLE.into(), plain(1205.0, Inputs { inset: 0.004, ..base() }), 8.0),
         // Soft, thin, heavily dragged tethers in deep water (end layers).
         ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
     ];
