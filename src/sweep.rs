@@ -23,7 +23,7 @@ use crate::fluid::interp::{FrequencyFit, InterpOptions};
 use crate::fluid::{FluidPlanner, FluidSolution};
 use crate::params::FluidMethod;
 use crate::params::{validate_periods, Dynamics, Geometry, ParamError};
-use crate::platform::{tether_profile, DragOutcome, DynamicSetup, PointResponse};
+use crate::platform::{respond, tether_profile, DragOutcome, DynamicSetup, PointResponse};
 use crate::tether::tables::PreparedTethers;
 use crate::tether::TetherGrid;
 use crate::warm_start::WarmStart;
@@ -380,7 +380,9 @@ impl Solver {
     /// Z_2(z) and S with and without drag, at the solution of
     /// [`Solver::solution_at`] (after [`Solver::curve`] with the same
     /// inputs, the curve's S and Rd there; reusing the cached fluid solution
-    /// when `period` is one of `periods`).
+    /// when `period` is one of `periods`). At a period the sweep
+    /// interpolated in frequency, S and Rd are solved again on the exact
+    /// fluid solution the near field needs.
     pub fn field(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, request: &FieldRequest) -> Result<Field, ParamError> {
         if !(period.is_finite() && period > 0.0 && period <= 1.0e4) {
             return Err(ParamError { parameter: "period", message: format!("{period} s is out of range; valid range is (0, 1e4] s") });
@@ -391,8 +393,18 @@ impl Solver {
         let omega = 2.0 * std::f64::consts::PI / period;
         let k = crate::waves::propagating_wavenumber(omega, geometry.depth, geometry.gravity);
         let (x, z) = crate::field::sample_points(geometry, k, request)?;
-        let (fluid, p) = self.solution_at(geometry, dynamics, periods, period)?;
-        Ok(crate::field::evaluate(&fluid, &DynamicSetup::new(geometry, dynamics), &p, x, z))
+        let (fluid, mut p) = self.solution_at(geometry, dynamics, periods, period)?;
+        let setup = DynamicSetup::new(geometry, dynamics);
+        if self.fit.is_some() && periods.contains(&period) {
+            // An interpolated period: the near field comes from the exact
+            // fluid solution (its outer amplitudes), so S and Rd are solved
+            // on that solution too (warm from the curve's Rd), and the field
+            // is one solution rather than the curve's interpolated S under an
+            // exact near field (they differ at the fit's 1e-8 level).
+            let grid = TetherGrid::for_inset(geometry.gap(), fluid.gap_modes(), dynamics.inset);
+            p = respond(&fluid, &setup, &grid, Some(p.rd));
+        }
+        Ok(crate::field::evaluate(&fluid, &setup, &p, x, z))
     }
 
     /// The cached solution at index `i` when it is exact (not interpolated).

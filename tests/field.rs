@@ -352,8 +352,11 @@ fn at_a_string_resonance_the_missing_fields_are_null_and_the_status_says_why() {
 /// Profile, field and curve share one solution at a period
 /// (`Solver::solution_at`): after a curve, the profile's |S| and the
 /// field's S and Rd at a period of the curve are the curve's, bit for bit,
-/// on an exact and on an interpolated (200-period) Galerkin sweep and on
-/// plain matching; with other dynamics the profile re-solves that period.
+/// on an exact Galerkin sweep and on plain matching; on an interpolated
+/// (200-period) sweep the profile is the curve's bit for bit and the field
+/// is the solution on the exact fluid (that of a Solver that interpolates
+/// nothing, 1e-12), within the fit's accuracy of the curve's; with other
+/// dynamics the profile re-solves that period.
 #[test]
 fn profile_and_field_are_the_curves_solution_bit_for_bit() {
     let long = tlp_surge::params::period_range(2.0, 20.0, 200).unwrap();
@@ -368,8 +371,19 @@ fn profile_and_field_are_the_curves_solution_bit_for_bit() {
         assert_eq!(profile.surge.to_bits(), p.surge.norm().to_bits(), "{:?} T={t}: profile |S|", g.method);
         let f = s.field(&g, &d, &periods, t, &FieldRequest::default()).unwrap();
         let surge = f.drag.surge.unwrap();
-        assert_eq!((surge.re.to_bits(), surge.im.to_bits()), (p.surge.re.to_bits(), p.surge.im.to_bits()), "{:?} T={t}: field S", g.method);
-        assert_eq!(f.drag.rd.unwrap().map(f64::to_bits), p.rd.map(f64::to_bits), "{:?} T={t}: field Rd", g.method);
+        if s.frequency_fit().is_some() {
+            let mut exact = Solver::new();
+            exact.interpolation = tlp_surge::sweep::Interpolation::Exact;
+            let e = exact.field(&g, &d, &periods, t, &FieldRequest::default()).unwrap().drag.surge.unwrap();
+            let (fs, es) = (tlp_surge::Complex64::new(surge.re, surge.im), tlp_surge::Complex64::new(e.re, e.im));
+            let to_exact = (fs - es).norm() / es.norm();
+            let to_curve = (fs - p.surge).norm() / p.surge.norm();
+            eprintln!("{:?} T={t}: interpolated sweep: field S vs the exact-fluid solution {to_exact:.1e}, vs the curve's S {to_curve:.1e}", g.method);
+            assert!(to_exact < 1e-12 && to_curve < 1e-7, "field S {fs} vs exact {es} vs curve {}", p.surge);
+        } else {
+            assert_eq!((surge.re.to_bits(), surge.im.to_bits()), (p.surge.re.to_bits(), p.surge.im.to_bits()), "{:?} T={t}: field S", g.method);
+            assert_eq!(f.drag.rd.unwrap().map(f64::to_bits), p.rd.map(f64::to_bits), "{:?} T={t}: field Rd", g.method);
+        }
         // Other dynamics than the last curve's: the period is solved again.
         let heavier = Dynamics { mass: d.mass * 1.2, ..d };
         let other = s.profile(&g, &heavier, &periods, t, 20).unwrap();

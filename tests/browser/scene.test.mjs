@@ -92,7 +92,12 @@ for (const [name, hash] of [['converged (Galerkin)', '#at=7'], ['plain matching 
   });
 }
 
+// Page (wasm) against CLI (native), relative 1e-8 (measured: 3e-10 with
+// drag, 4e-11 without; the field is solved on the exact fluid solution at
+// its period on both sides). The worst deviation is printed.
+const FIELD_RTOL = { drag: 1e-8, no_drag: 1e-8 };
 test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", async () => {
+  const worstDev = { drag: 0, no_drag: 0 };
   for (const hash of ['#at=9', '#at=5&method=plain&draft=3', '#at=12&damping=200&mass=3000']) {
     const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}${hash}`);
     await page.evaluate(() => tlpDebug.scene.settled());
@@ -107,7 +112,9 @@ test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", as
     for (const sol of ['drag', 'no_drag']) {
       assert.equal(f[sol].status, ref[sol].status);
       for (const part of ['re', 'im']) {
-        assert.ok(near(f[sol].surge[part], ref[sol].surge[part], 1e-8), `${hash} ${sol} surge.${part}: ${f[sol].surge[part]} vs ${ref[sol].surge[part]}`);
+        const sa = f[sol].surge[part], sb = ref[sol].surge[part];
+        worstDev[sol] = Math.max(worstDev[sol], Math.abs(sa - sb) / Math.max(Math.abs(sa), Math.abs(sb), 1e-300));
+        assert.ok(near(sa, sb, FIELD_RTOL[sol]), `${hash} ${sol} surge.${part}: ${sa} vs ${sb}`);
         for (const key of ['eta', 'tether1', 'tether2']) {
           const a = f[sol][key][part];
           const b = ref[sol][key][part];
@@ -115,7 +122,8 @@ test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", as
           const scale = Math.max(...b.map(Math.abs));
           a.forEach((v, i) => {
             // Relative to the array's largest value (a sample near a node is ~0).
-            assert.ok(Math.abs(v - b[i]) <= 1e-8 * scale, `${hash} ${sol} ${key}.${part}[${i}]: ${v} vs ${b[i]}`);
+            worstDev[sol] = Math.max(worstDev[sol], Math.abs(v - b[i]) / scale);
+            assert.ok(Math.abs(v - b[i]) <= FIELD_RTOL[sol] * scale, `${hash} ${sol} ${key}.${part}[${i}]: ${v} vs ${b[i]}`);
             n += 1;
           });
         }
@@ -125,6 +133,7 @@ test("the scene's field arrays equal `tlp field` for the same inputs (1e-8)", as
     assert.deepEqual(problems, []);
     await context.close();
   }
+  console.log(`field against tlp field: worst relative deviation ${worstDev.drag.toExponential(1)} with drag, ${worstDev.no_drag.toExponential(1)} without`);
 });
 
 // Frames are counted, not timed: the test waits a number of the page's own

@@ -17,10 +17,9 @@ after(async () => {
   await writeFile(`${dir}/cli-deviation.json`, JSON.stringify(worst, null, 2));
 });
 
-// The page (wasm) and the CLI (native) agreed to 1e-9 relative until the
-// solver commits of 17:2x (fast Lorentz quadrature, shared sin/cos): wasm's
-// and the native libm differ in the last bits and the solver now amplifies
-// that to about 2e-9 without drag (R at T = 2 s) and 3e-8 in Rd. Tolerances:
+// The page (wasm) and the CLI (native): wasm's and the native libm differ
+// in the last bits and the solver (fast Lorentz quadrature, shared sin/cos)
+// amplifies that to about 2e-9 without drag (R at T = 2 s) and 3e-8 in Rd. Tolerances:
 // TLP_RTOL (default 1e-8, absolute 1e-10) for the no-drag fields and
 // TLP_DRAG_RTOL (default 1e-7) for the drag ones. The largest deviations seen
 // are written to test-output/cli-deviation.json.
