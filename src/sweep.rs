@@ -355,25 +355,7 @@ impl Solver {
             return Err(ParamError { parameter: "period", message: format!("{period} s is out of range; valid range is (0, 1e4] s") });
         }
         let (fluid, p) = self.solution_at(geometry, dynamics, periods, period)?;
-        let setup = DynamicSetup::new(geometry, dynamics);
-        let n = points.clamp(2, 10_000);
-        let (h, d) = (geometry.depth, geometry.draft);
-        let z: Vec<f64> = (0..n).map(|i| -h + (h - d) * i as f64 / (n - 1) as f64).collect();
-        let (z1, z2) = match (tether_profile(&fluid, &setup, &p, 0, &z), tether_profile(&fluid, &setup, &p, 1, &z)) {
-            (Ok(a), Ok(b)) => (a, b),
-            _ => {
-                return Err(ParamError { parameter: "period", message: format!("{period} s is a tether string resonance; the undamped tether has no bounded deflection there (add tether damping or pick another period)") })
-            }
-        };
-        Ok(Profile {
-            period,
-            tether1: z1.iter().map(|v| v.norm()).collect(),
-            tether2: z2.iter().map(|v| v.norm()).collect(),
-            tether1_re: z1.iter().map(|v| v.re).collect(),
-            tether2_re: z2.iter().map(|v| v.re).collect(),
-            surge: p.surge.norm(),
-            z,
-        })
+        profile_of(&fluid, &DynamicSetup::new(geometry, dynamics), &p, period, points)
     }
 
     /// The scene's fields at `period` ([`crate::field`]): η(x), Z_1(z),
@@ -452,4 +434,28 @@ pub fn curve(geometry: &Geometry, dynamics: &Dynamics, periods: &[f64]) -> Resul
 /// One-shot hydrodynamic coefficients.
 pub fn hydro(geometry: &Geometry, periods: &[f64], water_density: f64) -> Result<Vec<HydroPoint>, ParamError> {
     Solver::new().hydro(geometry, periods, water_density)
+}
+
+/// The tether deflection profiles of the solution `p` at `period` on
+/// `points` heights from the seabed to the platform bottom (clamped to
+/// 2..=10 000); a tether string resonance is an error naming `period`.
+pub(crate) fn profile_of(fluid: &FluidSolution, setup: &DynamicSetup, p: &PointResponse, period: f64, points: usize) -> Result<Profile, ParamError> {
+    let n = points.clamp(2, 10_000);
+    let (h, d) = (setup.geometry.depth, setup.geometry.draft);
+    let z: Vec<f64> = (0..n).map(|i| -h + (h - d) * i as f64 / (n - 1) as f64).collect();
+    let (z1, z2) = match (tether_profile(fluid, setup, p, 0, &z), tether_profile(fluid, setup, p, 1, &z)) {
+        (Ok(a), Ok(b)) => (a, b),
+        _ => {
+            return Err(ParamError { parameter: "period", message: format!("{period} s is a tether string resonance; the undamped tether has no bounded deflection there (add tether damping or pick another period)") })
+        }
+    };
+    Ok(Profile {
+        period,
+        tether1: z1.iter().map(|v| v.norm()).collect(),
+        tether2: z2.iter().map(|v| v.norm()).collect(),
+        tether1_re: z1.iter().map(|v| v.re).collect(),
+        tether2_re: z2.iter().map(|v| v.re).collect(),
+        surge: p.surge.norm(),
+        z,
+    })
 }

@@ -240,20 +240,7 @@ impl TlpWorker {
         let mut fluid = self.profile.solver.fluid(g, &[t])?[0].clone();
         self.profile.holds = Some((*g, vec![t]));
         fluid.ensure_gap_modes(fluid.wanted_gap_modes(d.inset));
-        let setup = crate::platform::DynamicSetup::new(g, d);
-        let (h, depth_top) = (g.depth, g.draft);
-        let z: Vec<f64> = (0..n).map(|i| -h + (h - depth_top) * i as f64 / (n - 1) as f64).collect();
-        let profile = |k| crate::platform::tether_profile(&fluid, &setup, &point, k, &z).map_err(|_| resonance());
-        let (z1, z2) = (profile(0)?, profile(1)?);
-        Ok(crate::sweep::Profile {
-            period: t,
-            tether1: z1.iter().map(|v| v.norm()).collect(),
-            tether2: z2.iter().map(|v| v.norm()).collect(),
-            tether1_re: z1.iter().map(|v| v.re).collect(),
-            tether2_re: z2.iter().map(|v| v.re).collect(),
-            surge: point.surge.norm(),
-            z,
-        })
+        crate::sweep::profile_of(&fluid, &crate::platform::DynamicSetup::new(g, d), &point, t, n)
     }
 
     /// The converged curve after a preview, or `undefined` when done.
