@@ -10,12 +10,25 @@ use tlp_surge::params::{Dynamics, Geometry};
 use tlp_surge::platform::*;
 use tlp_surge::sweep::Solver;
 use tlp_surge::tether::TetherGrid;
+#[path = "common/regression.rs"]
+mod regression;
+use regression::{extreme_inputs, ray_inputs, slow_relaxation_inputs, vary_dynamics, Draw};
 
 /// The Lorentz map Rd → G(Rd) on the direct path, written out from the
-/// public pieces (coupled solution at fixed Rd, Lorentz integral).
+/// public pieces (coupled solution at fixed Rd, Lorentz integral with every
+/// cos(λ_m s) from libm at every node).
 fn lorentz_map(f: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, grid: &TetherGrid, rd: [f64; 2]) -> [f64; 2] {
     let c = coupled_at(f, setup, flow, rd).expect("no resonance at Rd > 0");
     [0, 1].map(|j| c.strings[j].lorentz_rd_direct(setup.dynamics.cd, grid, &c.flow[j], &c.deflections[j]))
+}
+
+/// The same map with the full mode sum on the grid's cos(λ_m s) table
+/// (`StringResponse::lorentz_rd`: every gap mode summed exactly, none of the
+/// tail expansion of the solver's prepared tables); equals [`lorentz_map`]
+/// to rounding (tests/tether.rs), at a fraction of its cost.
+fn lorentz_map_tabulated(f: &FluidSolution, setup: &DynamicSetup, flow: &TetherFlow, grid: &TetherGrid, rd: [f64; 2]) -> [f64; 2] {
+    let c = coupled_at(f, setup, flow, rd).expect("no resonance at Rd > 0");
+    [0, 1].map(|j| c.strings[j].lorentz_rd(setup.dynamics.cd, grid, &c.flow[j], &c.deflections[j]))
 }
 
 /// Plain relaxed iteration from `start`, relaxation halved whenever the step
@@ -45,21 +58,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn slow_relaxation_example() -> (Geometry, Dynamics) {
-    let inp = Inputs {
-        method: "plain".into(),
-        modes: 15.0,
-        depth: 407.04,
-        draft: 0.86606,
-        half_width: 0.103845,
-        mass: 39.6801,
-        amplitude: 0.0554017,
-        diameter: 0.392165,
-        cd: 4.31094,
-        cm: 4.33736,
-        damping: 7113.64,
-        inset: 0.00123136,
-        ..Inputs::default()
-    };
+    let inp = slow_relaxation_inputs();
     let g = inp.geometry().unwrap();
     let d = inp.dynamics(&g).unwrap();
     (g, d)
@@ -98,81 +97,6 @@ fn slow_relaxation_example_converges_and_matches_a_relaxed_iteration() {
     }
 }
 
-/// splitmix64: a fixed-seed generator for reproducible draws.
-pub struct Draw(u64);
-impl Draw {
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    pub fn log(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
-    }
-}
-
-/// Extreme but valid inputs over these ranges: depth 0.3 m to 3 km, draft
-/// 0.1 % to 99.9 % of the depth, half-width 1 mm to 300 m, diameter 0.3 mm
-/// to 1 m, Cd up to 10, damping up to 1e4 N s/m², amplitude 1e-4 to 10 m,
-/// periods 0.2 to 200 s. Draws the validation refuses are skipped.
-pub fn extreme_inputs(seed: u64, count: usize, method: &str, periods: usize) -> Vec<Inputs> {
-    let mut r = Draw(seed);
-    let mut out = Vec::new();
-    while out.len() < count {
-        let depth = r.log(0.3, 3000.0);
-        let draft = depth * r.uniform(0.001, 0.999);
-        let half_width = r.log(1e-3, 300.0);
-        let materials = ["nylon", "polyethylene", "gfrp"];
-        let mut ts: Vec<f64> = (0..periods).map(|_| r.log(0.2, 200.0)).collect();
-        ts.sort_by(f64::total_cmp);
-        let inp = Inputs {
-            method: method.into(),
-            modes: (r.uniform(1.0, 30.0)).floor(),
-            depth,
-            draft,
-            half_width,
-            mass: 2.0 * 1025.0 * half_width * draft * r.uniform(0.001, 0.999),
-            amplitude: r.log(1e-4, 10.0),
-            material: materials[(r.unit() * 3.0) as usize % 3].into(),
-            diameter: r.log(3e-4, 1.0),
-            cd: r.uniform(0.0, 10.0),
-            cm: r.uniform(0.0, 5.0),
-            damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
-            inset: half_width * r.log(1e-3, 0.99),
-            periods: Some(ts),
-            ..Inputs::default()
-        };
-        if inp.resolve().is_ok() {
-            out.push(inp);
-        }
-    }
-    out
-}
-
-/// `inp` with new dynamic inputs (mass, amplitude, material, diameter, Cd,
-/// Cm, damping, inset) drawn over the same ranges; `None` if refused.
-pub fn vary_dynamics(inp: &Inputs, r: &mut Draw) -> Option<Inputs> {
-    let materials = ["nylon", "polyethylene", "gfrp"];
-    let out = Inputs {
-        mass: 2.0 * 1025.0 * inp.half_width * inp.draft * r.uniform(0.001, 0.999),
-        amplitude: r.log(1e-4, 10.0),
-        material: materials[(r.unit() * 3.0) as usize % 3].into(),
-        diameter: r.log(3e-4, 1.0),
-        cd: r.uniform(0.0, 10.0),
-        cm: r.uniform(0.0, 5.0),
-        damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
-        // A new inset (new gap-mode count and tether tables) one draw in five.
-        inset: if r.unit() < 0.2 { inp.half_width * r.log(1e-3, 0.99) } else { inp.inset },
-        ..inp.clone()
-    };
-    out.resolve().is_ok().then_some(out)
-}
-
 #[test]
 fn extreme_inputs_all_converge() {
     let mut solver = Solver::new();
@@ -192,8 +116,26 @@ fn extreme_inputs_all_converge() {
 }
 
 
+/// How often the scale test evaluates the fixed point's map with libm's
+/// cos at every node and mode ([`lorentz_map`]) besides the tabulated full
+/// sum ([`lorentz_map_tabulated`]) that every point gets: one point in
+/// `DIRECT_EVERY`, and every point of the other tests.
+const DIRECT_EVERY: usize = 8;
+
+/// The check grid of [`check_point`]: the Solver's rule
+/// (`TetherGrid::for_inset`) for the last gap-mode count and inset,
+/// rebuilt only when those change.
+#[derive(Default)]
+struct CheckGrid {
+    base: Option<TetherGrid>,
+    /// Seconds spent in grid building, layer refinement, the tabulated map,
+    /// the libm map (the scale test prints them).
+    seconds: [f64; 4],
+}
+
 /// One point's checks; returns a description of the first violation.
-fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse, grids: &mut Option<TetherGrid>) -> Result<(), String> {
+/// `direct`: also the libm map ([`lorentz_map`]), to the same 1e-10.
+fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse, grids: &mut CheckGrid, direct: bool) -> Result<(), String> {
     let a = d.amplitude;
     let (r0, t0) = (p.reflected_no_drag.norm() / a, p.transmitted_no_drag.norm() / a);
     let finite = [r0, t0, p.surge_no_drag.norm()].iter().all(|v| v.is_finite());
@@ -221,19 +163,33 @@ fn check_point(g: &Geometry, d: &Dynamics, f: &FluidSolution, p: &PointResponse,
     if (lhs - pabs / pinc).abs() > 1e-10 {
         return Err(format!("energy with drag: 1 - R² - T² = {lhs} vs P_abs/P_inc = {}", pabs / pinc));
     }
-    // Rd is a fixed point of the map (direct path, the solver's grid).
+    // Rd is a fixed point of the map (all gap modes summed, the solver's grid).
     let setup = DynamicSetup::new(g, d);
-    if !grids.as_ref().is_some_and(|q| q.fits(g.gap(), f.gap_modes(), d.inset)) {
-        *grids = Some(TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset));
+    let clock = std::time::Instant::now();
+    if !grids.base.as_ref().is_some_and(|q| q.fits(g.gap(), f.gap_modes(), d.inset)) {
+        grids.base = Some(TetherGrid::for_inset(g.gap(), f.gap_modes(), d.inset));
     }
-    let refined = layer_grid(f, &setup, grids.as_ref().unwrap(), p.rd);
-    let grid = refined.as_ref().unwrap_or(grids.as_ref().unwrap());
+    let base = grids.base.as_ref().unwrap();
+    let t1 = clock.elapsed().as_secs_f64();
+    let refined = layer_grid(f, &setup, base, p.rd);
+    let grid = refined.as_ref().unwrap_or(base);
+    let t2 = clock.elapsed().as_secs_f64();
     let flow = TetherFlow::new(f, &setup);
-    let image = lorentz_map(f, &setup, &flow, grid, p.rd);
-    let scale = image[0].abs().max(image[1].abs());
-    let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / scale;
-    if res > 1e-10 {
-        return Err(format!("Rd {:?} maps to {image:?}: relative residual {res}", p.rd));
+    let mut maps = vec![("tabulated", lorentz_map_tabulated(f, &setup, &flow, grid, p.rd))];
+    let t3 = clock.elapsed().as_secs_f64();
+    if direct {
+        maps.push(("libm", lorentz_map(f, &setup, &flow, grid, p.rd)));
+    }
+    let t4 = clock.elapsed().as_secs_f64();
+    for (s, t) in grids.seconds.iter_mut().zip([t1, t2 - t1, t3 - t2, t4 - t3]) {
+        *s += t;
+    }
+    for (name, image) in maps {
+        let scale = image[0].abs().max(image[1].abs());
+        let res = (image[0] - p.rd[0]).abs().max((image[1] - p.rd[1]).abs()) / scale;
+        if res.is_nan() || res > 1e-10 {
+            return Err(format!("Rd {:?} maps to {image:?} ({name} map): relative residual {res}", p.rd));
+        }
     }
     Ok(())
 }
@@ -270,12 +226,17 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
         let mut r = Draw(seed + 1);
         let mut inputs = Vec::new();
         for base in extreme_inputs(seed, (cases / 2).div_ceil(per_geometry), method, periods) {
-            inputs.push(base.clone());
-            while inputs.len() % per_geometry != 0 {
+            let mut group = vec![base.clone()];
+            while group.len() < per_geometry {
                 if let Some(v) = vary_dynamics(&base, &mut r) {
-                    inputs.push(v);
+                    group.push(v);
                 }
             }
+            // The inputs of one geometry in the order of their insets, so the
+            // Solver builds each inset's tether tables once (every input is
+            // still a dynamics change from the one before, warm-started).
+            group.sort_by(|a, b| a.inset.total_cmp(&b.inset));
+            inputs.extend(group);
         }
         inputs.truncate(cases / 2);
         // Split over the machine's cores (each part its own Solver and grid;
@@ -290,7 +251,7 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
                     scope.spawn(move || {
                         let mut solver = Solver::new();
                         let (mut failures, mut not_converged, mut points_checked, mut in_check) = (Vec::new(), Vec::new(), 0usize, 0.0);
-                        let mut grid = None;
+                        let mut grid = CheckGrid::default();
                         for inp in chunk {
                             let (g, d, periods) = inp.resolve().unwrap();
                             let points = solver.curve(&g, &d, &periods).unwrap();
@@ -304,20 +265,24 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
                                     not_converged.push(format!("{method} T = {} s: residual {residual:e} after {} evaluations\n  {inp:?}", p.period, p.iterations));
                                     continue;
                                 }
-                                if let Err(e) = check_point(&g, &d, f, p, &mut grid) {
+                                if let Err(e) = check_point(&g, &d, f, p, &mut grid, points_checked % DIRECT_EVERY == 1) {
                                     failures.push(format!("{method} T = {} s: {e}\n  {inp:?}", p.period));
                                 }
                             }
                             in_check += t0.elapsed().as_secs_f64();
                         }
-                        (failures, not_converged, points_checked, in_check)
+                        (failures, not_converged, points_checked, in_check, grid.seconds)
                     })
                 })
                 .collect();
             handles.into_iter().map(|h| h.join().expect("a scale-test thread panicked")).collect()
         });
         let mut in_check = 0.0;
-        for (f, n, c, t) in parts {
+        let mut check_parts = [0.0; 4];
+        for (f, n, c, t, parts) in parts {
+            for (a, b) in check_parts.iter_mut().zip(parts) {
+                *a += b;
+            }
             failures.extend(f);
             not_converged.extend(n);
             points_checked += c;
@@ -327,7 +292,7 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
             (Some(a), Some(b)) => format!(", {:.1} s CPU", b - a),
             _ => String::new(),
         };
-        eprintln!("{method}: {} inputs in {:.1} s wall{cpu} ({in_check:.1} s wall in the checks, summed over the threads)", inputs.len(), started.elapsed().as_secs_f64());
+        eprintln!("{method}: {} inputs in {:.1} s wall{cpu} ({in_check:.1} s wall in the checks, summed over the threads: grids {:.1} s, layer refinement {:.1} s, tabulated map {:.1} s, libm map {:.1} s)", inputs.len(), started.elapsed().as_secs_f64(), check_parts[0], check_parts[1], check_parts[2], check_parts[3]);
     }
     let shown: Vec<&String> = failures.iter().take(8).collect();
     assert!(failures.is_empty(), "{} of {points_checked} points fail:\n{shown:#?}", failures.len());
@@ -350,15 +315,7 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
 /// first and converged none of them.
 #[test]
 fn stalled_points_converge_by_the_ray_search() {
-    let cases: Vec<(f64, Inputs)> = vec![
-        (2.4652115196524735, Inputs { depth: 2.059831456675379, draft: 0.030927855338186594, half_width: 0.005383191004811478, mass: 0.24128010298294017, amplitude: 0.00021666342048255234, diameter: 0.15118421337273116, cd: 8.44833666433716, cm: 0.17993346886036377, damping: 276.10287149444036, inset: 8.014868939599543e-5, modes: 7.0, material: "nylon".into(), method: "plain".into(), ..Inputs::default() }),
-        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 6.190482963082307, amplitude: 1.6769343316063645, diameter: 0.041076585997576014, cd: 9.389760313241899, cm: 2.372695366702686, damping: 1537.1378666205928, inset: 7.150194405528073e-6, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
-        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 4.0379185334281, amplitude: 1.2815914042386465, diameter: 0.06416215457942427, cd: 5.70155031046035, cm: 1.7189249611426178, damping: 586.2096303407832, inset: 9.665257991769397e-5, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
-        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 8.749191378098734, amplitude: 3.969894326809192, diameter: 0.1459410931550651, cd: 1.295080861140755, cm: 0.7808110612027069, damping: 422.53126695085115, inset: 7.150194405528073e-6, modes: 29.0, material: "nylon".into(), method: "galerkin".into(), ..Inputs::default() }),
-        (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 15.598515558041667, amplitude: 0.6464340808434919, diameter: 0.1892617806248685, cd: 3.57361762777773, cm: 0.7739188230380445, damping: 3003.9324752467373, inset: 7.150194405528073e-6, modes: 29.0, material: "polyethylene".into(), method: "galerkin".into(), ..Inputs::default() }),
-        (76.7768272808362, Inputs { depth: 63.47285831977887, draft: 0.8795284977260014, half_width: 0.003781468833450432, mass: 5.408244310689021, amplitude: 0.32653682659632605, diameter: 0.003964315446937687, cd: 8.441748326887817, cm: 4.552295937114769, damping: 5.000245587971674, inset: 0.0012591683313762112, modes: 4.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
-        (99.83656458162545, Inputs { depth: 272.9580484800354, draft: 86.17228471429226, half_width: 0.00901253947761705, mass: 93.26897606793793, amplitude: 1.189775772936173, diameter: 0.7813162752163654, cd: 6.340905858567639, cm: 3.028844429439732, damping: 3113.080483251954, inset: 0.006028014897044888, modes: 23.0, material: "nylon".into(), method: "galerkin".into(), ..Inputs::default() }),
-    ];
+    let cases = ray_inputs();
     let mut failures = Vec::new();
     for (t, inp) in cases {
         let inp = Inputs { periods: Some(vec![t]), ..inp };
@@ -368,7 +325,7 @@ fn stalled_points_converge_by_the_ray_search() {
         let p = solver.last_responses()[0].clone();
         let f = solver.fluid(&g, &periods).unwrap()[0].clone();
         eprintln!("T = {t} s: {:?} after {} evaluations, Rd {:?}", p.status, p.iterations, p.rd);
-        if let Err(e) = check_point(&g, &d, &f, &p, &mut None) {
+        if let Err(e) = check_point(&g, &d, &f, &p, &mut CheckGrid::default(), true) {
             failures.push(format!("T = {t} s: {e}\n  {inp:?}"));
         }
     }

@@ -1,9 +1,11 @@
-//! The regression set of extreme inputs of the drag fixed point, shared by
-//! tests/fixed_point.rs and examples/fixed_point_stages.rs: the example of
-//! tests/robust.rs (`slow_relaxation_example`), the points its ray search was built
-//! for, the extreme draws of tests/robust.rs (same generator, same
-//! seed), the heavy-damping cases of tests/platform.rs; and the case list
-//! of tests/quadrature.rs.
+//! The fixed-seed input sets of the drag fixed point and the quadrature,
+//! shared by tests/robust.rs, tests/fixed_point.rs, tests/platform.rs,
+//! tests/quadrature.rs and examples/fixed_point_stages.rs: one generator of
+//! extreme but valid inputs (`extreme_inputs`, `vary_dynamics`), the
+//! published-range example a plain relaxed iteration gives up on
+//! (`slow_relaxation_inputs`), the points the ray search was built for
+//! (`ray_inputs`), the regression set built from them with the heavy-damping
+//! cases of tests/platform.rs, and the case list of tests/quadrature.rs.
 // Each includer uses a part of the sets.
 #![allow(dead_code)]
 use tlp_surge::inputs::Inputs;
@@ -13,47 +15,48 @@ use tlp_surge::params::{Dynamics, Geometry};
 /// asserts that its grid is).
 pub const PAST_THE_TABLE: &str = "N = 1205, ε = 1e-3 b (past the table)";
 
-/// splitmix64: the fixed-seed draws of tests/robust.rs.
-struct Draw(u64);
+/// splitmix64: a fixed-seed generator for reproducible draws.
+pub struct Draw(pub u64);
 impl Draw {
-    fn unit(&mut self) -> f64 {
+    pub fn unit(&mut self) -> f64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
     }
-    fn log(&mut self, lo: f64, hi: f64) -> f64 {
+    pub fn log(&mut self, lo: f64, hi: f64) -> f64 {
         (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
-    }
-    fn lin(&mut self, lo: f64, hi: f64) -> f64 {
-        self.uniform(lo, hi)
     }
 }
 
-/// tests/robust.rs `extreme_inputs` (plain matching, three periods each).
-fn extreme_inputs(seed: u64, count: usize) -> Vec<Inputs> {
+const MATERIALS: [&str; 3] = ["nylon", "polyethylene", "gfrp"];
+
+/// Extreme but valid inputs over these ranges: depth 0.3 m to 3 km, draft
+/// 0.1 % to 99.9 % of the depth, half-width 1 mm to 300 m, diameter 0.3 mm
+/// to 1 m, Cd up to 10, damping up to 1e4 N s/m², amplitude 1e-4 to 10 m,
+/// `periods` periods 0.2 to 200 s. Draws the validation refuses are skipped.
+pub fn extreme_inputs(seed: u64, count: usize, method: &str, periods: usize) -> Vec<Inputs> {
     let mut r = Draw(seed);
     let mut out = Vec::new();
     while out.len() < count {
         let depth = r.log(0.3, 3000.0);
         let draft = depth * r.uniform(0.001, 0.999);
         let half_width = r.log(1e-3, 300.0);
-        let materials = ["nylon", "polyethylene", "gfrp"];
-        let mut ts: Vec<f64> = (0..3).map(|_| r.log(0.2, 200.0)).collect();
+        let mut ts: Vec<f64> = (0..periods).map(|_| r.log(0.2, 200.0)).collect();
         ts.sort_by(f64::total_cmp);
         let inp = Inputs {
-            method: "plain".into(),
+            method: method.into(),
             modes: (r.uniform(1.0, 30.0)).floor(),
             depth,
             draft,
             half_width,
             mass: 2.0 * 1025.0 * half_width * draft * r.uniform(0.001, 0.999),
             amplitude: r.log(1e-4, 10.0),
-            material: materials[(r.unit() * 3.0) as usize % 3].into(),
+            material: MATERIALS[(r.unit() * 3.0) as usize % 3].into(),
             diameter: r.log(3e-4, 1.0),
             cd: r.uniform(0.0, 10.0),
             cm: r.uniform(0.0, 5.0),
@@ -69,11 +72,29 @@ fn extreme_inputs(seed: u64, count: usize) -> Vec<Inputs> {
     out
 }
 
-/// The regression set, (geometry, dynamics, period) per point: the
-/// example of tests/robust.rs, the heavy
-/// damping cases of tests/platform.rs, and extreme draws (tests/robust.rs).
-pub fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
-    let example = Inputs {
+/// `inp` with new dynamic inputs (mass, amplitude, material, diameter, Cd,
+/// Cm, damping, inset) drawn over the ranges of [`extreme_inputs`]; `None`
+/// if refused.
+pub fn vary_dynamics(inp: &Inputs, r: &mut Draw) -> Option<Inputs> {
+    let out = Inputs {
+        mass: 2.0 * 1025.0 * inp.half_width * inp.draft * r.uniform(0.001, 0.999),
+        amplitude: r.log(1e-4, 10.0),
+        material: MATERIALS[(r.unit() * 3.0) as usize % 3].into(),
+        diameter: r.log(3e-4, 1.0),
+        cd: r.uniform(0.0, 10.0),
+        cm: r.uniform(0.0, 5.0),
+        damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
+        // A new inset (new gap-mode count and tether tables) one draw in five.
+        inset: if r.unit() < 0.2 { inp.half_width * r.log(1e-3, 0.99) } else { inp.inset },
+        ..inp.clone()
+    };
+    out.resolve().is_ok().then_some(out)
+}
+
+/// A published-range example that a plain relaxed iteration gives up on
+/// (tests/robust.rs `slow_relaxation_example`; no periods).
+pub fn slow_relaxation_inputs() -> Inputs {
+    Inputs {
         method: "plain".into(),
         modes: 15.0,
         depth: 407.04,
@@ -86,12 +107,18 @@ pub fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
         cm: 4.33736,
         damping: 7113.64,
         inset: 0.00123136,
-        periods: Some(vec![6.5463]),
         ..Inputs::default()
-    };
+    }
+}
+
+/// The regression set, (geometry, dynamics, period) per point: the
+/// example of tests/robust.rs, the heavy
+/// damping cases of tests/platform.rs, and extreme draws (tests/robust.rs).
+pub fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
+    let example = Inputs { periods: Some(vec![6.5463]), ..slow_relaxation_inputs() };
     let plain15 = Inputs { method: "plain".into(), modes: 15.0, ..Inputs::default() };
     let mut inputs = vec![example, Inputs { damping: 2e4, periods: Some(vec![2.0, 9.5]), ..plain15.clone() }, Inputs { damping: 2e6, periods: Some(vec![5.0, 16.0]), ..plain15 }];
-    inputs.extend(extreme_inputs(9, 60));
+    inputs.extend(extreme_inputs(9, 60, "plain", 3));
     let mut out = Vec::new();
     for inp in inputs {
         let (g, d, periods) = inp.resolve().unwrap();
@@ -104,7 +131,18 @@ pub fn regression_set() -> Vec<(Geometry, Dynamics, f64)> {
 /// (fixed points on the flank of a damped string resonance, where the 2-D
 /// iteration stalls).
 pub fn ray_cases() -> Vec<(Geometry, Dynamics, f64)> {
-    let cases: Vec<(f64, Inputs)> = vec![
+    ray_inputs()
+        .into_iter()
+        .map(|(t, inp)| {
+            let (g, d, _) = inp.resolve().unwrap();
+            (g, d, t)
+        })
+        .collect()
+}
+
+/// The inputs and periods of [`ray_cases`].
+pub fn ray_inputs() -> Vec<(f64, Inputs)> {
+    vec![
         (2.4652115196524735, Inputs { depth: 2.059831456675379, draft: 0.030927855338186594, half_width: 0.005383191004811478, mass: 0.24128010298294017, amplitude: 0.00021666342048255234, diameter: 0.15118421337273116, cd: 8.44833666433716, cm: 0.17993346886036377, damping: 276.10287149444036, inset: 8.014868939599543e-5, modes: 7.0, material: "nylon".into(), method: "plain".into(), ..Inputs::default() }),
         (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 6.190482963082307, amplitude: 1.6769343316063645, diameter: 0.041076585997576014, cd: 9.389760313241899, cm: 2.372695366702686, damping: 1537.1378666205928, inset: 7.150194405528073e-6, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
         (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 4.0379185334281, amplitude: 1.2815914042386465, diameter: 0.06416215457942427, cd: 5.70155031046035, cm: 1.7189249611426178, damping: 586.2096303407832, inset: 9.665257991769397e-5, modes: 29.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
@@ -112,14 +150,7 @@ pub fn ray_cases() -> Vec<(Geometry, Dynamics, f64)> {
         (7.976142098736121, Inputs { depth: 46.35503287438101, draft: 2.5403813986822206, half_width: 0.0054729648337634735, mass: 15.598515558041667, amplitude: 0.6464340808434919, diameter: 0.1892617806248685, cd: 3.57361762777773, cm: 0.7739188230380445, damping: 3003.9324752467373, inset: 7.150194405528073e-6, modes: 29.0, material: "polyethylene".into(), method: "galerkin".into(), ..Inputs::default() }),
         (76.7768272808362, Inputs { depth: 63.47285831977887, draft: 0.8795284977260014, half_width: 0.003781468833450432, mass: 5.408244310689021, amplitude: 0.32653682659632605, diameter: 0.003964315446937687, cd: 8.441748326887817, cm: 4.552295937114769, damping: 5.000245587971674, inset: 0.0012591683313762112, modes: 4.0, material: "gfrp".into(), method: "galerkin".into(), ..Inputs::default() }),
         (99.83656458162545, Inputs { depth: 272.9580484800354, draft: 86.17228471429226, half_width: 0.00901253947761705, mass: 93.26897606793793, amplitude: 1.189775772936173, diameter: 0.7813162752163654, cd: 6.340905858567639, cm: 3.028844429439732, damping: 3113.080483251954, inset: 0.006028014897044888, modes: 23.0, material: "nylon".into(), method: "galerkin".into(), ..Inputs::default() }),
-    ];
-    cases
-        .into_iter()
-        .map(|(t, inp)| {
-            let (g, d, _) = inp.resolve().unwrap();
-            (g, d, t)
-        })
-        .collect()
+    ]
 }
 
 /// The cases of tests/quadrature.rs: named corners of the input ranges,
@@ -158,16 +189,15 @@ pub fn quadrature_cases() -> Vec<(String, Inputs, f64)> {
         // Soft, thin, heavily dragged tethers in deep water (end layers).
         ("polyethylene, Cd = 10, h = 200 m".into(), Inputs { material: "polyethylene".into(), depth: 200.0, half_width: 40.0, inset: 2.0, mass: 10000.0, diameter: 0.3, cd: 10.0, ..base() }, 1.2),
     ];
-    let materials = ["nylon", "polyethylene", "gfrp"];
     let mut r = Draw(0x5eed_0009);
     let mut i = 0usize;
     while out.iter().filter(|c| c.0.starts_with("draw")).count() < 20 {
         i += 1;
         let depth = r.log(2.0, 3000.0);
-        let draft = depth * r.lin(0.02, 0.5);
+        let draft = depth * r.uniform(0.02, 0.5);
         let half_width = r.log(0.005, 50.0);
         let inset = half_width * r.log(1e-3, 0.99);
-        let mass = 2.0 * 1025.0 * half_width * draft * r.lin(0.2, 0.9);
+        let mass = 2.0 * 1025.0 * half_width * draft * r.uniform(0.2, 0.9);
         let galerkin = i.is_multiple_of(2);
         let modes = if galerkin { 15.0 } else { r.log(15.0, 100.0).round() };
         let damping = if r.unit() < 0.5 { 0.0 } else { r.log(1.0, 1e4) };
@@ -179,9 +209,9 @@ pub fn quadrature_cases() -> Vec<(String, Inputs, f64)> {
             mass,
             method: if galerkin { "galerkin" } else { "plain" }.into(),
             modes,
-            material: materials[i % 3].into(),
+            material: MATERIALS[i % 3].into(),
             diameter: r.log(0.005, 0.3),
-            cd: r.lin(0.3, 5.0),
+            cd: r.uniform(0.3, 5.0),
             damping,
             amplitude: r.log(0.01, 2.0),
             ..base()
