@@ -173,44 +173,70 @@ stage() {
     fi
 }
 
+# Runs a stage in the background: its output goes to a log printed when it
+# is joined ([`join_stages`]), its wall and CPU times (the subshell's own
+# children) and its failure are handed back through a file. The stages of
+# one background job run one after another.
+BG_PIDS=()
+BG_FILES=()
+background() {
+    local log result
+    log="$(mktemp)"
+    result="$(mktemp)"
+    (
+        STAGE_TIMES=()
+        FAILED_STAGES=()
+        while [ "$#" -gt 0 ]; do
+            local name="$1" cmd="$2"
+            shift 2
+            stage "$name" "$cmd"
+        done
+        { printf 'T\t%s\n' "${STAGE_TIMES[@]}"; if [ "${#FAILED_STAGES[@]}" -ne 0 ]; then printf 'F\t%s\n' "${FAILED_STAGES[@]}"; fi; } >"$result"
+    ) >"$log" 2>&1 &
+    BG_PIDS+=("$!")
+    BG_FILES+=("$log $result")
+    while [ "$#" -gt 0 ]; do
+        log "started in the background (output shown when it ends): $1"
+        shift 2
+    done
+}
+
+# Waits for background job `i` (0-based, in the order started): its log,
+# then its stage times and failures added to this shell's.
+join_stages() {
+    local i="$1" log result kind line
+    wait "${BG_PIDS[$i]}" || true
+    read -r log result <<<"${BG_FILES[$i]}"
+    cat "$log" >&2
+    while IFS=$'\t' read -r kind line; do
+        case "$kind" in
+            T) STAGE_TIMES+=("$line") ;;
+            F) FAILED_STAGES+=("$line") ;;
+        esac
+    done <"$result"
+    rm -f "$log" "$result"
+}
+
+stage_failed() {
+    local s
+    for s in "${FAILED_STAGES[@]}"; do [ "$s" = "$1" ] && return 0; done
+    return 1
+}
+
 # The native tests in the `ci` profile (release optimisation without full
 # LTO: the ~20 test binaries link in seconds; the results are bit-identical
-# to --release). cargo-nextest runs the tests of all binaries in parallel,
-# one process per test; without it, cargo test runs the binaries one after
-# another. The ignored tests (the 10^4-case scale test, the plain-matching
-# extrapolation) are not run here: `slow_tests_start` runs them niced in the
-# background while the wasm and browser stages leave a core idle.
+# to --release), the ignored ones (the 10^4-case scale test, Galerkin
+# against extrapolated plain matching) included. cargo-nextest runs the
+# tests of all binaries in parallel, one process per test, the slowest first
+# (.config/nextest.toml); without it, cargo test runs the binaries one after
+# another.
+# Niced: where the browser tests want a core, they get it first.
 native_tests() {
     if command -v cargo-nextest >/dev/null 2>&1; then
-        cargo nextest run --cargo-profile ci --no-fail-fast
+        nice -n 10 cargo nextest run --cargo-profile ci --no-fail-fast --run-ignored all
     else
-        cargo test --profile ci --no-fail-fast
+        nice -n 10 cargo test --profile ci --no-fail-fast -- --include-ignored
     fi
-}
-
-SLOW_PID=""
-SLOW_LOG=""
-SLOW_T0=0
-slow_tests_start() {
-    SLOW_LOG="$(mktemp)"
-    SLOW_T0=$(date +%s)
-    log "ignored native tests (scale test) started in the background (log: $SLOW_LOG)"
-    if command -v cargo-nextest >/dev/null 2>&1; then
-        nice -n 19 cargo nextest run --cargo-profile ci --no-fail-fast --run-ignored ignored-only >"$SLOW_LOG" 2>&1 &
-    else
-        nice -n 19 cargo test --profile ci --no-fail-fast -- --ignored >"$SLOW_LOG" 2>&1 &
-    fi
-    SLOW_PID=$!
-}
-
-# Waits for the background ignored tests; their output, then their status.
-slow_tests_wait() {
-    local rc=0
-    wait "$SLOW_PID" || rc=$?
-    cat "$SLOW_LOG" >&2
-    rm -f "$SLOW_LOG"
-    log "ignored native tests: $(( $(date +%s) - SLOW_T0 )) s wall since their start"
-    return "$rc"
 }
 
 wasm_tests() {
@@ -218,16 +244,28 @@ wasm_tests() {
         cargo test --release --target "$WASM_TARGET" --test wasm
 }
 
+# The page the browser tests load (www/ and dist/), built as its own
+# process: `set -e` is off inside a stage (an `if` condition).
+page_build() {
+    "$ROOT/build.sh" dist
+}
+
+# Browser test files run two at a time: each file has its own server and
+# browser, and no test measures time.
+BROWSER_CONCURRENCY="${BROWSER_CONCURRENCY:-2}"
 browser_tests() {
-    # The build runs as its own process: `set -e` is off inside a stage
-    # (an `if` condition), and a failed build must not test stale output.
-    "$ROOT/build.sh" dist || return 1
+    # A failed page build must not test stale output.
+    if stage_failed "$PAGE_STAGE"; then
+        log "the page build failed: no browser tests"; return 1
+    fi
     # The CLI of the native stage (ci profile, bit-identical to --release):
-    # no second, fully link-time-optimised build.
+    # no second, fully link-time-optimised build (waits for the native
+    # stage's build, then finds it fresh).
     log "cargo build --profile ci --bin tlp (reference numbers for the browser tests)"
     cargo build --profile ci --bin tlp || return 1
     mkdir -p test-output
-    TLP_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/ci/tlp" CHROMIUM="$CHROMIUM" node --test --test-concurrency=1 tests/browser/
+    TLP_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/ci/tlp" CHROMIUM="$CHROMIUM" \
+        node --test --test-concurrency="$BROWSER_CONCURRENCY" tests/browser/
 }
 
 ensure_clippy() {
@@ -242,19 +280,27 @@ clippy_checks() {
         && cargo clippy --lib --target "$WASM_TARGET" -- -D warnings
 }
 
+PAGE_STAGE="page build (./build.sh dist)"
+# The stages overlap on the 2 cores: the page build, the wasm tests and the
+# native tests (niced) start at once in the background (each cargo build
+# holds its own profile's lock), clippy runs in front, the browser tests
+# once the page is built; the background stages' output is printed when
+# they are joined.
 cmd_test() {
     ensure_build_tools
     ensure_chromium
     ensure_clippy
     local t0
     t0=$(date +%s)
+    background "$PAGE_STAGE" page_build
+    background "wasm tests (wasm-bindgen-test-runner, node; after the page build's cargo lock)" wasm_tests
+    background "native tests (ci profile, the ignored ones included; niced)" native_tests
     stage "clippy (native all targets, wasm lib; -D warnings)" clippy_checks
-    stage "native tests (ci profile; the ignored ones follow in the background)" native_tests
-    slow_tests_start
-    stage "wasm tests (wasm-bindgen-test-runner, node)" wasm_tests
-    stage "browser tests (node --test tests/browser/)" browser_tests
-    stage "ignored native tests (10^4-case scale test; waited for here, CPU counted here)" slow_tests_wait
-    log "stage times:"
+    join_stages 0
+    stage "browser tests (node --test tests/browser/, $BROWSER_CONCURRENCY files at a time)" browser_tests
+    join_stages 1
+    join_stages 2
+    log "stage times (the stages overlap: the wall times add up to more than the run):"
     for line in "${STAGE_TIMES[@]}"; do
         log "  $line"
     done
