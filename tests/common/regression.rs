@@ -48,23 +48,10 @@ pub fn extreme_inputs(seed: u64, count: usize, method: &str, periods: usize) -> 
         let half_width = r.log(1e-3, 300.0);
         let mut ts: Vec<f64> = (0..periods).map(|_| r.log(0.2, 200.0)).collect();
         ts.sort_by(f64::total_cmp);
-        let inp = Inputs {
-            method: method.into(),
-            modes: (r.uniform(1.0, 30.0)).floor(),
-            depth,
-            draft,
-            half_width,
-            mass: 2.0 * 1025.0 * half_width * draft * r.uniform(0.001, 0.999),
-            amplitude: r.log(1e-4, 10.0),
-            material: MATERIALS[(r.unit() * 3.0) as usize % 3].into(),
-            diameter: r.log(3e-4, 1.0),
-            cd: r.uniform(0.0, 10.0),
-            cm: r.uniform(0.0, 5.0),
-            damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
-            inset: half_width * r.log(1e-3, 0.99),
-            periods: Some(ts),
-            ..Inputs::default()
-        };
+        let modes = (r.uniform(1.0, 30.0)).floor();
+        let geometry = Inputs { method: method.into(), modes, depth, draft, half_width, periods: Some(ts), ..Inputs::default() };
+        let inp = with_drawn_dynamics(geometry, &mut r);
+        let inp = Inputs { inset: half_width * r.log(1e-3, 0.99), ..inp };
         if inp.resolve().is_ok() {
             out.push(inp);
         }
@@ -72,22 +59,30 @@ pub fn extreme_inputs(seed: u64, count: usize, method: &str, periods: usize) -> 
     out
 }
 
-/// `inp` with new dynamic inputs (mass, amplitude, material, diameter, Cd,
-/// Cm, damping, inset) drawn over the ranges of [`extreme_inputs`]; `None`
-/// if refused.
-pub fn vary_dynamics(inp: &Inputs, r: &mut Draw) -> Option<Inputs> {
-    let out = Inputs {
-        mass: 2.0 * 1025.0 * inp.half_width * inp.draft * r.uniform(0.001, 0.999),
+/// `base` with mass, amplitude, material, diameter, Cd, Cm and damping drawn
+/// over the ranges of [`extreme_inputs`] (the mass up to the displaced one).
+fn with_drawn_dynamics(base: Inputs, r: &mut Draw) -> Inputs {
+    let displaced = 2.0 * 1025.0 * base.half_width * base.draft;
+    Inputs {
+        mass: displaced * r.uniform(0.001, 0.999),
         amplitude: r.log(1e-4, 10.0),
         material: MATERIALS[(r.unit() * 3.0) as usize % 3].into(),
         diameter: r.log(3e-4, 1.0),
         cd: r.uniform(0.0, 10.0),
         cm: r.uniform(0.0, 5.0),
         damping: if r.unit() < 0.25 { 0.0 } else { r.log(1e-2, 1e4) },
-        // A new inset (new gap-mode count and tether tables) one draw in five.
-        inset: if r.unit() < 0.2 { inp.half_width * r.log(1e-3, 0.99) } else { inp.inset },
-        ..inp.clone()
-    };
+        ..base
+    }
+}
+
+/// `inp` with new dynamic inputs (mass, amplitude, material, diameter, Cd,
+/// Cm, damping, inset) drawn over the ranges of [`extreme_inputs`]; `None`
+/// if refused.
+pub fn vary_dynamics(inp: &Inputs, r: &mut Draw) -> Option<Inputs> {
+    let out = with_drawn_dynamics(inp.clone(), r);
+    // A new inset (new gap-mode count and tether tables) one draw in five.
+    let inset = if r.unit() < 0.2 { inp.half_width * r.log(1e-3, 0.99) } else { inp.inset };
+    let out = Inputs { inset, ..out };
     out.resolve().is_ok().then_some(out)
 }
 
