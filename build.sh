@@ -230,12 +230,13 @@ stage_failed() {
 # tests of all binaries in parallel, one process per test, the slowest first
 # (.config/nextest.toml); without it, cargo test runs the binaries one after
 # another.
-# Niced: where the browser tests want a core, they get it first.
+# Niced a little: the page build and the browser tests, which run beside,
+# get a core first when both want one.
 native_tests() {
     if command -v cargo-nextest >/dev/null 2>&1; then
-        nice -n 10 cargo nextest run --cargo-profile ci --no-fail-fast --run-ignored all
+        nice -n 5 cargo nextest run --cargo-profile ci --no-fail-fast --run-ignored all
     else
-        nice -n 10 cargo test --profile ci --no-fail-fast -- --include-ignored
+        nice -n 5 cargo test --profile ci --no-fail-fast -- --include-ignored
     fi
 }
 
@@ -281,25 +282,25 @@ clippy_checks() {
 }
 
 PAGE_STAGE="page build (./build.sh dist)"
-# The stages overlap on the 2 cores: the page build, the wasm tests and the
-# native tests (niced) start at once in the background (each cargo build
-# holds its own profile's lock), clippy runs in front, the browser tests
-# once the page is built; the background stages' output is printed when
-# they are joined.
+# The stages overlap on the 2 cores: the native tests (niced) and clippy
+# start at once in the background beside the page build (each cargo build
+# holds its own profile's lock; the wasm tests would hold the page build's
+# while they run, so they start after it), then the browser tests; the
+# background stages' output is printed when they are joined.
 cmd_test() {
     ensure_build_tools
     ensure_chromium
     ensure_clippy
     local t0
     t0=$(date +%s)
-    background "$PAGE_STAGE" page_build
-    background "wasm tests (wasm-bindgen-test-runner, node; after the page build's cargo lock)" wasm_tests
     background "native tests (ci profile, the ignored ones included; niced)" native_tests
-    stage "clippy (native all targets, wasm lib; -D warnings)" clippy_checks
-    join_stages 0
+    background "clippy (native all targets, wasm lib; -D warnings)" clippy_checks
+    stage "$PAGE_STAGE" page_build
+    background "wasm tests (wasm-bindgen-test-runner, node)" wasm_tests
     stage "browser tests (node --test tests/browser/, $BROWSER_CONCURRENCY files at a time)" browser_tests
     join_stages 1
     join_stages 2
+    join_stages 0
     log "stage times (the stages overlap: the wall times add up to more than the run):"
     for line in "${STAGE_TIMES[@]}"; do
         log "  $line"
