@@ -402,3 +402,28 @@ fn at_the_smallest_inset_the_statistics_are_stable_under_doubling_the_gap_modes(
     // modes (1432) moves them by 6.6e-5.
     assert!(worst < 1.5e-11, "not gap-converged: {worst:e}");
 }
+
+#[test]
+fn a_warm_started_sea_move_equals_a_cold_solve() {
+    // A sea-state move starts β from the last solve of the same dynamics
+    // and on the grid it ended on; a fresh Solver starts from the no-drag
+    // tether flow on the inset's grid. Both must reach the same fixed point
+    // on the same frequencies.
+    let g = Geometry::default();
+    let d = Dynamics::default();
+    let mut warm = Solver::new();
+    warm.sea(&g, &d, &SeaState::default(), &[]).expect("sea");
+    let mut worst = 0.0f64;
+    for sea in [SeaState { hs: 0.4, ..Default::default() }, SeaState { hs: 0.41, tp: 8.0, ..Default::default() }, SeaState { gamma: 1.5, tp: 12.0, ..Default::default() }, SeaState { hs: 0.1, ..Default::default() }] {
+        let w = warm.sea(&g, &d, &sea, &[]).expect("warm");
+        let c = Solver::new().sea(&g, &d, &sea, &[]).expect("cold");
+        assert!(w.converged && c.converged);
+        assert_eq!(w.spectrum.len(), c.spectrum.len(), "{sea:?}: the same adaptive frequencies");
+        for (x, y) in [(w.surge.significant_amplitude, c.surge.significant_amplitude), (w.surge.tz, c.surge.tz), (w.beta[0], c.beta[0]), (w.beta[1], c.beta[1]), (w.surge_no_drag.m0, c.surge_no_drag.m0)] {
+            worst = worst.max((x - y).abs() / y.abs());
+        }
+    }
+    eprintln!("warm-started sea moves vs cold solves: largest relative difference {worst:e}");
+    // Measured 1.9e-13: the fixed point's own tolerance (1e-12) bounds it.
+    assert!(worst < 1e-12, "warm {worst:e}");
+}

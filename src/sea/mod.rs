@@ -25,7 +25,9 @@
 //! `A = (3√π/4) √(2 m0)`. β is the fixed point of a map coupling all
 //! frequencies, solved by the regular-wave safeguarded iteration
 //! ([`crate::platform::iterate_drag_map`], relative tolerance
-//! [`crate::platform::RD_TOLERANCE`]) from β of the no-drag tether flow.
+//! [`crate::platform::RD_TOLERANCE`]) from β of the no-drag tether flow,
+//! or, when only the sea state moved since the last converged solve of the
+//! same dynamics, from that solve's β on the tether grid it ended on.
 //!
 //! **Response**: `S_ζ(ω) = |S(ω)/A|² S_η(ω)` with the sea's β, and without
 //! tether loads; m0, m2, significant amplitude 2√m0, mean zero-crossing
@@ -282,17 +284,43 @@ impl Solver {
             FluidMethod::Plain => None,
         };
         let want = modes.unwrap_or_else(|| frequencies::wanted_modes(entry, d.inset));
-        let mut held: Vec<SeaTables> = match entry.derived.take().map(|b| b.downcast::<Vec<SeaTables>>()) {
-            Some(Ok(v)) if v.first().is_some_and(|t| t.fits(d.inset, None) && t.modes == want) => *v,
-            _ => vec![SeaTables::new(entry, d.inset, None, modes)],
+        let mut cache: SeaCache = match entry.derived.take().map(|b| b.downcast::<SeaCache>()) {
+            Some(Ok(c)) if c.tables.first().is_some_and(|t| t.fits(d.inset, None) && t.modes == want) => *c,
+            _ => SeaCache { tables: vec![SeaTables::new(entry, d.inset, None, modes)], last: None },
         };
-        let mut run = SeaRun { entry, held: &mut held, current: 0, setup: DynamicSetup::new(geometry, &d), spectrum, solves: &mut solves, range, memo: (([f64::NAN; 2], 0), HashMap::new()) };
-        let out = run.solve(echo, periods, tolerance);
-        held.truncate(2);
-        entry.derived = Some(Box::new(held));
+        // The last solve's β and grid start this one when only the sea
+        // state moved (the dynamics and the gap modes are the same).
+        let warm = cache.last.filter(|l| l.dynamics == d && l.current < cache.tables.len());
+        let mut run = SeaRun { entry, held: &mut cache.tables, current: warm.map_or(0, |l| l.current), setup: DynamicSetup::new(geometry, &d), spectrum, solves: &mut solves, range, memo: (([f64::NAN; 2], 0), HashMap::new()) };
+        let out = run.solve(echo, periods, tolerance, warm.map(|l| l.beta));
+        let current = run.current;
+        cache.last = match &out {
+            Ok(r) if r.converged && current < 2 => Some(LastSolve { dynamics: d, beta: r.beta, current }),
+            _ => None,
+        };
+        cache.tables.truncate(2);
+        entry.derived = Some(Box::new(cache));
         self.fluid_solves += solves;
         out
     }
+}
+
+/// What the sea keeps with the planner's fit entry: the tether tables (the
+/// inset's grid first, then one refined for the strings' end layers) and
+/// the last converged solve, whose β and grid start the next solve of the
+/// same dynamics (a sea-state move: β moves little, and the grid it ended
+/// on usually still resolves the end layers).
+struct SeaCache {
+    tables: Vec<SeaTables>,
+    last: Option<LastSolve>,
+}
+
+/// The dynamics, β and the index of the tables of a converged solve.
+#[derive(Clone, Copy)]
+struct LastSolve {
+    dynamics: Dynamics,
+    beta: [f64; 2],
+    current: usize,
 }
 
 /// Refuses a spectral peak above half the fluid range ("tp").
@@ -402,8 +430,8 @@ impl SeaRun<'_> {
 
     /// β by rounds: nodes, the fixed point, the end layers, refinement on
     /// the drag response, until the quadrature and the grid stay.
-    fn solve_beta(&mut self, quad: &mut Quadrature, tolerance: f64) -> BetaSolve {
-        let mut start: Option<[f64; 2]> = None;
+    fn solve_beta(&mut self, quad: &mut Quadrature, tolerance: f64, warm: Option<[f64; 2]>) -> BetaSolve {
+        let mut start = warm;
         let mut out = BetaSolve { beta: [f64::NAN; 2], outcome: DragOutcome::NotConverged { residual: f64::NAN }, iterations: 0 };
         for _ in 0..ROUNDS {
             let nodes = self.nodes(quad);
@@ -428,13 +456,13 @@ impl SeaRun<'_> {
         out
     }
 
-    fn solve(&mut self, echo: SeaEcho, periods: &[f64], tolerance: f64) -> Result<SeaResponse, ParamError> {
+    fn solve(&mut self, echo: SeaEcho, periods: &[f64], tolerance: f64, warm: Option<[f64; 2]>) -> Result<SeaResponse, ParamError> {
         let (floor, wb) = self.range;
         let (lo, hi) = self.spectrum.support();
         let mut quad = Quadrature::on_lattice(floor, wb, lo.max(floor), hi.min(wb));
         let spectrum = self.spectrum;
         refine(&mut quad, &mut |om| self.h2_nd(om) * spectrum.density(om), tolerance);
-        let b = self.solve_beta(&mut quad, tolerance);
+        let b = self.solve_beta(&mut quad, tolerance, warm);
         let (moments, spec) = self.moments(&quad, b.beta, hi);
         let (m_d, m_nd, accuracy) = moments;
         let duration = echo.duration;
