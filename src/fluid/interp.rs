@@ -79,7 +79,7 @@
 
 mod panels;
 
-pub use panels::{PanelFit, MAX_BISECTIONS, PANEL_MAX_SOLVES, PANEL_WIDTH};
+pub use panels::{PanelFit, MAX_BISECTIONS, NOISE_FLOOR, PANEL_MAX_SOLVES, PANEL_WIDTH};
 
 use super::{propagating_outer, FluidProblem, FluidSolution, GapFlow};
 use crate::waves;
@@ -135,6 +135,9 @@ pub struct FrequencyFit {
     pub converged: bool,
     /// Number of checks that failed (each added samples).
     pub failed_checks: usize,
+    /// The last check's largest deviation over its tolerance (≤ 1: passed;
+    /// NaN: no check ran).
+    pub worst: f64,
 }
 
 /// The check points of round r: Chebyshev points of the first kind, the
@@ -354,7 +357,7 @@ impl FrequencyFit {
             xs.push(x);
         };
         let first = waves::chebyshev_lobatto(xa, xb, opts.first_degree.max(1));
-        let mut fit = FrequencyFit { support: Vec::new(), depth: h, gravity: g, nodes: Vec::new(), converged: false, failed_checks: 0 };
+        let mut fit = FrequencyFit { support: Vec::new(), depth: h, gravity: g, nodes: Vec::new(), converged: false, failed_checks: 0, worst: f64::NAN };
         if first.len() > opts.max_solves {
             return fit;
         }
@@ -414,6 +417,7 @@ impl FrequencyFit {
                 }
             }
             let worst = worst2.sqrt();
+            fit.worst = worst;
             if worst <= 1.0 {
                 match pole_free(&fit.support, xa.min(xb), xa.max(xb)) {
                     None => {

@@ -9,11 +9,17 @@
 //! [`PANEL_MAX_SOLVES`] exact solves), and a panel whose check fails is
 //! bisected, at most [`MAX_BISECTIONS`] times. A panel still failing then
 //! keeps its last fit and is reported (`converged` false): the caller
-//! solves there exactly ([`PanelFit::panel_converged`]).
+//! solves there exactly ([`PanelFit::panel_converged`]). A panel whose
+//! last check missed by less than [`NOISE_FLOOR`] times its tolerance is
+//! not bisected: it sits at the solver's own noise floor (the Galerkin gap
+//! flows' period-to-period jitter below about 1.3 s on the base case),
+//! which no narrower panel gets under (measured on the sea's range of the
+//! base case: the four quarter panels of [1.33, 0.58] s missed by 0.6-14x
+//! after the halves' 1.4x and 2.2x, 173 exact solves for no fit).
 //!
 //! Every quantity is linear in the node solutions within a panel, as for
 //! one fit: [`PanelFit::weights`] gives the panel and its coefficients.
-//! The cost is bounded: at most `panels × 2^MAX_BISECTIONS ×
+//! The cost is bounded: at most `panels × (2^(MAX_BISECTIONS+1) - 1) ×
 //! PANEL_MAX_SOLVES` exact solves (measured in tests/interp.rs).
 
 use super::{combine, log_k, FrequencyFit, InterpOptions};
@@ -26,12 +32,17 @@ pub const PANEL_WIDTH: f64 = 2.0;
 pub const MAX_BISECTIONS: usize = 2;
 /// Most exact solves of one panel's fit.
 pub const PANEL_MAX_SOLVES: usize = 45;
+/// A failed check that missed by less than this factor of its tolerance
+/// is the solver's noise floor: the panel is not bisected.
+pub const NOISE_FLOOR: f64 = 10.0;
 
 /// Checked rational fits on adjacent panels of one frequency range.
 #[derive(Clone, Debug)]
 pub struct PanelFit {
     /// Panels ascending in σ: (σ_lo, σ_hi, fit).
     panels: Vec<(f64, f64, FrequencyFit)>,
+    /// Exact solves made, those of bisected panels' discarded fits included.
+    spent: usize,
 }
 
 impl PanelFit {
@@ -48,10 +59,13 @@ impl PanelFit {
         // Depth-first, left to right: the panels come out ascending.
         let mut stack: Vec<(f64, f64, usize)> = (0..count).rev().map(|i| (edge(i), edge(i + 1), 0)).collect();
         let mut panels = Vec::new();
+        let mut spent = 0;
         while let Some((x0, x1, depth)) = stack.pop() {
             let (w0, w1) = (omega(x0), omega(x1));
             let fit = FrequencyFit::new(problem, w0, w1, &opts, &|_| {});
-            if fit.converged || depth >= MAX_BISECTIONS {
+            spent += fit.solves();
+            let at_noise_floor = fit.worst > 1.0 && fit.worst < NOISE_FLOOR;
+            if fit.converged || depth >= MAX_BISECTIONS || at_noise_floor {
                 panels.push((w0, w1, fit));
             } else {
                 let mid = 0.5 * (x0 + x1);
@@ -59,12 +73,12 @@ impl PanelFit {
                 stack.push((x0, mid, depth + 1));
             }
         }
-        PanelFit { panels }
+        PanelFit { panels, spent }
     }
 
-    /// Exact solves of every panel's fit.
+    /// Exact solves the fit made (bisected panels' discarded fits included).
     pub fn solves(&self) -> usize {
-        self.panels.iter().map(|p| p.2.solves()).sum()
+        self.spent
     }
 
     /// Number of panels.
