@@ -77,8 +77,11 @@ impl FluidMethod {
     }
 }
 
-/// What the fluid problem depends on.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What the fluid problem depends on. Two geometries are equal when their
+/// fluid problems are: `modes` counts only under plain matching (the
+/// Galerkin solver does not read N), so every cache keyed by a geometry
+/// ignores N under Galerkin.
+#[derive(Clone, Copy, Debug)]
 pub struct Geometry {
     /// Water depth h (m).
     pub depth: f64,
@@ -92,6 +95,13 @@ pub struct Geometry {
     pub modes: usize,
     /// Fluid solver.
     pub method: FluidMethod,
+}
+
+impl PartialEq for Geometry {
+    fn eq(&self, other: &Self) -> bool {
+        let same_modes = self.modes == other.modes || matches!(self.method, FluidMethod::Galerkin { .. });
+        self.depth == other.depth && self.draft == other.draft && self.half_width == other.half_width && self.gravity == other.gravity && self.method == other.method && same_modes
+    }
 }
 
 impl Geometry {

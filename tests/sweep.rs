@@ -107,12 +107,19 @@ fn solver_caches_are_its_own_and_match_the_pure_solve() {
     for (a, b) in fresh.fluid(&base, &periods).unwrap().iter().zip(&cached) {
         same(a, b);
     }
-    // N is part of the key: the solution reports the geometry it was asked for.
+    // N is no part of a Galerkin key (the solver does not read it): the
+    // cached problem serves it, and equals a pure solve at that N.
     let other_n = Geometry { modes: base.modes + 5, ..base };
     let f = s.fluid(&other_n, &periods).unwrap()[0].clone();
-    assert_eq!(s.problems_built(), 4);
+    assert_eq!(s.problems_built(), 3);
     assert_eq!(f.geometry, other_n);
     same(&f, &fluid::solve(&other_n, periods[0]));
+    // Under plain matching N is the truncation: a new problem.
+    let plain = Geometry { method: FluidMethod::Plain, ..base };
+    s.fluid(&plain, &periods).unwrap();
+    let built = s.problems_built();
+    s.fluid(&Geometry { modes: plain.modes + 5, ..plain }, &periods).unwrap();
+    assert_eq!(s.problems_built(), built + 1);
 }
 
 /// A lean Galerkin solution (the sweep's cache holds its gap flow with
@@ -198,4 +205,27 @@ fn long_sweeps_on_fine_grids_build_tables_on_the_fly_with_the_same_curve() {
     }
     eprintln!("on the fly vs cached tables: worst relative difference {worst:e}");
     assert!(worst <= 1e-9, "on-the-fly tables differ from cached ones by {worst:e}");
+}
+
+#[test]
+fn under_galerkin_n_is_no_part_of_the_fluid_cache_key_and_under_plain_it_is() {
+    // The Galerkin solver does not read N: a curve at another N must hit
+    // the fluid cache and give the same numbers as a fresh solve at that N;
+    // under plain matching N is the truncation and re-solves every period.
+    let (g, d, p) = Inputs::default().resolve().unwrap();
+    let mut s = Solver::new();
+    s.curve(&g, &d, &p).unwrap();
+    let solves = s.fluid_solves;
+    let other = tlp_surge::params::Geometry { modes: g.modes + 7, ..g };
+    let cached = s.curve(&other, &d, &p).unwrap();
+    assert_eq!(s.fluid_solves, solves, "a Galerkin N change solved the fluid problem");
+    let fresh = curve(&other, &d, &p).unwrap();
+    let worst = cached.iter().zip(&fresh).map(|(a, b)| (a.response.unwrap() - b.response.unwrap()).abs() / b.response.unwrap()).fold(0.0f64, f64::max);
+    eprintln!("Galerkin N {} -> {}: cached vs fresh |S|/A differ by {worst:e}", g.modes, other.modes);
+    assert!(worst < 1e-12, "{worst:e}");
+    let plain = tlp_surge::params::Geometry { method: tlp_surge::params::FluidMethod::Plain, ..g };
+    s.curve(&plain, &d, &p).unwrap();
+    let before = s.fluid_solves;
+    s.curve(&tlp_surge::params::Geometry { modes: plain.modes + 1, ..plain }, &d, &p).unwrap();
+    assert_eq!(s.fluid_solves - before, p.len() as u64, "a plain N change re-solves every period");
 }

@@ -158,9 +158,9 @@ export function toInputs(s) {
     inp.material = s.material;
   }
   inp.method = s.method || FIELDS.method.default;
-  // N is plain matching's truncation; the converged solver does not read
-  // it, so it is not sent (a modes move then solves no fluid problem).
-  if (inp.method === 'plain') inp.modes = s.modes;
+  // N is plain matching's truncation; the converged solver's caches ignore
+  // it (a modes move under Galerkin solves no fluid problem).
+  inp.modes = s.modes;
   return inp;
 }
 

@@ -99,7 +99,9 @@ impl Cache {
 fn sea_table_key(g: &Geometry, d: &Dynamics) -> String {
     use std::hash::{Hash, Hasher};
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    format!("{g:?}|{:?}", d.inset.to_bits()).hash(&mut h);
+    // N is no part of a Galerkin geometry's fluid problem (Geometry's `==`).
+    let modes = if matches!(g.method, FluidMethod::Plain) { g.modes } else { 0 };
+    format!("{:?}|{modes}|{:?}", Geometry { modes: 0, ..*g }, d.inset.to_bits()).hash(&mut h);
     format!("{:016x}", h.finish())
 }
 

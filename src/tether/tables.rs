@@ -48,33 +48,9 @@ impl PreparedTethers {
 /// Σ c_j tables[j] (every table field is linear in the gap flow).
 pub fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> PreparedTethers {
     let mix = |pick: &dyn Fn(&PreparedTethers) -> &PreparedFlow| -> PreparedFlow {
-        let first = pick(&tables[w[0].0]);
-        let zero = num_complex::Complex64::new(0.0, 0.0);
-        let mut out = PreparedFlow {
-            low: vec![zero; first.low.len()],
-            nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
-            tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
-            tail_bottom: [zero; TAIL_TERMS],
-            tail_top: [zero; TAIL_TERMS],
-            first_tail_lambda2: first.first_tail_lambda2,
-        };
+        let mut out = zeros_like(pick(&tables[w[0].0]));
         for &(j, c) in w {
-            let f = pick(&tables[j]);
-            for (o, v) in out.low.iter_mut().zip(&f.low) {
-                *o += v * c;
-            }
-            for r in 0..2 {
-                for (o, v) in out.nodes[r].iter_mut().zip(&f.nodes[r]) {
-                    *o += v * c;
-                }
-                for (o, v) in out.tail_nodes[r].iter_mut().zip(&f.tail_nodes[r]) {
-                    *o += v * c;
-                }
-            }
-            for p in 0..TAIL_TERMS {
-                out.tail_bottom[p] += f.tail_bottom[p] * c;
-                out.tail_top[p] += f.tail_top[p] * c;
-            }
+            accumulate(&mut out, pick(&tables[j]), num_complex::Complex64::new(c, 0.0));
         }
         out
     };
@@ -86,33 +62,10 @@ pub fn combine_tables(tables: &[PreparedTethers], w: &[(usize, f64)]) -> Prepare
 
 /// Σ_i c_i tables[i] with complex c_i (zero terms skipped).
 pub fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> PreparedFlow {
-    let first = &tables[0];
-    let zero = num_complex::Complex64::new(0.0, 0.0);
-    let mut out = PreparedFlow {
-        low: vec![zero; first.low.len()],
-        nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
-        tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
-        tail_bottom: [zero; TAIL_TERMS],
-        tail_top: [zero; TAIL_TERMS],
-        first_tail_lambda2: first.first_tail_lambda2,
-    };
+    let mut out = zeros_like(&tables[0]);
     for (f, &w) in tables.iter().zip(c) {
-        if w == zero {
-            continue;
-        }
-        for (o, v) in out.low.iter_mut().zip(&f.low) {
-            *o += v * w;
-        }
-        for (src, dst) in [(&f.nodes, &mut out.nodes), (&f.tail_nodes, &mut out.tail_nodes)] {
-            let [dr, di] = dst;
-            for (((r, i), x), y) in dr.iter_mut().zip(di.iter_mut()).zip(&src[0]).zip(&src[1]) {
-                *r += w.re * x - w.im * y;
-                *i += w.re * y + w.im * x;
-            }
-        }
-        for p in 0..TAIL_TERMS {
-            out.tail_bottom[p] += f.tail_bottom[p] * w;
-            out.tail_top[p] += f.tail_top[p] * w;
+        if w != num_complex::Complex64::new(0.0, 0.0) {
+            accumulate(&mut out, f, w);
         }
     }
     out
@@ -121,22 +74,50 @@ pub fn mix_flows(tables: &[PreparedFlow], c: &[num_complex::Complex64]) -> Prepa
 /// a + sign·b for tables on the same grid (sign ±1).
 pub fn add_flows(a: &PreparedFlow, b: &PreparedFlow, sign: f64) -> PreparedFlow {
     let mut out = a.clone();
-    for (o, v) in out.low.iter_mut().zip(&b.low) {
-        *o += v * sign;
+    accumulate(&mut out, b, num_complex::Complex64::new(sign, 0.0));
+    out
+}
+
+/// A table of zeros shaped like `first`.
+fn zeros_like(first: &PreparedFlow) -> PreparedFlow {
+    let zero = num_complex::Complex64::new(0.0, 0.0);
+    PreparedFlow {
+        low: vec![zero; first.low.len()],
+        nodes: [vec![0.0; first.nodes[0].len()], vec![0.0; first.nodes[1].len()]],
+        tail_nodes: [vec![0.0; first.tail_nodes[0].len()], vec![0.0; first.tail_nodes[1].len()]],
+        tail_bottom: [zero; TAIL_TERMS],
+        tail_top: [zero; TAIL_TERMS],
+        first_tail_lambda2: first.first_tail_lambda2,
     }
-    for r in 0..2 {
-        for (o, v) in out.nodes[r].iter_mut().zip(&b.nodes[r]) {
-            *o += v * sign;
-        }
-        for (o, v) in out.tail_nodes[r].iter_mut().zip(&b.tail_nodes[r]) {
-            *o += v * sign;
+}
+
+/// out += w·f, the one arithmetic of the tables (the node arrays hold the
+/// real and imaginary parts apart; a real w scales each alone).
+fn accumulate(out: &mut PreparedFlow, f: &PreparedFlow, w: num_complex::Complex64) {
+    let scale = |v: num_complex::Complex64| if w.im == 0.0 { v * w.re } else { v * w };
+    for (o, v) in out.low.iter_mut().zip(&f.low) {
+        *o += scale(*v);
+    }
+    for (src, dst) in [(&f.nodes, &mut out.nodes), (&f.tail_nodes, &mut out.tail_nodes)] {
+        let [dr, di] = dst;
+        if w.im == 0.0 {
+            for (o, x) in dr.iter_mut().zip(&src[0]) {
+                *o += w.re * x;
+            }
+            for (o, y) in di.iter_mut().zip(&src[1]) {
+                *o += w.re * y;
+            }
+        } else {
+            for (((r, i), x), y) in dr.iter_mut().zip(di.iter_mut()).zip(&src[0]).zip(&src[1]) {
+                *r += w.re * x - w.im * y;
+                *i += w.re * y + w.im * x;
+            }
         }
     }
     for p in 0..TAIL_TERMS {
-        out.tail_bottom[p] += b.tail_bottom[p] * sign;
-        out.tail_top[p] += b.tail_top[p] * sign;
+        out.tail_bottom[p] += scale(f.tail_bottom[p]);
+        out.tail_top[p] += scale(f.tail_top[p]);
     }
-    out
 }
 
 /// -t (bitwise: tabulation is linear and rounding is symmetric).
