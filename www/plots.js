@@ -78,7 +78,13 @@ const fmtLegend = (u, v) => (v == null ? '—' : (+v.toPrecision(6)).toString())
 // stacked layout, ≤ 900 px) a box under 600 px wide (a phone) puts its
 // legend below the plot, so the plot keeps the screen's width.
 const NARROW = '(max-width: 900px)';
-const legendWidth = (plotEl) => (matchMedia(NARROW).matches && plotEl.getBoundingClientRect().width < 600 ? 0 : Number(plotEl.dataset.legend || 0));
+// The side legend's width (px): the plot's data-legend, widened in the
+// projector layout for its larger type (17 px bold against 12.5 px), so
+// the longest entry ("sea state, Rd = β/ω: value") stays on one line.
+const PROJECTOR_LEGEND_SCALE = 1.4;
+const legendWidth = (plotEl) => (matchMedia(NARROW).matches && plotEl.getBoundingClientRect().width < 600
+  ? 0
+  : Math.round(Number(plotEl.dataset.legend || 0) * (app.projector ? PROJECTOR_LEGEND_SCALE : 1)));
 // The height kept for a legend below the plot: three rows on a narrow screen.
 const legendBelow = () => (matchMedia(NARROW).matches ? 72 : 40);
 function size(box) {
@@ -225,20 +231,24 @@ function redrawPlots(rebuild) {
     }
   }
   drawProfile(rebuild);
+  // The pin list changes with the pins only (the shape holds their labels).
+  if (rebuild || shape !== app.plotShape) updatePinList();
   app.plotShape = shape;
   debug.redraws += 1;
   updateNotes();
-  updatePinList();
 }
 
+// The profile plot is redrawn when its profile changes (a new curve keeps
+// the previous profile until its own arrives: nothing to draw then).
 function drawProfile(rebuild) {
-  const pd = profileData();
+  const source = app.current && app.current.profile;
   if (rebuild && app.plots.profile) {
     app.plots.profile.destroy();
     app.plots.profile = null;
   }
-  if (!app.plots.profile) app.plots.profile = makeProfilePlot($('#plot-profile'), pd);
-  else app.plots.profile.setData(pd);
+  if (!app.plots.profile) app.plots.profile = makeProfilePlot($('#plot-profile'), profileData());
+  else if (app.plots.profile.tlpSource !== source) app.plots.profile.setData(profileData());
+  app.plots.profile.tlpSource = source;
 }
 
 /** Redraws the profile plot and its caption only (the profile arrives after its curve). */
