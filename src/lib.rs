@@ -13,6 +13,7 @@ pub mod fixed_point;
 pub mod fluid;
 pub mod inputs;
 pub mod monolithic;
+pub mod nonlinear;
 pub mod params;
 pub mod platform;
 pub mod sea;

@@ -215,7 +215,7 @@ pub fn wanted_modes(entry: &SpectralEntry, inset: f64) -> usize {
 
 /// The panel and weights of ω when the fit holds there (its panel passed
 /// its check and the Lebesgue sum is below the bound), else None.
-fn interpolation(entry: &SpectralEntry, omega: f64) -> Option<(usize, Vec<(usize, f64)>)> {
+pub(crate) fn interpolation(entry: &SpectralEntry, omega: f64) -> Option<(usize, Vec<(usize, f64)>)> {
     if !entry.fit.covers(omega) {
         return None;
     }

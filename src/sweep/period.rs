@@ -138,7 +138,7 @@ impl Solver {
     /// off the sweep, one period solved from scratch, the cache left intact.
     /// An interpolated period's fluid is solved exactly (its near field needs
     /// the solver's outer amplitudes).
-    pub(super) fn solution_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64) -> Result<(FluidSolution, PointResponse), ParamError> {
+    pub(crate) fn solution_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64) -> Result<(FluidSolution, PointResponse), ParamError> {
         geometry.validate()?;
         dynamics.validate(geometry)?;
         validate_periods(periods)?;

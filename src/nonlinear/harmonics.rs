@@ -1,0 +1,168 @@
+//! Fourier coefficients of the quadratic drag |V|V and of its derivative
+//! 2|V| for one periodic relative velocity with odd harmonics only.
+//!
+//! Conventions: θ = σt; `V(θ) = Σ_h Re(v_h e^{-i n_h θ})`, n_h = 2h + 1 (m/s).
+//! The n-th coefficient of a T-periodic f is `f_n = (2/T)∫_0^T f e^{inσt} dt`,
+//! so `f(t) = Σ_{n>0} Re(f_n e^{-inσt})` (+ the mean f_0/2 for even n).
+//! V is half-wave antisymmetric, V(θ + π) = −V(θ), so |V|V is too (odd
+//! harmonics) and |V| is half-wave symmetric (even harmonics); both
+//! integrals run over [0, π]: `(|V|V)_n = (2/π)∫_0^π |V|V e^{inθ} dθ`
+//! (n odd) and `c_k = (2/π)∫_0^π |V| e^{ikθ} dθ` (k even), the complex
+//! coefficients of 2|V| = Σ_{k∈ℤ} c_k e^{-ikθ}, c_{-k} = conj(c_k).
+//!
+//! Quadrature ([`drag_coefficients`]): |V|V has a kink at every zero of V,
+//! so its harmonics fall only like n⁻³ and equally spaced samples alias
+//! them with an error of order M⁻³ ([`drag_coefficients_sampled`], the
+//! tests' reference). Here the zeros of V in [0, π) are bracketed on
+//! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
+//! Newton; between two zeros the integrand ±V² e^{inθ} is a trig polynomial
+//! of degree ≤ 3K, integrated by 10-point Gauss–Legendre on sub-intervals
+//! over which its highest harmonic turns by at most 4 rad (relative error
+//! ≤ 1e-13 per sub-interval). Two zeros closer than the sample spacing
+//! (a near-tangency of V) may be missed; the integrand's error there is of
+//! the order of the cube of their distance. Failure modes: none (V ≡ 0
+//! gives zero coefficients).
+
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+
+/// Samples per harmonic of the zero bracketing (see the module header).
+pub const SAMPLES_PER_HARMONIC: usize = 8;
+
+/// 10-point Gauss–Legendre on [-1, 1].
+fn gauss10() -> &'static (Vec<f64>, Vec<f64>) {
+    static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| crate::tether::gauss_legendre(10))
+}
+
+/// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
+fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
+    let (mut f, mut df) = (0.0, 0.0);
+    for (h, c) in v.iter().enumerate() {
+        let n = (2 * h + 1) as f64;
+        let (s, co) = (n * theta).sin_cos();
+        f += c.re * co + c.im * s;
+        df += n * (c.im * co - c.re * s);
+    }
+    (f, df)
+}
+
+/// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0): Newton steps
+/// kept inside the shrinking bracket, bisection when one leaves it.
+fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64) -> f64 {
+    let f_lo = velocity(v, lo).0;
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..60 {
+        let (f, df) = velocity(v, x);
+        if f == 0.0 {
+            return x;
+        }
+        if (f < 0.0) == (f_lo < 0.0) {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = x - f / df;
+        let next = if df != 0.0 && step > lo && step < hi { step } else { 0.5 * (lo + hi) };
+        if (next - x).abs() <= 1e-15 * (1.0 + x.abs()) || hi - lo <= 1e-15 {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+/// The points where V changes sign in (0, π), ascending.
+pub fn sign_changes(v: &[C64]) -> Vec<f64> {
+    let k = 2 * v.len() - 1;
+    let m = SAMPLES_PER_HARMONIC * k + 16;
+    let mut zeros = Vec::new();
+    let mut prev = velocity(v, 0.0).0;
+    for i in 1..=m {
+        let th = PI * i as f64 / m as f64;
+        let cur = velocity(v, th).0;
+        if i < m && cur == 0.0 {
+            zeros.push(th);
+        } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
+            zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
+        }
+        if cur != 0.0 {
+            prev = cur;
+        }
+    }
+    zeros
+}
+
+/// Adds `weight`·(|V|V e^{inθ}, |V| e^{ikθ}) at θ to the sums (n odd up to
+/// 2·force.len() − 1, k even from 0 up to 2(slope.len() − 1)).
+#[inline]
+fn accumulate(v: &[C64], theta: f64, weight: f64, force: &mut [C64], slope: &mut [C64]) {
+    let w1 = C64::from_polar(1.0, theta);
+    let w2 = w1 * w1;
+    let mut p = w1;
+    let mut val = 0.0;
+    let mut odd = [C64::new(0.0, 0.0); 64];
+    for (h, c) in v.iter().enumerate() {
+        odd[h] = p;
+        val += c.re * p.re + c.im * p.im;
+        p *= w2;
+    }
+    let a = val.abs() * weight;
+    let av = a * val;
+    for (h, f) in force.iter_mut().enumerate() {
+        *f += odd[h] * av;
+    }
+    let mut q = C64::new(1.0, 0.0);
+    for s in slope.iter_mut() {
+        *s += q * a;
+        q *= w2;
+    }
+}
+
+/// The coefficients (|V|V)_n, n = 1, 3, …, 2·force.len() − 1, into `force`
+/// and c_k of 2|V|, k = 0, 2, …, 2(slope.len() − 1), into `slope`, by the
+/// exact quadrature between the zeros of V (module header). `v` holds at
+/// most 32 harmonics, `force.len()` ≤ `v.len()`.
+pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
+    drag_coefficients_refined(v, force, slope, 1);
+}
+
+/// [`drag_coefficients`] with `refine` times more Gauss sub-intervals (the
+/// tests' check that the quadrature is converged).
+pub fn drag_coefficients_refined(v: &[C64], force: &mut [C64], slope: &mut [C64], refine: usize) {
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
+    let k = (2 * v.len() - 1).max(2 * force.len() - 1);
+    let top = (k + 2 * (slope.len().max(1) - 1)).max(3 * (2 * v.len() - 1)) as f64;
+    let (x, w) = gauss10();
+    let mut ends = vec![0.0];
+    ends.extend(sign_changes(v));
+    ends.push(PI);
+    for piece in ends.windows(2) {
+        let (lo, hi) = (piece[0], piece[1]);
+        if hi <= lo {
+            continue;
+        }
+        let subs = ((hi - lo) * top / 4.0).ceil().max(1.0) as usize * refine.max(1);
+        let h = (hi - lo) / subs as f64;
+        for i in 0..subs {
+            let mid = lo + (i as f64 + 0.5) * h;
+            for (xg, wg) in x.iter().zip(w) {
+                accumulate(v, mid + 0.5 * h * xg, 0.5 * h * wg, force, slope);
+            }
+        }
+    }
+    let scale = 2.0 / PI;
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c *= scale);
+}
+
+/// Reference of [`drag_coefficients`]: the same coefficients from `m`
+/// equally spaced samples of [0, π) (aliasing error of order m⁻³).
+pub fn drag_coefficients_sampled(v: &[C64], force: &mut [C64], slope: &mut [C64], m: usize) {
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
+    let w = PI / m as f64;
+    for i in 0..m {
+        accumulate(v, (i as f64 + 0.5) * w, w, force, slope);
+    }
+    let scale = 2.0 / PI;
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c *= scale);
+}

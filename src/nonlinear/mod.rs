@@ -1,0 +1,297 @@
+//! The exact quadratic drag: the periodic steady state of the coupled
+//! platform and tethers with the Morison drag ½ρw D Cd |V|V kept quadratic,
+//! by harmonic balance over the odd harmonics n = 1, 3, …, K (docs/model.md
+//! §13), beside the paper's Lorentz linearisation.
+//!
+//! Conventions as in [`crate::platform`] and [`crate::tether`]: e^{-inσt}
+//! per harmonic, S_n the platform's surge harmonic (m), V = U + iω_n Z the
+//! relative velocity (m/s), s = z + h. Three answers per period
+//! ([`NonlinearPoint`]): (a) the Lorentz curve point (one Rd per tether);
+//! (b) the pointwise first-harmonic balance (K = 1: a drag coefficient
+//! (4/(3π))ρw D Cd |V_1(z)| along the tether); (c) the balance to K, with
+//! |S_1|(K) − |S_1|(K − 2) as its truncation estimate.
+//!
+//! The fluid at ω_n: n = 1 is the curve's own solution
+//! ([`Solver::solution_at`]); n ≥ 3 comes from the fluid planner's
+//! wide-range fit (the sea's, [`crate::fluid::FluidPlanner::spectral_fit`]
+//! over [ω_floor, ω_b], ω_b with k_b d = 24, [`crate::sea::fluid_cutoff`]),
+//! and where ω_n is past ω_b, or the fit does not hold there, from an exact
+//! solve at ω_n kept by the planner. The fluid solver itself has no upper
+//! frequency bound: past ω_b the waves no longer reach under the platform
+//! (e^{-k d} ≤ e^{-24}), but the surge radiation's gap flow and added mass
+//! still change with ω (measured: 4 % from ω_b to 8ω_b), so no
+//! high-frequency limit is substituted.
+//!
+//! The tether grid is the curve's ([`TetherGrid::for_inset`]) refined so
+//! that every harmonic's string wavenumber is resolved on every panel
+//! (|a_n| h ≤ 1) and at the ends ([`TetherGrid::refined`]).
+//!
+//! Failure modes: bad input → [`ParamError`] naming the field (as `tlp
+//! curve`), `harmonics` outside odd 1..=[`MAX_HARMONICS`]; a Lorentz point
+//! at a tether resonance or a harmonic whose undamped string is resonant:
+//! the answers are null with `status` saying so; a balance that does not
+//! converge says so (`converged: false`, its residual), never NaN.
+
+pub mod balance;
+pub mod harmonics;
+pub mod string;
+
+use crate::fluid::FluidSolution;
+use crate::params::{Dynamics, Geometry, ParamError};
+use crate::platform::{DynamicSetup, PointResponse};
+use crate::sweep::Solver;
+use crate::tether::TetherGrid;
+use balance::{Balance, BalanceProblem};
+use num_complex::Complex64 as C64;
+use serde::Serialize;
+use std::f64::consts::PI;
+use string::HarmonicOperator;
+
+/// Highest harmonic accepted.
+pub const MAX_HARMONICS: usize = 63;
+/// Default highest harmonic K.
+pub const DEFAULT_HARMONICS: usize = 15;
+/// Time samples of one period for the peaks.
+const PEAK_SAMPLES: usize = 720;
+
+/// Checks the highest harmonic K: odd, 1..=[`MAX_HARMONICS`].
+pub fn check_harmonics(k: usize) -> Result<(), ParamError> {
+    if k % 2 == 1 && k <= MAX_HARMONICS {
+        Ok(())
+    } else {
+        Err(ParamError { parameter: "harmonics", message: format!("{k} is out of range; valid range is odd 1 to {MAX_HARMONICS}") })
+    }
+}
+
+/// The paper's answer at one period.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct LorentzAnswer {
+    /// |S|/A.
+    pub surge_over_a: Option<f64>,
+    /// [Rd1, Rd2] (m).
+    pub rd: Option<[f64; 2]>,
+}
+
+/// The pointwise first-harmonic balance (K = 1).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct FirstHarmonicAnswer {
+    /// |S_1|/A.
+    pub surge_over_a: Option<f64>,
+    /// Newton steps.
+    pub iterations: usize,
+    /// Whether the residual met 1e-10.
+    pub converged: bool,
+}
+
+/// One surge harmonic S_n (m).
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct SurgeHarmonic {
+    /// n.
+    pub n: usize,
+    /// Re S_n (m).
+    pub re: f64,
+    /// Im S_n (m).
+    pub im: f64,
+}
+
+/// The harmonic balance to K.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct HarmonicBalanceAnswer {
+    /// |S_1|/A.
+    pub surge_over_a: Option<f64>,
+    /// S_n, n = 1, 3, …, K (m).
+    pub harmonics: Vec<SurgeHarmonic>,
+    /// max over t of |ζ(t)|/A.
+    pub peak_over_a: Option<f64>,
+    /// max over t of the drag force |½ρw D Cd |V|V| at the top and at mid-length of tether 1 (N/m).
+    pub drag_peak: Option<[f64; 2]>,
+    /// K.
+    pub harmonics_used: usize,
+    /// Newton steps.
+    pub iterations: usize,
+    /// ‖R‖/‖½ρw D Cd (|V|V)‖.
+    pub residual: Option<f64>,
+    /// Whether the residual met 1e-10.
+    pub converged: bool,
+    /// |S_1|(K) − |S_1|(K − 2), divided by A (null at K = 1).
+    pub truncation_estimate: Option<f64>,
+}
+
+/// One period of `tlp nonlinear`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct NonlinearPoint {
+    /// T (s).
+    pub period: f64,
+    /// "converged", "not_converged" or "tether_resonance".
+    pub status: &'static str,
+    /// (a) Lorentz.
+    pub lorentz: LorentzAnswer,
+    /// (b) K = 1.
+    pub first_harmonic: FirstHarmonicAnswer,
+    /// (c) K.
+    pub harmonic_balance: HarmonicBalanceAnswer,
+}
+
+/// `tlp nonlinear`'s JSON.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct NonlinearCurve {
+    /// Fluid method name.
+    pub method: &'static str,
+    /// K.
+    pub harmonics: usize,
+    /// One entry per period.
+    pub points: Vec<NonlinearPoint>,
+}
+
+/// One period's solved balance: the operators, the grid and the answers.
+pub struct PeriodBalance {
+    /// The Lorentz curve point.
+    pub lorentz: PointResponse,
+    /// The drag grid.
+    pub grid: TetherGrid,
+    /// One operator per odd harmonic up to K.
+    pub operators: Vec<HarmonicOperator>,
+    /// K = 1.
+    pub first: Balance,
+    /// K − 2 (None at K = 1).
+    pub lower: Option<Balance>,
+    /// K.
+    pub full: Balance,
+    /// The setup.
+    pub setup: DynamicSetup,
+}
+
+impl PeriodBalance {
+    /// κ = ½ρw D Cd.
+    pub fn kappa(&self) -> f64 {
+        0.5 * self.setup.dynamics.water_density * self.setup.dynamics.diameter * self.setup.dynamics.cd
+    }
+
+    /// V_n at height s of tether j for the balance `b` (per harmonic, m/s).
+    pub fn velocity_at(&self, b: &Balance, j: usize, s: f64) -> Vec<C64> {
+        let amp = self.setup.dynamics.amplitude;
+        self.operators.iter().zip(&b.loads).map(|(op, p)| op.state_at(&self.grid, j, s, p, amp).0).collect()
+    }
+}
+
+/// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
+pub fn synthesize(c: &[C64], theta: f64) -> f64 {
+    c.iter().enumerate().map(|(h, v)| (v * C64::from_polar(1.0, -((2 * h + 1) as f64) * theta)).re).sum()
+}
+
+/// max over one period of |Σ Re(c_n e^{-inθ})|.
+fn peak(c: &[C64]) -> f64 {
+    (0..PEAK_SAMPLES).map(|i| synthesize(c, 2.0 * PI * i as f64 / PEAK_SAMPLES as f64).abs()).fold(0.0, f64::max)
+}
+
+/// max over one period of κ V(t)² (the drag force's magnitude).
+fn drag_peak(kappa: f64, v: &[C64]) -> f64 {
+    kappa * peak(v).powi(2)
+}
+
+impl Solver {
+    /// The fluid solution at ω (rad/s) for a harmonic above the
+    /// fundamental (module header), with `modes` gap modes.
+    fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
+        let range = (crate::sea::fluid_floor(geometry.gravity), crate::sea::fluid_cutoff(geometry));
+        let (entry, fit_solves) = self.planner_mut().spectral_fit(geometry, range.0, range.1, &crate::sea::frequencies::fit_options(geometry));
+        let mut solves = fit_solves;
+        let mut f = match crate::sea::frequencies::interpolation(entry, omega) {
+            Some((p, w)) => crate::fluid::interp::combine(entry.fit.nodes(p), &w, 2.0 * PI / omega, omega),
+            None => entry.exact_at(omega, &mut solves).clone(),
+        };
+        self.fluid_solves += solves;
+        f.ensure_gap_modes(modes);
+        f
+    }
+
+    /// The balance at `period` to K = `harmonics` (after [`Solver::curve`]
+    /// on the same inputs, on the curve's Lorentz point there). `Ok(None)`
+    /// at a tether resonance (of the Lorentz point or of a harmonic).
+    pub fn balance_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize) -> Result<Option<PeriodBalance>, ParamError> {
+        check_harmonics(harmonics)?;
+        let (fluid, lorentz) = self.solution_at(geometry, dynamics, periods, period)?;
+        if !lorentz.rd.iter().all(|r| r.is_finite()) {
+            return Ok(None);
+        }
+        let setup = DynamicSetup::new(geometry, dynamics);
+        let modes = fluid.gap_modes();
+        let count = harmonics.div_ceil(2);
+        let mut fluids = vec![fluid];
+        for h in 1..count {
+            let omega = (2 * h + 1) as f64 * fluids[0].omega;
+            fluids.push(self.harmonic_fluid(geometry, omega, modes));
+        }
+        let mut grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        for (h, f) in fluids.iter().enumerate() {
+            for r in lorentz.rd {
+                let Ok(s) = crate::tether::StringResponse::new(&setup.tether, f.omega, r / (2 * h + 1) as f64, 0) else { return Ok(None) };
+                for a in [s.a, C64::new(0.0, 0.5 * s.a.norm())] {
+                    if !grid.resolves(a) {
+                        grid = grid.refined(a);
+                    }
+                }
+            }
+        }
+        let mut operators = Vec::with_capacity(count);
+        for (h, f) in fluids.iter().enumerate() {
+            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid) {
+                Ok(op) => operators.push(op),
+                Err(_) => return Ok(None),
+            }
+        }
+        let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
+        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(None));
+        let start = lower.as_ref().map(|b| {
+            let mut p = b.loads.clone();
+            p.push(vec![C64::new(0.0, 0.0); p[0].len()]);
+            p
+        });
+        let full = if count == 1 { first.clone() } else { BalanceProblem { harmonics: &operators, kappa }.solve(start) };
+        Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
+    }
+
+    /// `tlp nonlinear`: the three answers at every period.
+    pub fn nonlinear(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize) -> Result<NonlinearCurve, ParamError> {
+        check_harmonics(harmonics)?;
+        let curve = self.curve(geometry, dynamics, periods)?;
+        let amp = dynamics.amplitude;
+        let mut points = Vec::with_capacity(periods.len());
+        for (i, &t) in periods.iter().enumerate() {
+            let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
+            let Some(pb) = self.balance_at(geometry, dynamics, periods, t, harmonics)? else {
+                points.push(NonlinearPoint {
+                    period: t,
+                    status: "tether_resonance",
+                    lorentz,
+                    first_harmonic: FirstHarmonicAnswer { surge_over_a: None, iterations: 0, converged: false },
+                    harmonic_balance: HarmonicBalanceAnswer { surge_over_a: None, harmonics: vec![], peak_over_a: None, drag_peak: None, harmonics_used: harmonics, iterations: 0, residual: None, converged: false, truncation_estimate: None },
+                });
+                continue;
+            };
+            let b = &pb.full;
+            let top = pb.velocity_at(b, 0, pb.grid.length);
+            let mid = pb.velocity_at(b, 0, 0.5 * pb.grid.length);
+            let kappa = pb.kappa();
+            points.push(NonlinearPoint {
+                period: t,
+                status: if b.converged && pb.first.converged { "converged" } else { "not_converged" },
+                lorentz,
+                first_harmonic: FirstHarmonicAnswer { surge_over_a: Some(pb.first.surge[0].norm() / amp), iterations: pb.first.iterations, converged: pb.first.converged },
+                harmonic_balance: HarmonicBalanceAnswer {
+                    surge_over_a: Some(b.surge[0].norm() / amp),
+                    harmonics: b.surge.iter().enumerate().map(|(h, s)| SurgeHarmonic { n: 2 * h + 1, re: s.re, im: s.im }).collect(),
+                    peak_over_a: Some(peak(&b.surge) / amp),
+                    drag_peak: Some([drag_peak(kappa, &top), drag_peak(kappa, &mid)]),
+                    harmonics_used: harmonics,
+                    iterations: b.iterations,
+                    residual: Some(b.residual),
+                    converged: b.converged,
+                    truncation_estimate: pb.lower.as_ref().map(|l| (b.surge[0].norm() - l.surge[0].norm()) / amp),
+                },
+            });
+        }
+        Ok(NonlinearCurve { method: geometry.method.name(), harmonics, points })
+    }
+}

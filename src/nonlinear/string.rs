@@ -1,0 +1,239 @@
+//! One harmonic's linear problem: the tethers and the platform at ω_n = nσ
+//! under a given extra distributed load P_n(s) on each tether (N/m), the
+//! drag beyond the reference drag b_j V that the linear operator holds.
+//!
+//! Conventions as in [`crate::tether`]: e^{-iω_n t}, s = z + h ∈ [0, ℓ].
+//! Each tether's string carries the Morison inertia, the structural damping
+//! and the reference drag b_j = ρw D σ Rd_j (the Lorentz coefficient of the
+//! fundamental, N s/m² per m/s) at every harmonic, i.e. a
+//! [`StringResponse`] at rd = Rd_j σ/ω_n. P_n enters through the Dirichlet
+//! Green's function of `T* Z'' + (ω² m_e + iω c) Z = −P`,
+//! `K(s, s') = sinh(a s_<) sinh(a(ℓ − s_>)) / (a T* sinh aℓ)`
+//! (as exponentials with Re a ≥ 0 when Re(a)ℓ > 30), by product integration
+//! on the tether grid: on the panel holding the target the integral is
+//! split at the target and P taken from the panel's Lagrange interpolant
+//! (12-point Gauss on each side), elsewhere the panel's Gauss weights.
+//! The platform at ω_n: `(K* − ω²M − ρw F_rad) S_n = (ρw F_exc A + F^sc) δ_n1
+//! + Σ_j F_j`, `F_j = ∫ [f U + ρw D ω² ((π/4) D (Cm−1) + i rd) Z + P] ds`
+//! (the paper's coupling, docs/model.md §13). Everything is affine in P:
+//! `V_n = v_free + T_n P_n` at the nodes of both tethers ([`HarmonicOperator`]).
+//!
+//! Failure modes: an undamped string resonance at ω_n
+//! ([`TetherError::StringResonance`]).
+
+use crate::fluid::FluidSolution;
+use crate::platform::{DynamicSetup, TetherFlow};
+use crate::tether::{gauss_legendre, Deflection, StringResponse, TetherError, TetherGrid, GAUSS_ORDER};
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C64;
+
+/// The string Green's function of one tether at one frequency (m per N/m per m).
+#[derive(Clone, Copy, Debug)]
+pub struct GreenKernel {
+    a: C64,
+    length: f64,
+    /// 1/(a T* sinh aℓ) (sinh form) or 1/(2 a T* (1 − e^{-2aℓ})) (exponential form).
+    scale: C64,
+    sinh_form: bool,
+}
+
+impl GreenKernel {
+    /// The kernel of a string with wavenumber `a` (Re a ≥ 0), tension `pretension` (N), length ℓ (m).
+    pub fn new(a: C64, pretension: f64, length: f64) -> Self {
+        let sinh_form = a.re * length <= 30.0;
+        let scale = if sinh_form { 1.0 / (a * pretension * (a * length).sinh()) } else { 1.0 / (a * (2.0 * pretension) * (1.0 - (-2.0 * a * length).exp())) };
+        GreenKernel { a, length, scale, sinh_form }
+    }
+
+    /// K(s, s') (m per N/m, per m of load length).
+    #[inline]
+    pub fn at(&self, s: f64, sp: f64) -> C64 {
+        let (lo, hi) = if s < sp { (s, sp) } else { (sp, s) };
+        let (a, l) = (self.a, self.length);
+        if self.sinh_form {
+            (a * lo).sinh() * (a * (l - hi)).sinh() * self.scale
+        } else {
+            ((-a * (hi - lo)).exp() - (-a * (2.0 * l - hi - lo)).exp() - (-a * (lo + hi)).exp() + (-a * (2.0 * l - hi + lo)).exp()) * self.scale
+        }
+    }
+}
+
+/// The split-panel rule: Gauss nodes on [0, 1] and their weights.
+fn split_rule() -> &'static (Vec<f64>, Vec<f64>) {
+    static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| {
+        let (x, w) = gauss_legendre(12);
+        (x.iter().map(|v| 0.5 * (v + 1.0)).collect(), w.iter().map(|v| 0.5 * v).collect())
+    })
+}
+
+/// Lagrange basis of the panel's Gauss fractions at fraction `t`.
+fn lagrange(fractions: &[f64], t: f64) -> [f64; GAUSS_ORDER] {
+    let mut out = [1.0; GAUSS_ORDER];
+    for (r, o) in out.iter_mut().enumerate() {
+        for (k, &xk) in fractions.iter().enumerate() {
+            if k != r {
+                *o *= (t - xk) / (fractions[r] - xk);
+            }
+        }
+    }
+    out
+}
+
+/// Weights g_q with Z_P(s) = Σ_q g_q P_q on `grid` (module header).
+pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64]) {
+    let (x, w) = split_rule();
+    for (p, &(start, level)) in grid.panels.iter().enumerate() {
+        let len = grid.level_length[level];
+        let q0 = p * GAUSS_ORDER;
+        if s <= start || s >= start + len {
+            for q in q0..q0 + GAUSS_ORDER {
+                out[q] = kernel.at(s, grid.s[q]) * grid.weights[q];
+            }
+            continue;
+        }
+        out[q0..q0 + GAUSS_ORDER].iter_mut().for_each(|o| *o = C64::new(0.0, 0.0));
+        for (lo, hi) in [(start, s), (s, start + len)] {
+            for (xg, wg) in x.iter().zip(w) {
+                let t = lo + (hi - lo) * xg;
+                let k = kernel.at(s, t) * (wg * (hi - lo));
+                let basis = lagrange(&grid.fractions, (t - start) / len);
+                for (o, b) in out[q0..q0 + GAUSS_ORDER].iter_mut().zip(basis) {
+                    *o += k * b;
+                }
+            }
+        }
+    }
+}
+
+/// One tether's part of a harmonic (module header).
+#[derive(Clone, Debug)]
+pub struct TetherPart {
+    /// The string at ω_n with the reference drag.
+    pub string: StringResponse,
+    /// Its Green's function.
+    pub kernel: GreenKernel,
+    /// Flow modes per unit A (zero above n = 1) and per unit S_n (m/s).
+    pub flow: [Vec<C64>; 2],
+    /// Deflections of those flows (top 0 and top 1).
+    pub deflections: [Deflection; 2],
+    /// V at the nodes of each flow (m/s per unit A, per unit S_n).
+    pub velocity: [Vec<C64>; 2],
+    /// Reference drag b_j (N s/m² per m/s).
+    pub reference_drag: f64,
+}
+
+/// The affine map P_n → V_n, S_n of one harmonic at the nodes of both tethers.
+#[derive(Clone, Debug)]
+pub struct HarmonicOperator {
+    /// Harmonic number n (odd).
+    pub n: usize,
+    /// ω_n (rad/s).
+    pub omega: f64,
+    /// Both tethers.
+    pub tethers: [TetherPart; 2],
+    /// S_n at P = 0 (m).
+    pub surge_free: C64,
+    /// ∂S_n/∂P at the nodes of tether 1 then 2 (m per N/m).
+    pub surge_row: Vec<C64>,
+    /// V_n at P = 0, tether 1 then 2 (m/s).
+    pub velocity_free: Vec<C64>,
+    /// ∂V_n/∂P (2N × 2N).
+    pub transfer: DMatrix<C64>,
+}
+
+impl HarmonicOperator {
+    /// Builds harmonic `n` from its fluid solution (all the gap modes the
+    /// grid holds), the Lorentz Rd of the fundamental and the grid.
+    pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid) -> Result<Self, TetherError> {
+        let omega = fluid.omega;
+        let amp = setup.dynamics.amplitude;
+        let flow = TetherFlow::new(fluid, setup);
+        let nodes = grid.len();
+        let zero = C64::new(0.0, 0.0);
+        let one = C64::new(1.0, 0.0);
+        let mut parts = Vec::with_capacity(2);
+        let mut greens = Vec::with_capacity(2);
+        let (mut load_sc, mut load_rad) = (zero, zero);
+        let mut coupling = vec![zero; 2 * nodes];
+        for j in 0..2 {
+            let sc: Vec<C64> = if n == 1 { flow.scatter[j].clone() } else { vec![zero; flow.scatter[j].len()] };
+            let rad = flow.radiation[j].clone();
+            let string = StringResponse::new(&setup.tether, omega, rd[j] / n as f64, rad.len())?;
+            let d_sc = string.solve(&sc, zero);
+            let d_rad = string.solve(&rad, one);
+            load_sc += string.load(&sc, &d_sc);
+            load_rad += string.load(&rad, &d_rad);
+            let mut v_sc = vec![zero; nodes];
+            let mut v_rad = vec![zero; nodes];
+            string.relative_velocity_nodes(grid, &sc, &d_sc, |q, v| v_sc[q] = v);
+            string.relative_velocity_nodes(grid, &rad, &d_rad, |q, v| v_rad[q] = v);
+            let kernel = GreenKernel::new(string.a, setup.tether.pretension, string.length());
+            let mut g = DMatrix::from_element(nodes, nodes, zero);
+            let mut row = vec![zero; nodes];
+            for p in 0..nodes {
+                green_row(grid, &kernel, grid.s[p], &mut row);
+                for (q, r) in row.iter().enumerate() {
+                    g[(p, q)] = *r;
+                }
+            }
+            // ∂F_j/∂P_q = w_q + deflection_load Σ_p w_p G_pq.
+            let dl = string.deflection_load;
+            for q in 0..nodes {
+                let col: C64 = (0..nodes).map(|p| g[(p, q)] * grid.weights[p]).sum();
+                coupling[j * nodes + q] = dl * col + grid.weights[q];
+            }
+            let reference_drag = setup.dynamics.water_density * setup.dynamics.diameter * omega * string.rd;
+            parts.push(TetherPart { string, kernel, flow: [sc, rad], deflections: [d_sc, d_rad], velocity: [v_sc, v_rad], reference_drag });
+            greens.push(g);
+        }
+        let rho = setup.dynamics.water_density;
+        let denom = setup.surge_operator(fluid) - load_rad;
+        let surge_free = if n == 1 { (fluid.excitation * rho + load_sc) * amp / denom } else { zero };
+        let surge_row: Vec<C64> = coupling.iter().map(|c| c / denom).collect();
+        let iw = C64::new(0.0, omega);
+        let mut velocity_free = Vec::with_capacity(2 * nodes);
+        let mut transfer = DMatrix::from_element(2 * nodes, 2 * nodes, zero);
+        for (j, part) in parts.iter().enumerate() {
+            for p in 0..nodes {
+                velocity_free.push(part.velocity[0][p] * amp + part.velocity[1][p] * surge_free);
+                let vr = part.velocity[1][p];
+                for (c, sr) in surge_row.iter().enumerate() {
+                    transfer[(j * nodes + p, c)] = vr * sr;
+                }
+                for q in 0..nodes {
+                    transfer[(j * nodes + p, j * nodes + q)] += iw * greens[j][(p, q)];
+                }
+            }
+        }
+        let tethers = [parts.remove(0), parts.remove(0)];
+        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, transfer })
+    }
+
+    /// S_n for the extra loads `p` (tether 1 then 2, N/m).
+    pub fn surge(&self, p: &[C64]) -> C64 {
+        self.surge_free + self.surge_row.iter().zip(p).map(|(r, v)| r * v).sum::<C64>()
+    }
+
+    /// V_n (m/s) and Z_n (m) at height `s` of tether `j` for the extra loads
+    /// `p` on `grid` (any s in [0, ℓ], not only nodes).
+    pub fn state_at(&self, grid: &TetherGrid, j: usize, s: f64, p: &[C64], amplitude: f64) -> (C64, C64) {
+        let part = &self.tethers[j];
+        let surge = self.surge(p);
+        let nodes = grid.len();
+        let [d_sc, d_rad] = &part.deflections;
+        let defl = Deflection {
+            alpha: d_sc.alpha.iter().zip(&d_rad.alpha).map(|(x, y)| x * amplitude + y * surge).collect(),
+            top: surge,
+            zp_bottom: d_sc.zp_bottom * amplitude + d_rad.zp_bottom * surge,
+            zp_top: d_sc.zp_top * amplitude + d_rad.zp_top * surge,
+        };
+        let l = part.string.length();
+        let u: C64 = part.flow[0].iter().zip(&part.flow[1]).enumerate().map(|(m, (a, b))| (a * amplitude + b * surge) * (crate::waves::gap_wavenumber(m, l) * s).cos()).sum();
+        let mut row = vec![C64::new(0.0, 0.0); nodes];
+        green_row(grid, &part.kernel, s, &mut row);
+        let zp: C64 = row.iter().zip(&p[j * nodes..(j + 1) * nodes]).map(|(g, v)| g * v).sum();
+        let z = part.string.deflection_at(&defl, s) + zp;
+        (u + C64::new(0.0, self.omega) * z, z)
+    }
+}
