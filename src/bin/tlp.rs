@@ -19,6 +19,8 @@ USAGE:
   tlp curve [FLAGS] (--periods T1,T2,... | --period-min S --period-max S --points N) [--format json|csv]
   tlp hydro [GEOMETRY FLAGS] [--modes N] [--water-density KG_M3] (periods as above) [--format json|csv]
   tlp field --period T [every curve flag] [--x LIST] [--z LIST]
+  tlp nonlinear [every curve flag] (periods as above) [--harmonics K] [--format json|csv]
+  tlp nonlinear [every curve flag] --period T --series [--harmonics K]
   tlp sea --hs M --tp S [--gamma X] [--duration S] [every curve flag except --amplitude and the periods] [--format json|csv]
   tlp fields   (the input fields, the sea group included, as JSON: name, flag, unit, range, default, help)
   tlp --help
@@ -50,6 +52,19 @@ FIELD (the page's animated scene at one period; JSON only):
     tether1/2 = deflections at x = -b+eps, b-eps (zero at the anchor, S at the top), surge = S, all m;
     no_drag: S without tether loads, tethers as strings at Rd = 0 moved by that S; null where a
     tether string resonance leaves no bounded answer (status says so).
+
+NONLINEAR (the exact quadratic drag by harmonic balance beside the paper's Lorentz drag, docs/model.md §13):
+  --harmonics K        highest odd harmonic of the balance, odd 1 to 63  [15]
+  --period T --series  one period of zeta(t), the drag force at the top, mid-length and anchor of tether 1,
+                       and V at tether 1's nodes, exact and Lorentz (JSON only)
+  nonlinear JSON: {\"method\",\"harmonics\",\"points\":[{\"period\",\"status\",\"lorentz\":{\"surge_over_a\",\"rd\":[Rd1,Rd2]},
+    \"first_harmonic\":{\"surge_over_a\",\"iterations\",\"converged\"},\"harmonic_balance\":{\"surge_over_a\",
+    \"harmonics\":[{\"n\",\"re\",\"im\"}],\"peak_over_a\",\"drag_peak\":[top,mid],\"harmonics_used\",\"iterations\",
+    \"residual\",\"converged\",\"truncation_estimate\"}}]}
+    surge_over_a = |S_1|/A; harmonics: S_n in m (time factor e^{-i n sigma t}); peak_over_a = max_t |zeta(t)|/A;
+    drag_peak in N/m (tether 1); truncation_estimate = (|S_1|(K) - |S_1|(K-2))/A; csv: one row per period.
+  series JSON: {\"period\",\"harmonics_used\",\"converged\",\"t\",\"surge_exact\",\"surge_lorentz\",
+    \"drag\":[{\"z\",\"exact\",\"lorentz\"}],\"nodes\":{\"z\",\"exact\",\"lorentz\"}}  (s, m, N/m, m/s)
 
 SEA OUTPUT (tlp sea; the sea-state flags are under SEA above):
   sea JSON: {\"method\",\"sea\":{\"hs\",\"tp\",\"gamma\",\"m0\",\"duration\"},\"surge\":{\"m0\",\"m2\",\"significant_amplitude\",\"tz\",\"mpm\"},
@@ -120,6 +135,7 @@ enum Command {
     Hydro,
     Field,
     Sea,
+    Nonlinear,
 }
 
 /// The flags of `tlp field` and `tlp sea` only.
@@ -129,6 +145,8 @@ struct FieldArgs {
     x: Option<Vec<f64>>,
     z: Option<Vec<f64>>,
     sea: tlp_surge::sea::SeaState,
+    harmonics: Option<usize>,
+    series: bool,
 }
 
 fn list(flag: &'static str, v: &str) -> Result<Vec<f64>, ParamError> {
@@ -164,13 +182,23 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             (None, "--period") => "period",
             (None, "--x") => "x",
             (None, "--z") => "z",
+            (None, "--harmonics") => "harmonics",
+            (None, "--series") => "series",
             _ => return Err(bad("arguments", format!("unknown flag '{flag}'; see tlp --help"))),
         };
         if spec.is_some_and(|f| f.section == Section::Dynamics) && matches!(cmd, Command::Hydro) {
             return Err(bad(key, format!("'{name}' applies to 'tlp curve' and 'tlp field' only; hydro takes geometry, --modes, --water-density, periods and --format")));
         }
-        if matches!(key, "period" | "x" | "z") && !matches!(cmd, Command::Field) {
-            return Err(bad(key, format!("'{name}' applies to 'tlp field' only; see tlp --help")));
+        if matches!(key, "harmonics" | "series") && !matches!(cmd, Command::Nonlinear) {
+            return Err(bad(key, format!("'{name}' applies to 'tlp nonlinear' only; see tlp --help")));
+        }
+        if key == "series" {
+            field.series = true;
+            i += 1;
+            continue;
+        }
+        if (matches!(key, "x" | "z") && !matches!(cmd, Command::Field)) || (key == "period" && !matches!(cmd, Command::Field | Command::Nonlinear)) {
+            return Err(bad(key, format!("'{name}' applies to 'tlp field' (and --period to 'tlp nonlinear --series') only; see tlp --help")));
         }
         let sea_field = spec.is_some_and(|f| f.section == Section::Sea);
         if sea_field && !matches!(cmd, Command::Sea) {
@@ -195,6 +223,7 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
                 }
             }
             "period" => field.period = Some(number(key, &value)?),
+            "harmonics" => field.harmonics = Some(value.trim().parse::<usize>().map_err(|_| bad(key, format!("'{value}' is not a whole number; valid range is odd 1 to {}", tlp_surge::nonlinear::MAX_HARMONICS)))?),
             "x" => field.x = Some(list(key, &value)?),
             "z" => field.z = Some(list(key, &value)?),
             _ if sea_field => field.sea.set(key, number(key, &value)?).expect("SEA_FIELDS are the SeaState's fields"),
@@ -240,8 +269,9 @@ fn run(args: &[String]) -> Result<String, ParamError> {
         Some("hydro") => Command::Hydro,
         Some("field") => Command::Field,
         Some("sea") => Command::Sea,
-        Some(other) => return Err(bad("command", format!("'{other}' is unknown; valid commands are curve, hydro, field, sea, fields (see tlp --help)"))),
-        None => return Err(bad("command", "missing; valid commands are curve, hydro, field, sea, fields (see tlp --help)".into())),
+        Some("nonlinear") => Command::Nonlinear,
+        Some(other) => return Err(bad("command", format!("'{other}' is unknown; valid commands are curve, hydro, field, sea, nonlinear, fields (see tlp --help)"))),
+        None => return Err(bad("command", "missing; valid commands are curve, hydro, field, sea, nonlinear, fields (see tlp --help)".into())),
     };
     let (inp, csv, field) = parse(&cmd, &args[1..])?;
     let mut solver = Solver::new();
@@ -265,6 +295,24 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             let request = tlp_surge::field::FieldRequest { x: field.x, z: field.z };
             let f = solver.field(&g, &d, &p, period, &request)?;
             Ok(serde_json::to_string(&f).expect("plain records serialise") + "\n")
+        }
+        Command::Nonlinear => {
+            let (g, d, p) = inp.resolve()?;
+            let k = field.harmonics.unwrap_or(tlp_surge::nonlinear::DEFAULT_HARMONICS);
+            tlp_surge::nonlinear::check_harmonics(k)?;
+            if field.series {
+                let period = field.period.ok_or_else(|| bad("period", "missing; '--series' needs --period T, valid range (0, 1e4] s".into()))?;
+                if csv {
+                    return Err(bad("format", "'csv' is not available for '--series'; valid value is json".into()));
+                }
+                let s = solver.nonlinear_series(&g, &d, &p, period, k)?;
+                return Ok(serde_json::to_string(&s).expect("plain records serialise") + "\n");
+            }
+            if field.period.is_some() {
+                return Err(bad("period", "'--period' applies to 'tlp nonlinear --series' only; give the periods with --periods or --period-min/--period-max/--points".into()));
+            }
+            let c = solver.nonlinear(&g, &d, &p, k)?;
+            Ok(if csv { to_csv(&c.points.iter().map(tlp_surge::nonlinear::NonlinearRow::from).collect::<Vec<_>>()) } else { serde_json::to_string(&c).expect("plain records serialise") + "\n" })
         }
         Command::Sea => {
             field.sea.validate()?;

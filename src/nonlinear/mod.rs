@@ -34,6 +34,7 @@
 
 pub mod balance;
 pub mod harmonics;
+pub mod series;
 pub mod string;
 
 use crate::fluid::FluidSolution;
@@ -143,6 +144,64 @@ pub struct NonlinearCurve {
     pub points: Vec<NonlinearPoint>,
 }
 
+/// One row of `tlp nonlinear --format csv` (a [`NonlinearPoint`] flattened).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct NonlinearRow {
+    /// T (s).
+    pub period: f64,
+    /// Status.
+    pub status: &'static str,
+    /// (a) |S|/A.
+    pub lorentz_surge_over_a: Option<f64>,
+    /// Rd1 (m).
+    pub rd1: Option<f64>,
+    /// Rd2 (m).
+    pub rd2: Option<f64>,
+    /// (b) |S_1|/A.
+    pub first_harmonic_surge_over_a: Option<f64>,
+    /// (c) |S_1|/A.
+    pub surge_over_a: Option<f64>,
+    /// (c) max_t |ζ|/A.
+    pub peak_over_a: Option<f64>,
+    /// (c) drag peak at the top of tether 1 (N/m).
+    pub drag_peak_top: Option<f64>,
+    /// (c) drag peak at mid-length of tether 1 (N/m).
+    pub drag_peak_mid: Option<f64>,
+    /// K.
+    pub harmonics_used: usize,
+    /// (c) Newton steps.
+    pub iterations: usize,
+    /// (c) relative residual.
+    pub residual: Option<f64>,
+    /// (c) converged.
+    pub converged: bool,
+    /// (c) (|S_1|(K) − |S_1|(K−2))/A.
+    pub truncation_estimate: Option<f64>,
+}
+
+impl From<&NonlinearPoint> for NonlinearRow {
+    fn from(p: &NonlinearPoint) -> Self {
+        let hb = &p.harmonic_balance;
+        NonlinearRow {
+            period: p.period,
+            status: p.status,
+            lorentz_surge_over_a: p.lorentz.surge_over_a,
+            rd1: p.lorentz.rd.map(|r| r[0]),
+            rd2: p.lorentz.rd.map(|r| r[1]),
+            first_harmonic_surge_over_a: p.first_harmonic.surge_over_a,
+            surge_over_a: hb.surge_over_a,
+            peak_over_a: hb.peak_over_a,
+            drag_peak_top: hb.drag_peak.map(|d| d[0]),
+            drag_peak_mid: hb.drag_peak.map(|d| d[1]),
+            harmonics_used: hb.harmonics_used,
+            iterations: hb.iterations,
+            residual: hb.residual,
+            converged: hb.converged,
+            truncation_estimate: hb.truncation_estimate,
+        }
+    }
+}
+
 /// One period's solved balance: the operators, the grid and the answers.
 pub struct PeriodBalance {
     /// The Lorentz curve point.
@@ -179,9 +238,24 @@ pub fn synthesize(c: &[C64], theta: f64) -> f64 {
     c.iter().enumerate().map(|(h, v)| (v * C64::from_polar(1.0, -((2 * h + 1) as f64) * theta)).re).sum()
 }
 
-/// max over one period of |Σ Re(c_n e^{-inθ})|.
+/// max over one period of |Σ Re(c_n e^{-inθ})|: the largest of
+/// [`PEAK_SAMPLES`] samples, refined by golden-section search between its
+/// neighbours.
 fn peak(c: &[C64]) -> f64 {
-    (0..PEAK_SAMPLES).map(|i| synthesize(c, 2.0 * PI * i as f64 / PEAK_SAMPLES as f64).abs()).fold(0.0, f64::max)
+    let step = 2.0 * PI / PEAK_SAMPLES as f64;
+    let f = |th: f64| synthesize(c, th).abs();
+    let best = (0..PEAK_SAMPLES).map(|i| i as f64 * step).fold(0.0, |b: f64, th| if f(th) > f(b) { th } else { b });
+    let (mut lo, mut hi) = (best - step, best + step);
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        if f(x1) < f(x2) {
+            lo = x1;
+        } else {
+            hi = x2;
+        }
+    }
+    f(0.5 * (lo + hi)).max(f(best))
 }
 
 /// max over one period of κ V(t)² (the drag force's magnitude).
