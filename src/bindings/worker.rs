@@ -14,7 +14,8 @@
 //! geometry and period: the profile is the curve's own Rd there, so a
 //! dynamics change solves no fluid problem and runs no iteration), `convergence`
 //! (the N sweeps of the convergence view), `sea` and `sea_pins` (the sea
-//! state of the current curve and of pins of other geometries). None evicts
+//! state of the current curve and of pins of other geometries), `nonlinear`
+//! (the harmonic balance of the exact drag, `tlp nonlinear`). None evicts
 //! another's cache.
 //!
 //! Caches are reported, never keyed in JS: every result carries
@@ -141,6 +142,7 @@ pub struct TlpWorker {
     convergence: Lane,
     sea: Lane,
     sea_pins: Lane,
+    nonlinear: Lane,
     pending: Option<Pending>,
     /// The inputs of the main lane's last curve (whose responses a profile uses).
     last_curve: Option<Inputs>,
@@ -384,6 +386,31 @@ impl TlpWorker {
     }
 }
 
+impl TlpWorker {
+    /// 'nonlinear': {inputs, harmonics?} → the JSON of `tlp nonlinear`;
+    /// 'nonlinear_series': {inputs, period, harmonics?} → the JSON of `tlp
+    /// nonlinear --period T --series`; both on the nonlinear lane, with `cache`.
+    fn nonlinear(&mut self, req: &JsValue, series: bool) -> Result<JsValue, JsValue> {
+        let max = whole(req, "max_periods", crate::params::MAX_POINTS, 1, crate::params::MAX_POINTS)?;
+        let i = inputs_capped(get(req, "inputs"), Some(max))?;
+        let g = i.geometry()?;
+        let d = i.dynamics(&g)?;
+        let periods = i.period_list_capped(max)?;
+        let k = whole(req, "harmonics", crate::nonlinear::DEFAULT_HARMONICS, 1, crate::nonlinear::MAX_HARMONICS)?;
+        crate::nonlinear::check_harmonics(k)?;
+        let lane = &mut self.nonlinear;
+        let before = lane.solver.fluid_solves;
+        let out = if series {
+            let period = get(req, "period").as_f64().ok_or_else(|| js_error("period", "period: missing or not a number; valid range (0, 1e4] s"))?;
+            to_js(&lane.solver.nonlinear_series(&g, &d, &periods, period, k)?)?
+        } else {
+            to_js(&lane.solver.nonlinear(&g, &d, &periods, k)?)?
+        };
+        js_sys::Reflect::set(&out, &"cache".into(), &to_js(&Cache::since(before, lane.solver.fluid_solves))?)?;
+        Ok(out)
+    }
+}
+
 #[wasm_bindgen]
 impl TlpWorker {
     /// A solver set with empty caches.
@@ -409,7 +436,9 @@ impl TlpWorker {
             "field" => self.field(&req),
             "convergence" => self.convergence(&req),
             "sea" => self.sea(&req),
-            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea"))),
+            "nonlinear" => self.nonlinear(&req, false),
+            "nonlinear_series" => self.nonlinear(&req, true),
+            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea, nonlinear, nonlinear_series"))),
         }?;
         js_sys::Reflect::set(&out, &"stage".into(), &"done".into())?;
         Ok(out)

@@ -87,8 +87,8 @@ pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64
         let len = grid.level_length[level];
         let q0 = p * GAUSS_ORDER;
         if s <= start || s >= start + len {
-            for q in q0..q0 + GAUSS_ORDER {
-                out[q] = kernel.at(s, grid.s[q]) * grid.weights[q];
+            for ((o, &sq), &wq) in out[q0..q0 + GAUSS_ORDER].iter_mut().zip(&grid.s[q0..]).zip(&grid.weights[q0..]) {
+                *o = kernel.at(s, sq) * wq;
             }
             continue;
         }
