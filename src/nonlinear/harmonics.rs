@@ -102,9 +102,11 @@ fn accumulate(v: &[C64], theta: f64, weight: f64, force: &mut [C64], slope: &mut
     let mut p = w1;
     let mut val = 0.0;
     let mut odd = [C64::new(0.0, 0.0); 64];
-    for (h, c) in v.iter().enumerate() {
-        odd[h] = p;
-        val += c.re * p.re + c.im * p.im;
+    for (h, o) in odd.iter_mut().enumerate().take(v.len().max(force.len())) {
+        *o = p;
+        if let Some(c) = v.get(h) {
+            val += c.re * p.re + c.im * p.im;
+        }
         p *= w2;
     }
     let a = val.abs() * weight;

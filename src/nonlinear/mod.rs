@@ -41,7 +41,7 @@ use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, ParamError};
 use crate::platform::{DynamicSetup, PointResponse};
 use crate::sweep::Solver;
-use crate::tether::TetherGrid;
+use crate::tether::{TetherGrid, LAYER_STEP};
 use balance::{Balance, BalanceProblem};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
@@ -52,6 +52,11 @@ use string::HarmonicOperator;
 pub const MAX_HARMONICS: usize = 63;
 /// Default highest harmonic K.
 pub const DEFAULT_HARMONICS: usize = 15;
+/// The drag grid has panels no longer than ℓ over this (the extra drag
+/// P_n is interpolated on the target's panel; measured against the
+/// independent integration of tests/nonlinear.rs: the curve's 2 coarse
+/// panels leave 2e-8 of |S_1|, 8 panels 1e-11, 16 panels 1.3e-12).
+const PANELS_AT_LEAST: usize = 16;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
 
@@ -266,7 +271,7 @@ fn drag_peak(kappa: f64, v: &[C64]) -> f64 {
 impl Solver {
     /// The fluid solution at ω (rad/s) for a harmonic above the
     /// fundamental (module header), with `modes` gap modes.
-    fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
+    pub fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
         let range = (crate::sea::fluid_floor(geometry.gravity), crate::sea::fluid_cutoff(geometry));
         let (entry, fit_solves) = self.planner_mut().spectral_fit(geometry, range.0, range.1, &crate::sea::frequencies::fit_options(geometry));
         let mut solves = fit_solves;
@@ -297,6 +302,10 @@ impl Solver {
             fluids.push(self.harmonic_fluid(geometry, omega, modes));
         }
         let mut grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        let longest = C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap());
+        if !grid.resolves(longest) {
+            grid = grid.refined(longest);
+        }
         for (h, f) in fluids.iter().enumerate() {
             for r in lorentz.rd {
                 let Ok(s) = crate::tether::StringResponse::new(&setup.tether, f.omega, r / (2 * h + 1) as f64, 0) else { return Ok(None) };
