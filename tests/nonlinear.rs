@@ -176,3 +176,103 @@ fn first_harmonic_balance_equals_an_independent_integration_with_a_pointwise_dra
     assert!(e_f < 1e-10, "K = 1 differs from the independent path");
     assert!(e_f < e_c || e_c < 1e-12, "the independent path is not converging");
 }
+
+#[test]
+fn harmonics_fall_with_n_and_the_fundamental_settles_as_k_grows() {
+    let mut solver = Solver::new();
+    for (name, pairs, period) in [("base", vec![("periods", "8")], 8.0), ("heavy drag", vec![("periods", "11"), ("cd", "3"), ("amplitude", "3")], 11.0)] {
+        let (g, d, periods) = case(&pairs);
+        let s1: Vec<f64> = [7, 11, 15]
+            .iter()
+            .map(|&k| {
+                let pb = solver.balance_at(&g, &d, &periods, period, k).unwrap().unwrap();
+                assert!(pb.full.converged && pb.full.residual <= 1e-10, "{name}: K = {k} residual {:.1e}", pb.full.residual);
+                if k == 15 {
+                    let mags: Vec<f64> = pb.full.surge.iter().map(|s| s.norm()).collect();
+                    eprintln!("{name}: |S_n|, n = 1..15: {mags:?}; Newton steps {}, GMRES vectors {}, residual {:.1e}", pb.full.iterations, pb.full.krylov, pb.full.residual);
+                    assert!(mags.windows(2).all(|w| w[1] < w[0]), "{name}: |S_n| does not fall monotonically");
+                }
+                pb.full.surge[0].norm()
+            })
+            .collect();
+        let (c1, c2) = ((s1[1] - s1[0]).abs() / s1[2], (s1[2] - s1[1]).abs() / s1[2]);
+        eprintln!("{name}: relative change of |S_1| from K = 7 to 11: {c1:.2e}, 11 to 15: {c2:.2e}");
+        assert!(c2 < c1, "{name}: |S_1| does not settle");
+    }
+}
+
+#[test]
+fn the_converged_residual_holds_with_the_drag_harmonics_recomputed_finer() {
+    // The balance's V at the nodes; its drag harmonics with 4× the Gauss
+    // points of the exact quadrature reproduce the residual's drag to 1e-12.
+    let (g, d, periods) = case(&[("periods", "11"), ("cd", "3"), ("amplitude", "3")]);
+    let mut solver = Solver::new();
+    let pb = solver.balance_at(&g, &d, &periods, 11.0, 15).unwrap().unwrap();
+    let hn = pb.full.surge.len();
+    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    let (mut f1, mut c1) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); 2 * hn]);
+    let (mut f2, mut c2) = (f1.clone(), c1.clone());
+    for q in 0..pb.full.velocity[0].len() {
+        let v: Vec<C64> = pb.full.velocity.iter().map(|h| h[q]).collect();
+        drag_coefficients(&v, &mut f1, &mut c1);
+        drag_coefficients_refined(&v, &mut f2, &mut c2, 4);
+        for (a, b) in f1.iter().zip(&f2) {
+            worst = worst.max((a - b).norm());
+            scale = scale.max(a.norm());
+        }
+    }
+    eprintln!("residual {:.1e} after {} Newton steps; drag harmonics exact vs 4× Gauss: {:.1e} relative", pb.full.residual, pb.full.iterations, worst / scale);
+    assert!(pb.full.residual <= 1e-10);
+    assert!(worst / scale < 1e-12);
+}
+
+#[test]
+fn bad_input_is_named_as_by_the_curve() {
+    let (g, d, periods) = case(&[("periods", "8")]);
+    let mut solver = Solver::new();
+    for k in [0, 4, 65] {
+        let e = solver.nonlinear(&g, &d, &periods, k).unwrap_err();
+        eprintln!("harmonics {k}: {}", e.message);
+        assert_eq!(e.parameter, "harmonics");
+        assert!(e.message.contains("odd 1 to 63"));
+    }
+    let mut bad = d;
+    bad.mass = -1.0;
+    let (e_c, e_n) = (solver.curve(&g, &bad, &periods).unwrap_err(), solver.nonlinear(&g, &bad, &periods, 15).unwrap_err());
+    assert_eq!((e_c.parameter, &e_c.message), (e_n.parameter, &e_n.message));
+    let e = solver.nonlinear_series(&g, &d, &periods, -1.0, 15).unwrap_err();
+    assert_eq!(e.parameter, "period");
+}
+
+#[test]
+fn harmonics_past_the_fit_are_exact_solves_and_inside_it_within_the_fit_tolerance() {
+    // T = 2 s: ω_b of the fit is 10.85 rad/s (T_b = 0.579 s), so n = 3 is
+    // interpolated and n ≥ 5 is solved exactly at ω_n.
+    let (g, d, _) = case(&[("periods", "2")]);
+    let mut solver = Solver::new();
+    let omega_b = tlp_surge::sea::fluid_cutoff(&g);
+    let sigma = PI;
+    let modes = 200;
+    for n in [3usize, 5, 15] {
+        let w = n as f64 * sigma;
+        let f = solver.harmonic_fluid(&g, w, modes);
+        let mut exact = tlp_surge::fluid::solve(&g, 2.0 * PI / w);
+        exact.ensure_gap_modes(modes);
+        let x = -g.half_width + d.inset;
+        let (_, r) = f.gap_velocity(x);
+        let (_, re) = exact.gap_velocity(x);
+        let e_flow = max_rel(&re, &r);
+        let e_force = (f.radiation - exact.radiation).norm() / exact.radiation.norm();
+        eprintln!("n = {n}: ω_n = {w:.2} rad/s ({}), radiation force {e_force:.1e}, gap flow {e_flow:.1e}", if w > omega_b { "past ω_b: exact" } else { "fitted" });
+        if w > omega_b {
+            assert!(e_force == 0.0 && e_flow == 0.0);
+        } else {
+            assert!(e_force < 1e-7 && e_flow < 1e-6);
+        }
+    }
+    // The balance at T = 2 s uses them and converges.
+    let c = solver.nonlinear(&g, &d, &[2.0], 15).unwrap();
+    let hb = &c.points[0].harmonic_balance;
+    eprintln!("T = 2 s: residual {:?}, |S_1|/A {:?} (Lorentz {:?})", hb.residual, hb.surge_over_a, c.points[0].lorentz.surge_over_a);
+    assert!(hb.converged);
+}
