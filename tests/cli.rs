@@ -446,3 +446,52 @@ fn unknown_command_and_no_arguments_exit_2() {
     assert!(out.contains("tlp curve") && out.contains("tlp hydro") && out.contains("tlp sea"), "{out}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn nonlinear_json_has_the_three_answers_and_its_lorentz_is_the_curve() {
+    let (code, out, _) = tlp(&["nonlinear", "--periods", "8,11", "--harmonics", "5", "--cd", "2", "--amplitude", "0.5"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, curve, _) = tlp(&["curve", "--periods", "8,11", "--cd", "2", "--amplitude", "0.5"]);
+    assert_eq!(code, 0);
+    let c: serde_json::Value = serde_json::from_str(&curve).unwrap();
+    assert_eq!(v["harmonics"], 5);
+    for (p, q) in v["points"].as_array().unwrap().iter().zip(c["points"].as_array().unwrap()) {
+        assert_eq!(p["lorentz"]["surge_over_a"], q["response"]);
+        assert_eq!(p["lorentz"]["rd"][0], q["rd1"]);
+        let hb = &p["harmonic_balance"];
+        for f in ["surge_over_a", "harmonics", "peak_over_a", "drag_peak", "harmonics_used", "iterations", "residual", "converged", "truncation_estimate"] {
+            assert!(hb.get(f).is_some(), "missing harmonic_balance.{f}");
+        }
+        assert_eq!(hb["harmonics"].as_array().unwrap().len(), 3);
+        assert!(hb["converged"].as_bool().unwrap() && p["first_harmonic"]["converged"].as_bool().unwrap());
+        let s1 = hb["harmonics"][0]["re"].as_f64().unwrap().hypot(hb["harmonics"][0]["im"].as_f64().unwrap());
+        assert!((s1 / 0.5 - hb["surge_over_a"].as_f64().unwrap()).abs() < 1e-12 * s1);
+    }
+    let (code, out, _) = tlp(&["nonlinear", "--periods", "8", "--harmonics", "3", "--period", "8", "--series"]);
+    assert_eq!(code, 0, "series");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(s["t"].as_array().unwrap().len(), s["surge_exact"].as_array().unwrap().len());
+    assert_eq!(s["drag"].as_array().unwrap().len(), 3);
+    assert_eq!(s["nodes"]["z"].as_array().unwrap().len(), s["nodes"]["exact"].as_array().unwrap().len());
+}
+
+#[test]
+fn nonlinear_bad_input_exits_2_with_one_line_naming_the_parameter() {
+    for (args, name) in [
+        (vec!["nonlinear", "--harmonics", "4"], "harmonics:"),
+        (vec!["nonlinear", "--harmonics", "x"], "harmonics:"),
+        (vec!["nonlinear", "--mass", "-1"], "mass:"),
+        (vec!["nonlinear", "--series"], "period:"),
+        (vec!["nonlinear", "--period", "8"], "period:"),
+        (vec!["curve", "--harmonics", "3"], "harmonics:"),
+        (vec!["nonlinear", "--period", "8", "--series", "--format", "csv"], "format:"),
+    ] {
+        let (code, out, err) = tlp(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(out.is_empty());
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with(&format!("error: {name}")), "{args:?}: {err}");
+    }
+    assert_eq!(tlp(&["curve", "--mass", "-1"]).2, tlp(&["nonlinear", "--mass", "-1"]).2);
+}
