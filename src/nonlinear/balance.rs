@@ -17,7 +17,7 @@
 //! that finds no decrease: reported (`converged: false` with the residual
 //! of the best iterate), never NaN.
 
-use super::harmonics::drag_coefficients;
+use super::harmonics::{drag_coefficients_on, SampleTable};
 use super::string::HarmonicOperator;
 use num_complex::Complex64 as C64;
 
@@ -110,12 +110,13 @@ impl BalanceProblem<'_> {
         let mut slopes = Vec::with_capacity(size);
         let (mut v, mut force, mut force_sq) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); hn], 0.0);
         let half = size / 2;
+        let table = SampleTable::new(hn);
         for q in 0..size {
             for h in 0..hn {
                 v[h] = velocity[h][q];
             }
             let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
-            drag_coefficients(&v, &mut force, &mut slope);
+            drag_coefficients_on(&table, &v, &mut force, &mut slope);
             let b = self.harmonics.iter().map(|op| op.tethers[q / half].reference_drag);
             for (h, bh) in b.enumerate() {
                 let f = force[h] * self.kappa;

@@ -72,25 +72,51 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64) -> f64 {
     x
 }
 
+/// The bracketing samples of V for a given harmonic count: cos and sin of
+/// nθ_i on the equal grid θ_i = iπ/m, i = 0..=m (built once per balance,
+/// shared by every node).
+#[derive(Clone, Debug)]
+pub struct SampleTable {
+    harmonics: usize,
+    m: usize,
+    /// [i * harmonics + h] = (cos n_h θ_i, sin n_h θ_i).
+    trig: Vec<(f64, f64)>,
+}
+
+impl SampleTable {
+    /// The table for `harmonics` odd harmonics (n = 1, 3, …).
+    pub fn new(harmonics: usize) -> Self {
+        let m = SAMPLES_PER_HARMONIC * (2 * harmonics.max(1) - 1) + 16;
+        let trig = (0..=m).flat_map(|i| (0..harmonics).map(move |h| (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos()).map(|(s, c)| (c, s))).collect();
+        SampleTable { harmonics, m, trig }
+    }
+
+    /// The points where V changes sign in (0, π), ascending (`v` has this
+    /// table's harmonic count).
+    pub fn sign_changes(&self, v: &[C64]) -> Vec<f64> {
+        let (m, hn) = (self.m, self.harmonics);
+        let at = |i: usize| -> f64 { self.trig[i * hn..(i + 1) * hn].iter().zip(v).map(|((c, s), x)| x.re * c + x.im * s).sum() };
+        let mut zeros = Vec::new();
+        let mut prev = at(0);
+        for i in 1..=m {
+            let th = PI * i as f64 / m as f64;
+            let cur = at(i);
+            if i < m && cur == 0.0 {
+                zeros.push(th);
+            } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
+                zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
+            }
+            if cur != 0.0 {
+                prev = cur;
+            }
+        }
+        zeros
+    }
+}
+
 /// The points where V changes sign in (0, π), ascending.
 pub fn sign_changes(v: &[C64]) -> Vec<f64> {
-    let k = 2 * v.len() - 1;
-    let m = SAMPLES_PER_HARMONIC * k + 16;
-    let mut zeros = Vec::new();
-    let mut prev = velocity(v, 0.0).0;
-    for i in 1..=m {
-        let th = PI * i as f64 / m as f64;
-        let cur = velocity(v, th).0;
-        if i < m && cur == 0.0 {
-            zeros.push(th);
-        } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
-            zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
-        }
-        if cur != 0.0 {
-            prev = cur;
-        }
-    }
-    zeros
+    SampleTable::new(v.len()).sign_changes(v)
 }
 
 /// Adds `weight`·(|V|V e^{inθ}, |V| e^{ikθ}) at θ to the sums (n odd up to
@@ -129,15 +155,25 @@ pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
     drag_coefficients_refined(v, force, slope, 1);
 }
 
+/// [`drag_coefficients`] bracketing the zeros on a prepared `table`.
+pub fn drag_coefficients_on(table: &SampleTable, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
+    coefficients_between(v, &table.sign_changes(v), force, slope, 1);
+}
+
 /// [`drag_coefficients`] with `refine` times more Gauss sub-intervals (the
 /// tests' check that the quadrature is converged).
 pub fn drag_coefficients_refined(v: &[C64], force: &mut [C64], slope: &mut [C64], refine: usize) {
+    coefficients_between(v, &sign_changes(v), force, slope, refine);
+}
+
+/// The quadrature between the given zeros of V in (0, π).
+fn coefficients_between(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut [C64], refine: usize) {
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
     let k = (2 * v.len() - 1).max(2 * force.len() - 1);
     let top = (k + 2 * (slope.len().max(1) - 1)).max(3 * (2 * v.len() - 1)) as f64;
     let (x, w) = gauss10();
     let mut ends = vec![0.0];
-    ends.extend(sign_changes(v));
+    ends.extend_from_slice(zeros);
     ends.push(PI);
     for piece in ends.windows(2) {
         let (lo, hi) = (piece[0], piece[1]);
