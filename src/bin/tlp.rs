@@ -53,7 +53,7 @@ FIELD (the page's animated scene at one period; JSON only):
     no_drag: S without tether loads, tethers as strings at Rd = 0 moved by that S; null where a
     tether string resonance leaves no bounded answer (status says so).
 
-NONLINEAR (the exact quadratic drag by harmonic balance beside the paper's Lorentz drag, docs/model.md §13):
+NONLINEAR (the exact quadratic drag by harmonic balance beside the paper's Lorentz drag, docs/model.md §16):
   --harmonics K        highest odd harmonic of the balance, odd 1 to 63  [15]
   --period T --series  one period of zeta(t), the drag force at the top, mid-length and anchor of tether 1,
                        and V at tether 1's nodes, exact and Lorentz (JSON only)

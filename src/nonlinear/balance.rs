@@ -1,5 +1,5 @@
 //! The harmonic balance at one period: Newton–GMRES on the extra drag
-//! loads P_n at the tether nodes (docs/model.md §13).
+//! loads P_n at the tether nodes (docs/model.md §16).
 //!
 //! Unknowns: P_{n,j}(s_q), the drag harmonics beyond the reference drag
 //! b_j V_n of the linear operator ([`super::string`]), for n = 1, 3, …, K,

@@ -1,7 +1,7 @@
 //! The exact quadratic drag: the periodic steady state of the coupled
 //! platform and tethers with the Morison drag ½ρw D Cd |V|V kept quadratic,
 //! by harmonic balance over the odd harmonics n = 1, 3, …, K (docs/model.md
-//! §13), beside the paper's Lorentz linearisation.
+//! §16), beside the paper's Lorentz linearisation.
 //!
 //! Conventions as in [`crate::platform`] and [`crate::tether`]: e^{-inσt}
 //! per harmonic, S_n the platform's surge harmonic (m), V = U + iω_n Z the

@@ -15,7 +15,7 @@
 //! (12-point Gauss on each side), elsewhere the panel's Gauss weights.
 //! The platform at ω_n: `(K* − ω²M − ρw F_rad) S_n = (ρw F_exc A + F^sc) δ_n1
 //! + Σ_j F_j`, `F_j = ∫ [f U + ρw D ω² ((π/4) D (Cm−1) + i rd) Z + P] ds`
-//! (the paper's coupling, docs/model.md §13). Everything is affine in P:
+//! (the paper's coupling, docs/model.md §16). Everything is affine in P:
 //! `V_n = v_free + T_n P_n` at the nodes of both tethers ([`HarmonicOperator`]).
 //!
 //! Failure modes: an undamped string resonance at ω_n
