@@ -276,3 +276,109 @@ fn harmonics_past_the_fit_are_exact_solves_and_inside_it_within_the_fit_toleranc
     eprintln!("T = 2 s: residual {:?}, |S_1|/A {:?} (Lorentz {:?})", hb.residual, hb.surge_over_a, c.points[0].lorentz.surge_over_a);
     assert!(hb.converged);
 }
+
+/// The string alone in time: tether 1 under the balance's top motion ζ(t)
+/// and flow U(s, t), from rest (both ramped in over one period), by
+/// central differences on `intervals` intervals in s and steps of half
+/// the wave's CFL limit in t (the drag velocity at the step implicit, one
+/// Newton solve per node), four periods; returns χ(ℓ/2, t) − ζ(t)/2 over
+/// the last period at `samples` times and the same from the balance.
+fn marched_mid_deflection(pb: &tlp_surge::nonlinear::PeriodBalance, intervals: usize, samples: usize) -> (Vec<f64>, Vec<f64>) {
+    let setup = &pb.setup;
+    let t_model = &setup.tether;
+    let (amp, l) = (setup.dynamics.amplitude, t_model.length);
+    let omega = pb.operators[0].omega;
+    let period = 2.0 * PI / omega;
+    let kappa = pb.kappa();
+    let inertia = setup.dynamics.water_density * 0.25 * PI * t_model.diameter.powi(2) * t_model.cm;
+    let surge = &pb.full.surge;
+    let dx = l / intervals as f64;
+    let (hn, nodes) = (pb.operators.len(), intervals + 1);
+    // U_n(s_i) (m/s) per harmonic.
+    let flows: Vec<Vec<C64>> = pb
+        .operators
+        .iter()
+        .zip(surge)
+        .map(|(op, s)| {
+            let [sc, rad] = &op.tethers[0].flow;
+            (0..nodes).map(|i| sc.iter().zip(rad).enumerate().map(|(m, (a, b))| (a * amp + b * s) * (tlp_surge::waves::gap_wavenumber(m, l) * (i as f64 * dx)).cos()).sum()).collect()
+        })
+        .collect();
+    let c = (t_model.pretension / t_model.effective_mass).sqrt();
+    let per_period = ((period / (0.5 * dx / c)).ceil() as usize).div_ceil(samples) * samples;
+    let dt = period / per_period as f64;
+    let ramp = |t: f64| if t < period { (0.5 * (1.0 - (PI * t / period).cos()), 0.5 * PI / period * (PI * t / period).sin()) } else { (1.0, 0.0) };
+    let series = |c: &[C64], t: f64| -> (f64, f64) {
+        c.iter().enumerate().fold((0.0, 0.0), |(v, dv), (h, x)| {
+            let w = (2 * h + 1) as f64 * omega;
+            let e = C64::from_polar(1.0, -w * t);
+            (v + (x * e).re, dv + (x * e * C64::new(0.0, -w)).re)
+        })
+    };
+    let (mut prev, mut cur) = (vec![0.0; nodes], vec![0.0; nodes]);
+    let mut next = vec![0.0; nodes];
+    let mut coeff = vec![C64::new(0.0, 0.0); hn];
+    let mut out = Vec::new();
+    let mid = intervals / 2;
+    let (me, tstar) = (t_model.effective_mass, t_model.pretension);
+    for step in 0..4 * per_period {
+        let t = step as f64 * dt;
+        let (r, dr) = ramp(t);
+        if step >= 3 * per_period && (step - 3 * per_period) % (per_period / samples) == 0 {
+            out.push(cur[mid] - 0.5 * r * series(surge, t).0);
+        }
+        for i in 1..intervals {
+            for h in 0..hn {
+                coeff[h] = flows[h][i];
+            }
+            let (u0, du0) = series(&coeff, t);
+            let (u, du) = (r * u0, r * du0 + dr * u0);
+            let known = inertia * du + tstar * (cur[i + 1] - 2.0 * cur[i] + cur[i - 1]) / (dx * dx) - 2.0 * me * (prev[i] - cur[i]) / (dt * dt);
+            let lin = 2.0 * me / dt + t_model.damping;
+            let mut w = (cur[i] - prev[i]) / dt;
+            for _ in 0..20 {
+                let rel = u - w;
+                let g = lin * w - kappa * rel.abs() * rel - known;
+                let dw = g / (lin + 2.0 * kappa * rel.abs());
+                w -= dw;
+                if dw.abs() <= 1e-15 * (1.0 + w.abs()) {
+                    break;
+                }
+            }
+            next[i] = prev[i] + 2.0 * dt * w;
+        }
+        let (rn, _) = ramp(t + dt);
+        next[0] = 0.0;
+        next[intervals] = rn * series(surge, t + dt).0;
+        std::mem::swap(&mut prev, &mut cur);
+        std::mem::swap(&mut cur, &mut next);
+    }
+    let z_mid: Vec<C64> = pb.operators.iter().zip(&pb.full.loads).map(|(op, p)| op.state_at(&pb.grid, 0, 0.5 * l, p, amp).1).collect();
+    let reference = (0..samples).map(|k| {
+        let t = 3.0 * period + k as f64 * period / samples as f64;
+        series(&z_mid, t).0 - 0.5 * series(surge, t).0
+    });
+    (out, reference.collect())
+}
+
+#[test]
+fn the_string_part_equals_a_time_marching_of_the_string_with_quadratic_drag() {
+    // Heavy drag, with structural damping so that the ramp's free string
+    // vibrations die out within the run; K = 31 keeps the balance's own
+    // truncation (the drag force's harmonics past K, about 1e-3 of the
+    // deflection at K = 15) below the time-marching's error.
+    let (g, d, periods) = case(&[("periods", "8"), ("cd", "3"), ("amplitude", "1"), ("damping", "100")]);
+    let mut solver = Solver::new();
+    let pb = solver.balance_at(&g, &d, &periods, 8.0, 31).unwrap().unwrap();
+    let errs: Vec<f64> = [32, 64, 128]
+        .iter()
+        .map(|&j| {
+            let (marched, hb) = marched_mid_deflection(&pb, j, 32);
+            let scale = hb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            marched.iter().zip(&hb).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale
+        })
+        .collect();
+    eprintln!("χ(ℓ/2) − ζ/2 over the last of 4 periods, time-marched on 32, 64, 128 intervals against the balance: {errs:?} relative (ratios {:.2}, {:.2})", errs[0] / errs[1], errs[1] / errs[2]);
+    assert!(errs[2] < 1e-3, "the time-marching does not approach the balance");
+    assert!(errs[0] / errs[1] > 2.5 && errs[1] / errs[2] > 2.5, "the difference is not the time-marching's second-order error");
+}
