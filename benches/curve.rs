@@ -85,5 +85,21 @@ fn fluid_paths(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, curves, fluid_paths);
+/// The harmonic balance of the exact drag (`Solver::nonlinear`, K = 15) on
+/// the page view's 60-period curve of the converged default, beside the
+/// Lorentz curve of the same periods, both from an empty Solver. The
+/// balance runs on every 10th period (6 of the 60; ×10 for the whole curve)
+/// so that one sample stays within seconds.
+fn nonlinear(c: &mut Criterion) {
+    let periods = period_range(2.0, 20.0, 60).unwrap();
+    let tenth: Vec<f64> = periods.iter().step_by(10).copied().collect();
+    let (g, d) = (Geometry::default(), Dynamics::default());
+    let mut group = c.benchmark_group("nonlinear_60_periods");
+    group.sample_size(10);
+    group.bench_function("lorentz_curve_60", |b| b.iter(|| Solver::new().curve(black_box(&g), &d, &periods).unwrap()));
+    group.bench_function("harmonic_balance_every_10th", |b| b.iter(|| Solver::new().nonlinear(black_box(&g), &d, &tenth, tlp_surge::nonlinear::DEFAULT_HARMONICS).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, curves, fluid_paths, nonlinear);
 criterion_main!(benches);

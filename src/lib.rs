@@ -2,7 +2,8 @@
 //! waves (eigenfunction matching, taut elastic tethers, Lorentz drag).
 //!
 //! Modules flow one way: [`waves`] → [`fluid`] → [`tether`] → [`platform`]
-//! → [`field`] → [`sweep`] → [`sea`] → bindings / CLI. [`monolithic`] is the paper's (4N+1) system,
+//! → [`field`] → [`sweep`] → [`sea`] → bindings / CLI; [`nonlinear`] (the exact
+//! quadratic drag by harmonic balance) adds to [`sweep`] as [`sea`] does. [`monolithic`] is the paper's (4N+1) system,
 //! kept as a reference path. Conventions are stated in each module; the
 //! model is docs/model.md.
 

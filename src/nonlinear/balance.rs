@@ -57,17 +57,6 @@ struct State {
     force_norm: f64,
 }
 
-fn matvec(op: &HarmonicOperator, p: &[C64], out: &mut [C64]) {
-    let n = p.len();
-    for (r, o) in out.iter_mut().enumerate() {
-        let mut acc = C64::new(0.0, 0.0);
-        for (c, pv) in p.iter().enumerate().take(n) {
-            acc += op.transfer[(r, c)] * pv;
-        }
-        *o = acc;
-    }
-}
-
 fn norm(x: &[Vec<C64>]) -> f64 {
     x.iter().flatten().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
 }
@@ -101,7 +90,7 @@ impl BalanceProblem<'_> {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut velocity = vec![vec![C64::new(0.0, 0.0); size]; hn];
         for (h, op) in self.harmonics.iter().enumerate() {
-            matvec(op, &p[h], &mut velocity[h]);
+            op.transfer(&p[h], &mut velocity[h]);
             for (v, f) in velocity[h].iter_mut().zip(&op.velocity_free) {
                 *v += f;
             }
@@ -134,7 +123,7 @@ impl BalanceProblem<'_> {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut dv = vec![vec![C64::new(0.0, 0.0); size]; hn];
         for (h, op) in self.harmonics.iter().enumerate() {
-            matvec(op, &dp[h], &mut dv[h]);
+            op.transfer(&dp[h], &mut dv[h]);
         }
         let half = size / 2;
         let mut out = dp.to_vec();

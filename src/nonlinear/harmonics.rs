@@ -16,9 +16,9 @@
 //! tests' reference). Here the zeros of V in [0, π) are bracketed on
 //! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
 //! Newton; between two zeros the integrand ±V² e^{inθ} is a trig polynomial
-//! of degree ≤ 3K, integrated by 10-point Gauss–Legendre on sub-intervals
-//! over which its highest harmonic turns by at most 4 rad (relative error
-//! ≤ 1e-13 per sub-interval). Two zeros closer than the sample spacing
+//! of degree ≤ 3K, integrated by 12-point Gauss–Legendre on sub-intervals
+//! over which its highest harmonic turns by at most 8 rad (error of the
+//! rule about (4/2)^24/24! ≈ 3e-17 of the sub-interval's integral). Two zeros closer than the sample spacing
 //! (a near-tangency of V) may be missed; the integrand's error there is of
 //! the order of the cube of their distance. Failure modes: none (V ≡ 0
 //! gives zero coefficients).
@@ -29,10 +29,15 @@ use std::f64::consts::PI;
 /// Samples per harmonic of the zero bracketing (see the module header).
 pub const SAMPLES_PER_HARMONIC: usize = 8;
 
-/// 10-point Gauss–Legendre on [-1, 1].
-fn gauss10() -> &'static (Vec<f64>, Vec<f64>) {
+/// Gauss–Legendre points per sub-interval of the drag quadrature.
+const GAUSS_POINTS: usize = 12;
+/// Largest turn (rad) of the integrand's highest harmonic over one sub-interval.
+const SUB_INTERVAL_TURN: f64 = 8.0;
+
+/// [`GAUSS_POINTS`]-point Gauss–Legendre on [-1, 1].
+fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
     static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
-    RULE.get_or_init(|| crate::tether::gauss_legendre(10))
+    RULE.get_or_init(|| crate::tether::gauss_legendre(GAUSS_POINTS))
 }
 
 /// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
@@ -171,7 +176,7 @@ fn coefficients_between(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
     let k = (2 * v.len() - 1).max(2 * force.len() - 1);
     let top = (k + 2 * (slope.len().max(1) - 1)).max(3 * (2 * v.len() - 1)) as f64;
-    let (x, w) = gauss10();
+    let (x, w) = gauss_rule();
     let mut ends = vec![0.0];
     ends.extend_from_slice(zeros);
     ends.push(PI);
@@ -180,7 +185,7 @@ fn coefficients_between(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut
         if hi <= lo {
             continue;
         }
-        let subs = ((hi - lo) * top / 4.0).ceil().max(1.0) as usize * refine.max(1);
+        let subs = ((hi - lo) * top / SUB_INTERVAL_TURN).ceil().max(1.0) as usize * refine.max(1);
         let h = (hi - lo) / subs as f64;
         for i in 0..subs {
             let mid = lo + (i as f64 + 0.5) * h;

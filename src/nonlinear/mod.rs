@@ -324,14 +324,19 @@ impl Solver {
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
-        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(None));
-        let start = lower.as_ref().map(|b| {
+        // K = 1 from the Lorentz solution, K − 2 from K = 1, K from K − 2
+        // (each start padded with zero loads at the new harmonics).
+        let padded = |b: &Balance, count: usize| {
             let mut p = b.loads.clone();
-            p.push(vec![C64::new(0.0, 0.0); p[0].len()]);
-            p
-        });
-        let full = if count == 1 { first.clone() } else { BalanceProblem { harmonics: &operators, kappa }.solve(start) };
+            p.resize(count, vec![C64::new(0.0, 0.0); b.loads[0].len()]);
+            Some(p)
+        };
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
+        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(padded(&first, count - 1)));
+        let full = match &lower {
+            None => first.clone(),
+            Some(l) => BalanceProblem { harmonics: &operators, kappa }.solve(padded(l, count)),
+        };
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 

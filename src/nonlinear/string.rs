@@ -138,8 +138,11 @@ pub struct HarmonicOperator {
     pub surge_row: Vec<C64>,
     /// V_n at P = 0, tether 1 then 2 (m/s).
     pub velocity_free: Vec<C64>,
-    /// ∂V_n/∂P (2N × 2N).
-    pub transfer: DMatrix<C64>,
+    /// Per tether, iω_n G (N × N): the string's own part of ∂V_n/∂P.
+    pub green: [DMatrix<C64>; 2],
+    /// V per unit S_n at the nodes, tether 1 then 2: with `surge_row` the
+    /// platform's rank-one part of ∂V_n/∂P.
+    pub radiation_velocity: Vec<C64>,
 }
 
 impl HarmonicOperator {
@@ -192,22 +195,28 @@ impl HarmonicOperator {
         let surge_free = if n == 1 { (fluid.excitation * rho + load_sc) * amp / denom } else { zero };
         let surge_row: Vec<C64> = coupling.iter().map(|c| c / denom).collect();
         let iw = C64::new(0.0, omega);
-        let mut velocity_free = Vec::with_capacity(2 * nodes);
-        let mut transfer = DMatrix::from_element(2 * nodes, 2 * nodes, zero);
-        for (j, part) in parts.iter().enumerate() {
-            for p in 0..nodes {
-                velocity_free.push(part.velocity[0][p] * amp + part.velocity[1][p] * surge_free);
-                let vr = part.velocity[1][p];
-                for (c, sr) in surge_row.iter().enumerate() {
-                    transfer[(j * nodes + p, c)] = vr * sr;
-                }
-                for q in 0..nodes {
-                    transfer[(j * nodes + p, j * nodes + q)] += iw * greens[j][(p, q)];
+        let velocity_free = parts.iter().flat_map(|part| part.velocity[0].iter().zip(&part.velocity[1]).map(|(a, r)| a * amp + r * surge_free)).collect();
+        let radiation_velocity = parts.iter().flat_map(|part| part.velocity[1].iter().copied()).collect();
+        let green = [greens.remove(0) * iw, greens.remove(0) * iw];
+        let tethers = [parts.remove(0), parts.remove(0)];
+        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, radiation_velocity })
+    }
+
+    /// ∂V_n/∂P · p into `out` (both tethers' nodes).
+    pub fn transfer(&self, p: &[C64], out: &mut [C64]) {
+        let nodes = self.green[0].nrows();
+        let ds: C64 = self.surge_row.iter().zip(p).map(|(r, v)| r * v).sum();
+        for (o, v) in out.iter_mut().zip(&self.radiation_velocity) {
+            *o = v * ds;
+        }
+        for (j, g) in self.green.iter().enumerate() {
+            let o = &mut out[j * nodes..(j + 1) * nodes];
+            for (q, pq) in p[j * nodes..(j + 1) * nodes].iter().enumerate() {
+                for (oi, gi) in o.iter_mut().zip(g.column(q).iter()) {
+                    *oi += gi * pq;
                 }
             }
         }
-        let tethers = [parts.remove(0), parts.remove(0)];
-        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, transfer })
     }
 
     /// S_n for the extra loads `p` (tether 1 then 2, N/m).
