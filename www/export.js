@@ -2,6 +2,7 @@
 // spectra), the plots as one PNG, the link to this state.
 import { app, $, writeHash } from './state.js';
 import { seaResultOf } from './sea.js';
+import { nonlinearCsvLines } from './views-nonlinear.js';
 
 const CSV_COLS = ['period', 'omega', 'k', 'response', 'response_no_drag', 'reflection', 'transmission',
   'reflection_no_drag', 'transmission_no_drag', 'phase', 'rd1', 'rd2', 'iterations', 'converged', 'status'];
@@ -23,7 +24,10 @@ const SEA_SPECTRUM_HEAD = ['sea_spectrum', 'curve', 'omega', 's_eta', 's_surge',
  * the curve's fields and the sea state's transfer; after a blank line the
  * sea statistics (one row per curve) and the sea spectra (one row per
  * frequency), their first column naming the table (`sea_stats`,
- * `sea_spectrum`), the second the curve. Units as in `tlp curve` / `tlp sea`.
+ * `sea_spectrum`), the second the curve; then, while the nonlinear-drag view
+ * shows them, its tables `nonlinear` (its curve and the pins') and
+ * `nonlinear_series` (the selected period). Units as in `tlp curve` /
+ * `tlp sea` / `tlp nonlinear`.
  */
 export function buildCsv() {
   const lines = [['curve', ...CSV_COLS, SEA_COL].join(',')];
@@ -48,6 +52,7 @@ export function buildCsv() {
       for (const q of r.spectrum) lines.push(['sea_spectrum', label, q.omega, q.s_eta, q.s_surge, q.s_surge_no_drag].map(csvCell).join(','));
     }
   }
+  lines.push(...nonlinearCsvLines(csvCell));
   return lines.join('\n') + '\n';
 }
 

@@ -138,8 +138,10 @@ export function setSolverFields(fields, materials) {
   app.state = { ...DEFAULTS };
 }
 
-// View settings kept in the hash beside the parameters.
-export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8 });
+// View settings kept in the hash beside the parameters: the x axis, the
+// selected period, and the nonlinear-drag view (views-nonlinear.js): `nl=1`
+// open, `nlk` its highest harmonic K (null: the solver's default).
+export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8, nl: 0, nlk: null });
 
 /** The solver's `inputs` object for a page state. */
 export function toInputs(s) {
@@ -179,6 +181,8 @@ export function encodeHash(state, view, pins) {
   for (const [k, v] of Object.entries(diff(state))) q.set(k, String(v));
   if (view.x !== VIEW_DEFAULTS.x) q.set('x', view.x);
   if (view.at !== VIEW_DEFAULTS.at) q.set('at', String(view.at));
+  if (view.nl) q.set('nl', '1');
+  if (view.nlk != null) q.set('nlk', String(view.nlk));
   for (const p of pins) q.append('pin', JSON.stringify({ label: p.label, ...diff(p.state) }));
   const str = q.toString();
   return str ? '#' + str : '';
@@ -246,6 +250,11 @@ export function decodeHash(hash) {
       const t = urlNumber(v);
       if (Number.isFinite(t) && t > 0) view.at = t;
       else ignored.push(`at=${v.slice(0, 16)}`);
+    } else if (k === 'nl') {
+      view.nl = v === '1' ? 1 : 0;
+    } else if (k === 'nlk') {
+      // Judged by the solver (a bad K is refused with its valid range).
+      view.nlk = urlNumber(v);
     } else if (k === 'pin') {
       if (pins.length >= MAX_URL_PINS) dropped += 1;
       else pins.push(parsePin(v));

@@ -14,6 +14,7 @@ import { on, XAXES } from './state.js';
 import { CAPTIONS, VIEW_NAMES, SYMBOLS, ENERGY_SIGN_NOTE, hydroCaption } from './views-text.js';
 import { V, el, fmt, lineSeries, plotBox, sizeOf, draw, table, xAxis, busy } from './views-plot.js';
 import { conv, scheduleConvergence, drawConvergence } from './views-convergence.js';
+import { mountNonlinear, drawNonlinear } from './views-nonlinear.js';
 import { C_DRAG as C_R2, C_GREEN as C_T2, C_RED as C_ABS, C_PURPLE, C_ORANGE } from './palette.js';
 
 
@@ -198,6 +199,7 @@ function buildViews(root) {
   conv.appendChild(el('p', { class: 'caption live', id: 'conv-status', 'aria-live': 'polite' }));
 
   root.append(energy, hydro, conv);
+  mountNonlinear(root);
   buildHelp(root);
 }
 
@@ -209,6 +211,7 @@ function redrawAll() {
   if (V.last) drawEnergy();
   drawHydro();
   drawConvergence();
+  drawNonlinear();
 }
 
 export function mountViews(ctx) {

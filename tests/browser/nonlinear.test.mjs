@@ -1,0 +1,196 @@
+// The view "Lorentz against the exact quadratic drag" (www/views-nonlinear.js):
+// its curve (the pins' too) and its series at the selected period are the
+// native CLI's (`tlp nonlinear`, `tlp nonlinear --period T --series`) for the
+// same inputs, and the plots draw those numbers; the view starts no work
+// while a slider moves, and a job abandoned by a slider move never lands;
+// the URL opens it and keeps K; the CSV carries its tables; no console
+// error. Screenshots: desktop, projector, phone (test-output/).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { useBrowser, open, idle, flagOf, ensureOut, until, TLP, IDLE } from './helpers.mjs';
+
+// The page's numbers against the native CLI's, relative to each series'
+// largest value: wasm's and glibc's libm differ in the last bits.
+const RTOL = Number(process.env.TLP_NONLINEAR_RTOL || 1e-8);
+const env = useBrowser();
+
+async function settled(page) {
+  await idle(page);
+  await page.evaluate(() => window.tlpNonlinear.settled());
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+}
+
+/** `tlp nonlinear` (with `extra` flags) for the solver request `send` ({inputs, harmonics?}); returns its JSON. */
+function tlpNonlinear(send, extra = []) {
+  const args = ['nonlinear', ...extra];
+  for (const [k, v] of Object.entries(send.inputs)) {
+    if (!flagOf(k)) throw new Error(`no CLI flag for ${k}`);
+    args.push(flagOf(k), String(v));
+  }
+  if (send.harmonics != null) args.push('--harmonics', String(send.harmonics));
+  return JSON.parse(execFileSync(TLP, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
+}
+
+/** The largest deviation of `a` from `b` relative to b's largest magnitude; asserts it ≤ RTOL. */
+function compare(label, a, b) {
+  assert.equal(a.length, b.length, `${label}: length`);
+  const scale = Math.max(...b.map(Math.abs), 1e-300);
+  let worst = 0;
+  a.forEach((v, i) => { worst = Math.max(worst, Math.abs(v - b[i]) / scale); });
+  assert.ok(worst <= RTOL, `${label}: page differs from the CLI by ${worst.toExponential(2)} of its largest value (tolerance ${RTOL})`);
+  return worst;
+}
+
+/** The curve's numbers a point carries, as named arrays. */
+function curveArrays(points) {
+  const hb = (p) => p.harmonic_balance;
+  return {
+    period: points.map((p) => p.period),
+    lorentz: points.map((p) => p.lorentz.surge_over_a),
+    first_harmonic: points.map((p) => p.first_harmonic.surge_over_a),
+    harmonic_balance: points.map((p) => hb(p).surge_over_a),
+    peak_over_a: points.map((p) => hb(p).peak_over_a),
+    drag_top: points.map((p) => hb(p).drag_peak[0]),
+    drag_mid: points.map((p) => hb(p).drag_peak[1]),
+    s3_re: points.map((p) => hb(p).harmonics[1]?.re ?? 0),
+    s3_im: points.map((p) => hb(p).harmonics[1]?.im ?? 0),
+  };
+}
+
+function compareCurves(label, page, cli) {
+  const a = curveArrays(page);
+  const b = curveArrays(cli);
+  let worst = 0;
+  for (const k of Object.keys(a)) worst = Math.max(worst, compare(`${label} ${k}`, a[k], b[k]));
+  return worst;
+}
+
+test('the view\'s curve, a pin\'s curve and the series at the selected period equal tlp nonlinear; the plots draw them; the CSV carries them', async () => {
+  const pin = encodeURIComponent(JSON.stringify({ label: 'A = 0.6 m', amplitude: 0.6 }));
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40&at=9&nl=1&pin=${pin}`);
+  await settled(page);
+  const r = await page.evaluate(() => ({ job: tlpNonlinear.job(), series: tlpNonlinear.series(), pins: tlpNonlinear.pins(), landed: tlpNonlinear.landed(), open: tlpNonlinear.open(),
+    curve: tlpNonlinear.data('vp-nl-curve'), diff: tlpNonlinear.data('vp-nl-diff'), harm: tlpNonlinear.data('vp-nl-harm'), time: tlpNonlinear.data('vp-nl-time'),
+    points: tlpDebug.lastPoints.map((p) => p.period), csv: tlpDebug.csv(), hash: location.hash }));
+  assert.equal(r.open, true, 'nl=1 opens the view');
+  assert.ok(r.job && r.job.ok, `curve solved: ${JSON.stringify(r.job && r.job.error)}`);
+  const sendOf = (what) => r.landed.filter((l) => l.what === what).at(-1).send;
+  const curveSend = sendOf('curve');
+  assert.equal(curveSend.inputs.points, 60, 'the view\'s curve has 60 periods');
+  const cli = tlpNonlinear(curveSend).points;
+  const wCurve = compareCurves('curve', r.job.points, cli);
+  for (const p of r.job.points) assert.ok(p.harmonic_balance.converged && p.harmonic_balance.residual <= 1e-10, `T=${p.period}: converged, residual ${p.harmonic_balance.residual}`);
+  // The pin's curve: its own inputs (A = 0.6 m), the CLI's numbers.
+  assert.ok(r.pins[0] && r.pins[0].ok, `pin solved: ${JSON.stringify(r.pins[0])}`);
+  const pinSend = sendOf('pin');
+  assert.equal(pinSend.inputs.amplitude, 0.6);
+  const wPin = compareCurves('pin', r.pins[0].points, tlpNonlinear(pinSend).points);
+  // The series at the selected period: the grid period of the page's curve nearest 9 s.
+  const nearest = r.points.reduce((a, b) => (Math.abs(b - 9) < Math.abs(a - 9) ? b : a));
+  assert.equal(r.series.period, nearest, 'the series is at the selected grid period');
+  const seriesSend = sendOf('series');
+  const ref = tlpNonlinear({ ...seriesSend }, ['--period', String(seriesSend.period), '--series']);
+  const d = r.series.data;
+  let wSeries = 0;
+  for (const [k, a, b] of seriesPairs(d, ref)) wSeries = Math.max(wSeries, compare(`series ${k}`, a, b));
+  console.log(`nonlinear view against tlp nonlinear: curve ${wCurve.toExponential(2)}, pin ${wPin.toExponential(2)}, series ${wSeries.toExponential(2)} of the largest value (tolerance ${RTOL})`);
+  // The plots draw these numbers: the three curves at the view's periods, the difference, the bars.
+  const sorted = [...r.job.points].sort((a, b) => a.period - b.period);
+  const col = (data, k) => sorted.map((p) => data[k][data[0].indexOf(p.period)]);
+  assert.deepEqual(col(r.curve, 1), sorted.map((p) => p.lorentz.surge_over_a));
+  assert.deepEqual(col(r.curve, 3), sorted.map((p) => p.harmonic_balance.surge_over_a));
+  sorted.forEach((p, i) => {
+    const want = 100 * (p.lorentz.surge_over_a / p.harmonic_balance.surge_over_a - 1);
+    assert.ok(Math.abs(r.diff[1][i] - want) <= 1e-12 * Math.max(1, Math.abs(want)), `difference at T=${p.period}`);
+  });
+  const h = d.harmonics;
+  const s1 = Math.hypot(h[0].re, h[0].im);
+  assert.deepEqual(r.harm[0], h.map((q) => q.n));
+  h.forEach((q, i) => assert.ok(Math.abs(r.harm[1][i] - Math.hypot(q.re, q.im) / s1) <= 1e-15, `|S_${q.n}|/|S_1|`));
+  // The CSV: the view's rows for the current curve and the pin, and the series.
+  const rows = r.csv.split('\n');
+  assert.equal(rows.filter((l) => l.startsWith('nonlinear,current,')).length, 60);
+  assert.equal(rows.filter((l) => l.startsWith('nonlinear,A = 0.6 m,')).length, 60);
+  assert.ok(rows.filter((l) => l.startsWith('nonlinear_series,')).length > 10);
+  assert.match(r.hash, /(^#|&)nl=1(&|$)/, 'the URL keeps the view open');
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+/** [name, page array, CLI array] of the series JSON. */
+function seriesPairs(d, ref) {
+  return SERIES_KEYS.map(([k, f]) => [k, f(d), f(ref)]);
+}
+const SERIES_KEYS = [
+  ['t', (s) => s.t_over_period],
+  ['surge exact', (s) => s.surge.exact],
+  ['surge lorentz', (s) => s.surge.lorentz],
+  ['drag top exact', (s) => s.drag[0].exact],
+  ['drag top lorentz', (s) => s.drag[0].lorentz],
+  ['drag mid exact', (s) => s.drag[1].exact],
+  ['drag mid lorentz', (s) => s.drag[1].lorentz],
+];
+
+test('no work while a slider moves; a job abandoned by a slider move never lands; K from the URL', async () => {
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40&nl=1&nlk=7`);
+  await settled(page);
+  assert.equal(await page.evaluate(() => document.getElementById('nl-harmonics').value), '7');
+  assert.equal(await page.evaluate(() => tlpNonlinear.job().harmonics), 7);
+  // A drag: mass steps 60 ms apart; the view asks nothing of its worker meanwhile.
+  const before = await page.evaluate(() => tlpNonlinear.requests());
+  const during = await page.evaluate(async () => {
+    const el = document.getElementById('in-mass');
+    let started = 0;
+    for (let i = 1; i <= 10; i++) {
+      el.value = String(1000 + 20 * i);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      const r0 = tlpNonlinear.requests();
+      await new Promise((r) => setTimeout(r, 60));
+      started += tlpNonlinear.requests() - r0;
+    }
+    return started;
+  });
+  assert.equal(during, 0, 'no nonlinear request started during the drag');
+  // A job in flight, then a slider move: it is abandoned, and its answer never lands.
+  const caught = await until(page, () => tlpNonlinear.inflight() === 'curve');
+  assert.ok(caught, 'the curve job started after the drag');
+  const abandoned0 = await page.evaluate(() => tlpNonlinear.abandoned());
+  await page.evaluate(() => {
+    const el = document.getElementById('in-mass');
+    el.value = '1500';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+    el.dispatchEvent(new Event('change', { bubbles: true }));
+  });
+  await settled(page);
+  const r = await page.evaluate(() => ({ abandoned: tlpNonlinear.abandoned(), landed: tlpNonlinear.landed(), requests: tlpNonlinear.requests(), job: tlpNonlinear.job() }));
+  assert.equal(r.abandoned, abandoned0 + 1, 'the job in flight was abandoned');
+  const after = r.landed.filter((l) => l.send.inputs.mass !== 1000);
+  assert.ok(after.every((l) => l.send.inputs.mass === 1500), `only the final inputs landed: ${after.map((l) => l.send.inputs.mass)}`);
+  assert.equal(JSON.parse(JSON.stringify(r.job.points.length)), 60);
+  assert.ok(r.requests > before, 'the view caught up after the drag');
+  console.log(`slider drag: ${during} nonlinear requests during 10 steps, ${r.abandoned - abandoned0} job abandoned, ${r.requests - before} requests after`);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('screenshots of the view: normal, projector, phone (no sideways scrolling)', async () => {
+  const dir = await ensureOut();
+  for (const [name, viewport, projector] of [['nonlinear', { width: 1280, height: 720 }, false], ['nonlinear-projector', { width: 1280, height: 720 }, true], ['nonlinear-phone', { width: 390, height: 844 }, false]]) {
+    const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=60&nl=1&amplitude=0.8`, { viewport });
+    if (projector) {
+      await page.click('#projector');
+      await idle(page);
+    }
+    await settled(page);
+    await page.locator('#view-nonlinear').scrollIntoViewIfNeeded();
+    await page.locator('#view-nonlinear').screenshot({ path: `${dir}/${name}.png` });
+    if (viewport.width < 500) {
+      const w = await page.evaluate(() => ({ doc: document.documentElement.scrollWidth, win: innerWidth, plots: [...document.querySelectorAll('#view-nonlinear canvas')].map((c) => c.getBoundingClientRect().width) }));
+      assert.ok(w.doc <= w.win, `no sideways scrolling: ${w.doc} > ${w.win}`);
+      assert.ok(w.plots.length >= 5 && w.plots.every((x) => x >= 330), `plots ${w.plots} px wide`);
+    }
+    assert.deepEqual(problems, []);
+    await context.close();
+  }
+});
