@@ -313,6 +313,8 @@ cmd_bench() {
           // sea statistics after a geometry change (the table built).
           "sea/pool_geometry": ratio(j.sea_ms_median, j.pool_geometry_ms_median, 4),
           "sea_first/pool_galerkin_geometry": ratio(j.sea_first_ms_median, j.pool_galerkin_geometry_ms_median, 10),
+          // The nonlinear-drag view: its 60-period harmonic-balance curve.
+          "nonlinear/pool_geometry": ratio(j.nonlinear_ms_median, j.pool_geometry_ms_median, 10),
         };
         console.log(JSON.stringify(j, null, 2));
     ' <<<"$json")"

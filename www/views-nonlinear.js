@@ -28,10 +28,10 @@
 // tlpNonlinear.settled(), not by tlpDebug.idle().
 import { app, on, writeHash, toInputs } from './state.js';
 import { SolverClient } from './client.js';
-import { joinTables } from './chart.js';
+import { chart, joinTables } from './chart.js';
 import { nearestPoint, errorOf } from './page-helpers.js';
-import { V, el, fmt, clean, plotBox, lineSeries, draw } from './views-plot.js';
-import { C_DRAG, C_NODRAG, C_RED, C_PURPLE, C_GREEN, C_ORANGE, MARKER } from './palette.js';
+import { V, el, fmt, clean, plotBox, lineSeries, draw, sizeOf } from './views-plot.js';
+import { C_DRAG, C_NODRAG, C_RED, C_PURPLE, C_GREEN, C_ORANGE, C_AXIS, MARKER } from './palette.js';
 
 // Periods of the view's curve (a coarser grid than the page's curve).
 export const NL_POINTS = 60;
@@ -301,16 +301,40 @@ function drawSeries() {
   statusSeries();
 }
 
-/** |S_n|/|S_1| for the odd n as bars on a log scale. */
+/**
+ * |S_n|/|S_1| for the odd n as bars on a log scale (its own chart: the x
+ * axis shows the odd n only).
+ */
 function drawHarmonics(d) {
   const h = d.harmonics;
   const s1 = Math.hypot(h[0].re, h[0].im);
-  const n = h.map((q) => q.n);
-  const ratio = h.map((q) => clean(Math.hypot(q.re, q.im) / s1));
-  draw('vp-nl-harm', [
-    { label: 'n', value: (u, v) => fmt(v, 3) },
-    { ...lineSeries('|S_n|/|S_1|', C_ORANGE), paths: () => null, points: { show: true, size: 7, stroke: C_ORANGE, fill: C_ORANGE } },
-  ], [n, ratio], { xLabel: 'harmonic n', yLabel: '|S_n|/|S_1|', yLog: true, hooks: { draw: bars } });
+  const data = [h.map((q) => q.n), h.map((q) => clean(Math.hypot(q.re, q.im) / s1))];
+  const id = 'vp-nl-harm';
+  const shape = JSON.stringify([data[0], V.ctx.projector()]);
+  const old = V.plots[id];
+  if (old && old._shape === shape) {
+    old.setData(data);
+    return;
+  }
+  if (old) old.destroy();
+  const box = document.getElementById(id);
+  const big = V.ctx.projector();
+  const font = big ? '16px system-ui, sans-serif' : '12px system-ui, sans-serif';
+  const ax = { font, labelFont: font, size: big ? 56 : 44, stroke: C_AXIS };
+  const last = data[0][data[0].length - 1];
+  const u = chart(box.querySelector('.vplot-canvas'), {
+    ...sizeOf(box),
+    series: [
+      { label: 'n', value: (uu, v) => fmt(v, 3) },
+      { label: '|S_n|/|S₁|', stroke: C_ORANGE, value: (uu, v) => fmt(v, 4), paths: () => null, points: { show: false } },
+    ],
+    scales: { x: { range: () => [0, last + 1] }, y: { distr: 3, log: 10 } },
+    axes: [{ label: 'harmonic n (odd)', ...ax, splits: () => data[0], values: (uu, v) => v.map(String) },
+      { label: '|S_n|/|S₁|', ...ax, size: big ? 70 : 56 }],
+    plugins: [{ hooks: { draw: bars } }],
+  }, data);
+  u._shape = shape;
+  V.plots[id] = u;
 }
 
 /** Bars from the plot's bottom to each value of series 1. */
@@ -318,10 +342,10 @@ function bars(u) {
   const { ctx } = u;
   const xs = u.data[0];
   const ys = u.data[1];
-  const w = Math.max(3, (u.bbox.width / Math.max(4, xs.length * 2 + 2)) * 0.8);
+  const w = Math.max(3, u.valToPos(1.6, 'x', true) - u.valToPos(0.4, 'x', true));
   const bottom = u.bbox.top + u.bbox.height;
   ctx.save();
-  ctx.fillStyle = C_ORANGE + 'c0';
+  ctx.fillStyle = C_ORANGE;
   xs.forEach((x, i) => {
     if (ys[i] == null) return;
     const cx = u.valToPos(x, 'x', true);
@@ -453,14 +477,17 @@ function buildView(root) {
   lab.appendChild(sel);
   bar.appendChild(lab);
   det.appendChild(bar);
-  det.appendChild(el('p', { class: 'caption live', id: 'nl-status', 'aria-live': 'polite' }));
+  const curves = el('div', { id: 'nl-curves' });
+  curves.appendChild(el('p', { class: 'caption live', id: 'nl-status', 'aria-live': 'polite' }));
   const g = el('div', { class: 'vgrid' });
   g.append(plotBox('vp-nl-curve', `Surge |S₁|/A over the period range (${NL_POINTS} periods)`), plotBox('vp-nl-diff', 'Relative difference Lorentz / exact − 1'));
-  det.appendChild(g);
-  det.appendChild(el('p', { class: 'caption live', id: 'nl-series-status', 'aria-live': 'polite' }));
+  curves.appendChild(g);
+  const period = el('div', { id: 'nl-period' });
+  period.appendChild(el('p', { class: 'caption live', id: 'nl-series-status', 'aria-live': 'polite' }));
   const g2 = el('div', { class: 'vgrid vgrid3' });
   g2.append(plotBox('vp-nl-time', 'One period of the surge ζ(t)/A'), plotBox('vp-nl-drag', 'Drag force on tether 1'), plotBox('vp-nl-harm', 'Harmonic content |S_n|/|S₁|'));
-  det.appendChild(g2);
+  period.appendChild(g2);
+  det.append(curves, period);
   det.appendChild(el('p', { class: 'caption', id: 'nl-caption' }, NL_CAPTION));
   det.addEventListener('toggle', () => {
     if (det.open !== nl.open) setOpen(det.open);
