@@ -523,7 +523,10 @@ export function mountNonlinear(root) {
     syncFromView();
     schedule();
   });
-  on('period', () => schedule());
+  on('period', () => {
+    for (const id of ['vp-nl-curve', 'vp-nl-diff']) V.plots[id]?.redraw();
+    schedule();
+  });
   on('state', () => syncFromView());
   on('pins', () => {
     for (const k of [...nl.pins.keys()]) if (!app.pins.includes(k)) nl.pins.delete(k);

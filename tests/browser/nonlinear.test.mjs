@@ -8,7 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, flagOf, ensureOut, until, TLP, IDLE } from './helpers.mjs';
+import { useBrowser, open, idle, flagOf, ensureOut, TLP, IDLE } from './helpers.mjs';
 
 // The page's numbers against the native CLI's, relative to each series'
 // largest value: wasm's and glibc's libm differ in the last bits.
@@ -152,22 +152,24 @@ test('no work while a slider moves; a job abandoned by a slider move never lands
     return started;
   });
   assert.equal(during, 0, 'no nonlinear request started during the drag');
-  // A job in flight, then a slider move: it is abandoned, and its answer never lands.
-  const caught = await until(page, () => tlpNonlinear.inflight() === 'curve');
-  assert.ok(caught, 'the curve job started after the drag');
-  const abandoned0 = await page.evaluate(() => tlpNonlinear.abandoned());
-  await page.evaluate(() => {
+  // A job in flight, then a slider move at once: it is abandoned, and its answer never lands.
+  const { caught, abandoned0, landed0, dragged } = await page.evaluate(async () => {
+    for (let i = 0; i < 4000 && tlpNonlinear.inflight() !== 'curve'; i++) await new Promise((r) => setTimeout(r, 2));
+    const out = { caught: tlpNonlinear.inflight() === 'curve', abandoned0: tlpNonlinear.abandoned(), landed0: tlpNonlinear.landed().length, dragged: tlpDebug.state().mass };
     const el = document.getElementById('in-mass');
     el.value = '1500';
     el.dispatchEvent(new Event('input', { bubbles: true }));
     el.dispatchEvent(new Event('change', { bubbles: true }));
+    return out;
   });
+  assert.ok(caught, 'the curve job started after the drag');
   await settled(page);
   const r = await page.evaluate(() => ({ abandoned: tlpNonlinear.abandoned(), landed: tlpNonlinear.landed(), requests: tlpNonlinear.requests(), job: tlpNonlinear.job() }));
   assert.equal(r.abandoned, abandoned0 + 1, 'the job in flight was abandoned');
-  const after = r.landed.filter((l) => l.send.inputs.mass !== 1000);
-  assert.ok(after.every((l) => l.send.inputs.mass === 1500), `only the final inputs landed: ${after.map((l) => l.send.inputs.mass)}`);
-  assert.equal(JSON.parse(JSON.stringify(r.job.points.length)), 60);
+  assert.ok(!r.landed.some((l) => l.what === 'curve' && l.send.inputs.mass === dragged), `the abandoned curve (mass ${dragged}) never landed`);
+  const later = r.landed.slice(landed0);
+  assert.ok(later.length >= 2 && later.every((l) => l.send.inputs.mass === 1500), `only the final inputs landed after the move: ${later.map((l) => `${l.what} ${l.send.inputs.mass}`)}`);
+  assert.equal(r.job.points.length, 60);
   assert.ok(r.requests > before, 'the view caught up after the drag');
   console.log(`slider drag: ${during} nonlinear requests during 10 steps, ${r.abandoned - abandoned0} job abandoned, ${r.requests - before} requests after`);
   assert.deepEqual(problems, []);
@@ -176,21 +178,26 @@ test('no work while a slider moves; a job abandoned by a slider move never lands
 
 test('screenshots of the view: normal, projector, phone (no sideways scrolling)', async () => {
   const dir = await ensureOut();
-  for (const [name, viewport, projector] of [['nonlinear', { width: 1280, height: 720 }, false], ['nonlinear-projector', { width: 1280, height: 720 }, true], ['nonlinear-phone', { width: 390, height: 844 }, false]]) {
-    const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=60&nl=1&amplitude=0.8`, { viewport });
-    if (projector) {
-      await page.click('#projector');
-      await idle(page);
-    }
+  // One page: desktop, then projector mode, then the phone's viewport.
+  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=60&nl=1&amplitude=0.8`);
+  await settled(page);
+  const shoot = async (name) => {
     await settled(page);
-    await page.locator('#view-nonlinear').scrollIntoViewIfNeeded();
-    await page.locator('#view-nonlinear').screenshot({ path: `${dir}/${name}.png` });
-    if (viewport.width < 500) {
-      const w = await page.evaluate(() => ({ doc: document.documentElement.scrollWidth, win: innerWidth, plots: [...document.querySelectorAll('#view-nonlinear canvas')].map((c) => c.getBoundingClientRect().width) }));
-      assert.ok(w.doc <= w.win, `no sideways scrolling: ${w.doc} > ${w.win}`);
-      assert.ok(w.plots.length >= 5 && w.plots.every((x) => x >= 330), `plots ${w.plots} px wide`);
+    for (const part of ['nl-curves', 'nl-period']) {
+      await page.locator(`#${part}`).scrollIntoViewIfNeeded();
+      await page.locator(`#${part}`).screenshot({ path: `${dir}/${name}-${part.slice(3)}.png` });
     }
-    assert.deepEqual(problems, []);
-    await context.close();
-  }
+  };
+  await shoot('nonlinear');
+  await page.click('#projector');
+  await shoot('nonlinear-projector');
+  await page.click('#projector');
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.evaluate(() => new Promise((r) => setTimeout(r, 300))); // the views' resize observer (100 ms)
+  await shoot('nonlinear-phone');
+  const w = await page.evaluate(() => ({ doc: document.documentElement.scrollWidth, win: innerWidth, plots: [...document.querySelectorAll('#view-nonlinear .vplot canvas')].map((c) => c.getBoundingClientRect().width) }));
+  assert.ok(w.doc <= w.win, `no sideways scrolling: ${w.doc} > ${w.win}`);
+  assert.ok(w.plots.length >= 5 && w.plots.every((x) => x >= 330), `plots ${w.plots} px wide`);
+  assert.deepEqual(problems, []);
+  await context.close();
 });
