@@ -306,7 +306,8 @@ function drawSeries() {
  * axis shows the odd n only).
  */
 function drawHarmonics(d) {
-  const h = d.harmonics;
+  const h = d.harmonics || [];
+  if (!h.length) return;
   const s1 = Math.hypot(h[0].re, h[0].im);
   const data = [h.map((q) => q.n), h.map((q) => clean(Math.hypot(q.re, q.im) / s1))];
   const id = 'vp-nl-harm';
@@ -389,7 +390,7 @@ function status(task) {
     box.textContent = nl.running || nl.timer ? 'Waiting for the curves to rest…' : '';
     return;
   }
-  const bad = j.points.filter((p) => !p.harmonic_balance.converged || !p.first_harmonic.converged);
+  const bad = j.points.filter((p) => p.status !== 'converged');
   let worst = 0;
   let at = null;
   for (const p of j.points) {
@@ -401,7 +402,7 @@ function status(task) {
   }
   const behind = j.base !== baseKey() ? ' (for the previous inputs; updating…)' : '';
   box.textContent = `${j.points.length} periods${behind}: the largest Lorentz/exact − 1 is ${fmt(worst, 3)} % at T = ${fmt(at, 4)} s. `
-    + (bad.length ? `Not converged at ${bad.length} periods (see the CSV).` : 'Every period converged.');
+    + (bad.length ? `Not converged or at a tether resonance at ${bad.length} periods (see the CSV's status).` : 'Every period converged.');
 }
 
 function statusSeries() {
@@ -421,14 +422,15 @@ function statusSeries() {
   box.textContent = `At T = ${fmt(s.period, 5)} s` + (hb
     ? `: |S₁|/A = ${fmt(p.lorentz.surge_over_a, 5)} Lorentz, ${fmt(p.first_harmonic.surge_over_a, 5)} first harmonic, ${fmt(hb.surge_over_a, 5)} exact `
       + `(Lorentz/exact − 1 = ${fmt(pct(p.lorentz.surge_over_a, hb.surge_over_a), 3)} %); max |ζ|/A = ${fmt(hb.peak_over_a, 5)}; `
-      + `peak drag on tether 1: ${fmt(hb.drag_peak[0], 4)} N/m at the top, ${fmt(hb.drag_peak[1], 4)} N/m at mid-length; `
-      + `${hb.harmonics_used} harmonics, ${hb.iterations} Newton iterations, residual ${fmt(hb.residual, 2)}${hb.converged ? '' : ', NOT converged'}.`
+      + `peak drag on tether 1: ${fmt((hb.drag_peak || [])[0], 4)} N/m at the top, ${fmt((hb.drag_peak || [])[1], 4)} N/m at mid-length; `
+      + `K = ${hb.harmonics_used}, truncation estimate |S₁|(K) − |S₁|(K − 2) = ${fmt(hb.truncation_estimate, 2)} A; `
+      + `${hb.iterations} Newton iterations, residual ${fmt(hb.residual, 2)}${hb.converged ? '' : ', NOT converged'}${p.status === 'converged' ? '' : ` (${p.status.replace(/_/g, ' ')})`}.`
     : '.');
 }
 
 // ------------------------------------------------------------------ CSV
 const NL_HEAD = ['nonlinear', 'curve', 'period', 'lorentz_surge_over_a', 'rd1', 'rd2', 'first_harmonic_surge_over_a', 'first_harmonic_converged',
-  'harmonic_balance_surge_over_a', 'lorentz_over_exact_minus_1', 'peak_over_a', 'drag_peak_top', 'drag_peak_mid', 'harmonics_used', 'iterations', 'residual', 'converged'];
+  'harmonic_balance_surge_over_a', 'lorentz_over_exact_minus_1', 'peak_over_a', 'drag_peak_top', 'drag_peak_mid', 'harmonics_used', 'truncation_estimate', 'iterations', 'residual', 'converged', 'status'];
 const NL_SERIES_HEAD = ['nonlinear_series', 'period', 't_over_period', 'surge_exact', 'surge_lorentz', 'drag_top_exact', 'drag_top_lorentz', 'drag_mid_exact', 'drag_mid_lorentz'];
 
 /** The view's CSV tables (export.js adds them after a blank line), or [] when it shows nothing. */
@@ -441,8 +443,11 @@ export function nonlinearCsvLines(cell) {
   for (const [label, pts] of curves) {
     for (const p of pts) {
       const h = p.harmonic_balance;
-      lines.push(['nonlinear', label, p.period, p.lorentz.surge_over_a, p.lorentz.rd[0], p.lorentz.rd[1], p.first_harmonic.surge_over_a, p.first_harmonic.converged,
-        h.surge_over_a, pct(p.lorentz.surge_over_a, h.surge_over_a) / 100, h.peak_over_a, h.drag_peak[0], h.drag_peak[1], h.harmonics_used, h.iterations, h.residual, h.converged].map(cell).join(','));
+      const d = pct(p.lorentz.surge_over_a, h.surge_over_a);
+      const rd = p.lorentz.rd || [];
+      const peak = h.drag_peak || [];
+      lines.push(['nonlinear', label, p.period, p.lorentz.surge_over_a, rd[0], rd[1], p.first_harmonic.surge_over_a, p.first_harmonic.converged,
+        h.surge_over_a, d == null ? null : d / 100, h.peak_over_a, peak[0], peak[1], h.harmonics_used, h.truncation_estimate, h.iterations, h.residual, h.converged, p.status].map(cell).join(','));
     }
   }
   const s = nl.series;
