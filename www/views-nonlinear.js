@@ -12,7 +12,8 @@
 // - at the selected period (the profile's grid period): one period of
 //   ζ(t)/A and of the drag force per metre at the top and mid-length of
 //   tether 1, exact and Lorentz (`nonlinear_series`), and the harmonic
-//   content |S_n|/|S_1| as bars (log scale).
+//   content |S_n|/|S_1| as bars (log scale) with the status line's numbers
+//   from a one-period `nonlinear` request at that period.
 // x axis: the period T in s (the nonlinear JSON holds periods only); t/T
 // dimensionless; forces in N/m; amplitudes over the wave amplitude A.
 //
@@ -23,8 +24,8 @@
 // curve is asked for; while a curve is asked for (a slider moves) or the
 // inputs change, the job in flight is abandoned: its worker is terminated
 // (a harmonic-balance sweep cannot be interrupted otherwise) and its answer
-// never lands. The series at the selected period goes first (one period),
-// then the curve, then the pins in order. Outstanding work is counted by
+// never lands. The selected period goes first (its series, then its
+// one-period balance), then the curve, then the pins in order. Outstanding work is counted by
 // tlpNonlinear.settled(), not by tlpDebug.idle().
 import { app, on, writeHash, toInputs } from './state.js';
 import { SolverClient } from './client.js';
@@ -48,11 +49,13 @@ export const nl = {
   curve: null, // the last final curve result {state, inputs, points}
   job: null, // the shown curve {base, harmonics, points} or {…, error}
   series: null, // the shown series {base, harmonics, period, data} or {…, error}
+  point: null, // the harmonic balance at the selected period {base, harmonics, period, data} or {…, error}
   pins: new Map(), // pin -> {harmonics, points} | {harmonics, error}
   lane: null, // Promise of the view's SolverClient
   inflight: null, // the task in flight {what, base, send, abort}
   timer: 0,
   running: false,
+  pinsWanted: false, // the pins' exact curves were asked for (the pins button)
   requests: 0,
   abandoned: 0,
   landed: [], // what each landed answer belonged to, for the tests
@@ -126,11 +129,16 @@ function nextTask() {
   if (period != null && !(s && s.base === base && s.harmonics === K && s.period === period)) {
     return { what: 'series', base, harmonics: K, period, send: withK({ kind: 'nonlinear_series', inputs: cur.inputs, period }) };
   }
+  const q = nl.point;
+  if (period != null && !(q && q.base === base && q.harmonics === K && q.period === period)) {
+    return { what: 'point', base, harmonics: K, period, send: withK({ kind: 'nonlinear', inputs: { ...cur.inputs, periods: [period] } }) };
+  }
   const j = nl.job;
   if (!(j && j.base === base && j.harmonics === K)) {
     return { what: 'curve', base, harmonics: K, send: withK({ kind: 'nonlinear', inputs: { ...cur.inputs, points: NL_POINTS } }) };
   }
-  const pin = app.pins.find((p) => !(nl.pins.has(p) && nl.pins.get(p).harmonics === K));
+  adoptPins();
+  const pin = nl.pinsWanted ? app.pins.find((p) => !(nl.pins.has(p) && nl.pins.get(p).harmonics === K)) : null;
   if (pin) return { what: 'pin', pin, base, harmonics: K, send: withK({ kind: 'nonlinear', inputs: { ...toInputs(pin.state), points: NL_POINTS } }) };
   return null;
 }
@@ -141,29 +149,30 @@ function current(task) {
   if (task.harmonics !== nl.harmonics || !nl.open) return false;
   if (task.what === 'pin') return app.pins.includes(task.pin);
   if (!cur || task.base !== baseKey()) return false;
-  return task.what !== 'series' || task.period === selectedPeriod();
+  return task.period === undefined || task.period === selectedPeriod();
 }
 
 function land(task, res) {
   if (res.superseded || res.aborted || !current(task)) return;
-  nl.landed.push({ what: task.what, period: task.period ?? null, harmonics: task.harmonics, send: task.send });
+  nl.landed.push({ what: task.what, period: task.period ?? null, harmonics: task.harmonics, send: task.send, ms: res.ms ?? null });
   const r = res.ok ? { ok: true } : { error: res.error };
   if (task.what === 'series') {
-    nl.series = { base: task.base, harmonics: task.harmonics, period: task.period, data: res.ok ? seriesOf(res) : null, ...r };
+    nl.series = { base: task.base, harmonics: task.harmonics, period: task.period, data: res.ok ? res : null, ...r };
+    drawSeries();
+  } else if (task.what === 'point') {
+    nl.point = { base: task.base, harmonics: task.harmonics, period: task.period, data: res.ok ? res.points[0] : null, ...r };
     drawSeries();
   } else if (task.what === 'curve') {
-    nl.job = { base: task.base, harmonics: task.harmonics, points: res.ok ? res.points : null, ...r };
+    nl.job = { base: task.base, harmonics: task.harmonics, points: res.ok ? res.points : null, K: res.harmonics ?? null, ...r };
+    adoptPins();
+    pinButton();
     drawCurve();
     drawSeries();
   } else {
     nl.pins.set(task.pin, { harmonics: task.harmonics, points: res.ok ? res.points : null, ...r });
     drawCurve();
+    pinButton();
   }
-}
-
-/** The series JSON of `tlp nonlinear --series` as the plots need it. */
-function seriesOf(res) {
-  return res.series || res;
 }
 
 /** (Re)starts the view's work after the curves have rested. */
@@ -171,7 +180,7 @@ function schedule() {
   clearTimeout(nl.timer);
   nl.timer = 0;
   const t = nl.inflight;
-  if (t && (t.what !== 'series') && !current(t)) abandon();
+  if (t && (t.what === 'curve' || t.what === 'pin') && !current(t)) abandon();
   if (!nl.open || !nl.curve) {
     settle();
     return;
@@ -219,6 +228,29 @@ function settle() {
 
 // ------------------------------------------------------------------ drawing
 const pinSeries = () => app.pins.filter((p) => nl.pins.get(p)?.points);
+
+/**
+ * A pin of the inputs of the view's curve takes that curve (no work); the
+ * other pins are solved only on request (the pins button: each costs as
+ * much as the view's curve).
+ */
+function adoptPins() {
+  const j = nl.job;
+  for (const k of [...nl.pins.keys()]) if (!app.pins.includes(k)) nl.pins.delete(k);
+  if (!j || !j.points) return;
+  for (const p of app.pins) {
+    if (!nl.pins.has(p) && keyOf(toInputs(p.state)) === j.base) nl.pins.set(p, { harmonics: j.harmonics, points: j.points, ok: true });
+  }
+}
+
+function pinButton() {
+  const b = document.getElementById('nl-pins');
+  if (!b) return;
+  const missing = app.pins.filter((p) => !(nl.pins.get(p)?.harmonics === nl.harmonics)).length;
+  b.hidden = !app.pins.length;
+  b.disabled = !missing || nl.pinsWanted;
+  b.textContent = missing ? `Solve the exact curves of ${missing} pin${missing > 1 ? 's' : ''}` : 'Every pin has its exact curve';
+}
 
 function drawCurve() {
   const j = nl.job;
@@ -269,12 +301,6 @@ function periodMarker(u) {
   ctx.restore();
 }
 
-/** The harmonic-balance point of the view's curve at the selected period, if the curve holds it. */
-function pointAt(period) {
-  const pts = nl.job && nl.job.base === nl.series?.base && nl.job.points;
-  return pts ? nearestPoint(pts, period) : null;
-}
-
 function drawSeries() {
   const s = nl.series;
   if (!nl.open || !s || !s.data) {
@@ -283,12 +309,14 @@ function drawSeries() {
   }
   const d = s.data;
   const A = nl.curve ? nl.curve.state.amplitude : 1;
-  const t = d.t_over_period;
+  // One period, closed: the first sample again at t/T = 1.
+  const t = [...d.t.map((v) => v / d.period), 1];
+  const closed = (xs, f = 1) => [...xs, xs[0]].map((v) => v * f);
   draw('vp-nl-time', [
     { label: 't/T', value: (u, v) => fmt(v, 4) },
     lineSeries('ζ/A exact (harmonic balance)', C_RED),
     lineSeries('ζ/A Lorentz', C_DRAG, { dash: [6, 4] }),
-  ], [t, d.surge.exact.map((v) => v / A), d.surge.lorentz.map((v) => v / A)], { xLabel: 't/T', yLabel: 'ζ(t)/A' });
+  ], [t, closed(d.surge_exact, 1 / A), closed(d.surge_lorentz, 1 / A)], { xLabel: 't/T', yLabel: 'ζ(t)/A' });
   const [top, mid] = d.drag;
   draw('vp-nl-drag', [
     { label: 't/T', value: (u, v) => fmt(v, 4) },
@@ -296,17 +324,18 @@ function drawSeries() {
     lineSeries('top, Lorentz', C_RED, { dash: [6, 4], thin: 0.8 }),
     lineSeries(`mid-length (z = ${fmt(mid.z, 4)} m), exact`, C_GREEN),
     lineSeries('mid-length, Lorentz', C_GREEN, { dash: [6, 4], thin: 0.8 }),
-  ], [t, top.exact, top.lorentz, mid.exact, mid.lorentz], { xLabel: 't/T', yLabel: 'drag force (N/m)' });
-  drawHarmonics(d);
+  ], [t, closed(top.exact), closed(top.lorentz), closed(mid.exact), closed(mid.lorentz)], { xLabel: 't/T', yLabel: 'drag force (N/m)' });
+  const q = nl.point;
+  if (q && q.data && q.period === s.period && q.base === s.base) drawHarmonics(q.data.harmonic_balance);
   statusSeries();
 }
 
 /**
- * |S_n|/|S_1| for the odd n as bars on a log scale (its own chart: the x
- * axis shows the odd n only).
+ * |S_n|/|S_1| of the harmonic balance `hb` for the odd n as bars on a log
+ * scale (its own chart: the x axis shows the odd n only).
  */
-function drawHarmonics(d) {
-  const h = d.harmonics || [];
+function drawHarmonics(hb) {
+  const h = hb.harmonics || [];
   if (!h.length) return;
   const s1 = Math.hypot(h[0].re, h[0].im);
   const data = [h.map((q) => q.n), h.map((q) => clean(Math.hypot(q.re, q.im) / s1))];
@@ -331,7 +360,7 @@ function drawHarmonics(d) {
     ],
     scales: { x: { range: () => [0, last + 1] }, y: { distr: 3, log: 10 } },
     axes: [{ label: 'harmonic n (odd)', ...ax, splits: () => data[0], values: (uu, v) => v.map(String) },
-      { label: '|S_n|/|S₁|', ...ax, size: big ? 70 : 56 }],
+      { label: '|S_n|/|S₁|', ...ax, size: big ? 70 : 56, values: (uu, vs) => vs.map((v) => (v == null ? '' : v >= 0.01 ? String(+v.toPrecision(2)) : v.toExponential(0))) }],
     plugins: [{ hooks: { draw: bars } }],
   }, data);
   u._shape = shape;
@@ -417,7 +446,12 @@ function statusSeries() {
     box.textContent = `Not computed at T = ${fmt(s.period, 5)} s: ${s.error.message}`;
     return;
   }
-  const p = pointAt(s.period);
+  const q = nl.point;
+  const p = q && q.base === s.base && q.period === s.period ? q.data : null;
+  if (q && q.error && q.period === s.period) {
+    box.textContent = `At T = ${fmt(s.period, 5)} s: ${q.error.message}`;
+    return;
+  }
   const hb = p && p.harmonic_balance;
   box.textContent = `At T = ${fmt(s.period, 5)} s` + (hb
     ? `: |S₁|/A = ${fmt(p.lorentz.surge_over_a, 5)} Lorentz, ${fmt(p.first_harmonic.surge_over_a, 5)} first harmonic, ${fmt(hb.surge_over_a, 5)} exact `
@@ -431,7 +465,7 @@ function statusSeries() {
 // ------------------------------------------------------------------ CSV
 const NL_HEAD = ['nonlinear', 'curve', 'period', 'lorentz_surge_over_a', 'rd1', 'rd2', 'first_harmonic_surge_over_a', 'first_harmonic_converged',
   'harmonic_balance_surge_over_a', 'lorentz_over_exact_minus_1', 'peak_over_a', 'drag_peak_top', 'drag_peak_mid', 'harmonics_used', 'truncation_estimate', 'iterations', 'residual', 'converged', 'status'];
-const NL_SERIES_HEAD = ['nonlinear_series', 'period', 't_over_period', 'surge_exact', 'surge_lorentz', 'drag_top_exact', 'drag_top_lorentz', 'drag_mid_exact', 'drag_mid_lorentz'];
+const NL_SERIES_HEAD = ['nonlinear_series', 'period', 't', 'surge_exact', 'surge_lorentz', 'drag_top_exact', 'drag_top_lorentz', 'drag_mid_exact', 'drag_mid_lorentz'];
 
 /** The view's CSV tables (export.js adds them after a blank line), or [] when it shows nothing. */
 export function nonlinearCsvLines(cell) {
@@ -454,7 +488,7 @@ export function nonlinearCsvLines(cell) {
   if (s && s.data) {
     const d = s.data;
     lines.push('', NL_SERIES_HEAD.join(','));
-    d.t_over_period.forEach((t, i) => lines.push(['nonlinear_series', s.period, t, d.surge.exact[i], d.surge.lorentz[i], d.drag[0].exact[i], d.drag[0].lorentz[i], d.drag[1].exact[i], d.drag[1].lorentz[i]].map(cell).join(',')));
+    d.t.forEach((t, i) => lines.push(['nonlinear_series', s.period, t, d.surge_exact[i], d.surge_lorentz[i], d.drag[0].exact[i], d.drag[0].lorentz[i], d.drag[1].exact[i], d.drag[1].lorentz[i]].map(cell).join(',')));
   }
   return lines;
 }
@@ -480,7 +514,13 @@ function buildView(root) {
   sel.appendChild(el('option', { value: '' }, 'solver default'));
   for (const k of NL_HARMONICS) sel.appendChild(el('option', { value: String(k) }, String(k)));
   lab.appendChild(sel);
-  bar.appendChild(lab);
+  const pins = el('button', { type: 'button', id: 'nl-pins', hidden: '' });
+  pins.addEventListener('click', () => {
+    nl.pinsWanted = true;
+    pinButton();
+    schedule();
+  });
+  bar.append(lab, ' ', pins);
   det.appendChild(bar);
   const curves = el('div', { id: 'nl-curves' });
   curves.appendChild(el('p', { class: 'caption live', id: 'nl-status', 'aria-live': 'polite' }));
@@ -534,7 +574,8 @@ export function mountNonlinear(root) {
   });
   on('state', () => syncFromView());
   on('pins', () => {
-    for (const k of [...nl.pins.keys()]) if (!app.pins.includes(k)) nl.pins.delete(k);
+    adoptPins();
+    pinButton();
     drawCurve();
     schedule();
   });
@@ -542,8 +583,10 @@ export function mountNonlinear(root) {
     open: () => nl.open,
     job: () => nl.job && { ...nl.job },
     series: () => nl.series && { ...nl.series },
+    point: () => nl.point && { ...nl.point },
     pins: () => app.pins.map((p) => nl.pins.get(p) || null),
     data: (id) => (V.plots[id] ? V.plots[id].data.map((a) => Array.from(a)) : null),
+    labels: (id) => (V.plots[id] ? V.plots[id].series.map((x) => x.label) : null),
     requests: () => nl.requests,
     abandoned: () => nl.abandoned,
     landed: () => nl.landed.slice(),

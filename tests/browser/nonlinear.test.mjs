@@ -1,10 +1,12 @@
 // The view "Lorentz against the exact quadratic drag" (www/views-nonlinear.js):
-// its curve (the pins' too) and its series at the selected period are the
+// its curve, its series and its balance at the selected period are the
 // native CLI's (`tlp nonlinear`, `tlp nonlinear --period T --series`) for the
-// same inputs, and the plots draw those numbers; the view starts no work
-// while a slider moves, and a job abandoned by a slider move never lands;
-// the URL opens it and keeps K; the CSV carries its tables; no console
-// error. Screenshots: desktop, projector, phone (test-output/).
+// same inputs, and the plots draw those numbers; a pin of the same inputs
+// takes the view's curve; the view starts no work while a slider moves, and
+// a job abandoned by a slider move never lands; the URL opens it and keeps
+// K; the CSV carries its tables; no console error. Screenshots: desktop,
+// projector, phone (test-output/). One page for the whole file: each
+// 60-period harmonic balance costs seconds.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -13,7 +15,12 @@ import { useBrowser, open, idle, flagOf, ensureOut, TLP, IDLE } from './helpers.
 // The page's numbers against the native CLI's, relative to each series'
 // largest value: wasm's and glibc's libm differ in the last bits.
 const RTOL = Number(process.env.TLP_NONLINEAR_RTOL || 1e-8);
-const env = useBrowser();
+// One page: the base case with a heavier wave (A = 0.5 m), the view open, K = 11.
+let page, context, problems;
+const env = useBrowser(async (e) => {
+  ({ page, context, problems } = await open(e.browser, `${e.server.url}${IDLE}#points=40&amplitude=0.5&at=9&nl=1&nlk=11`));
+  await settled(page);
+});
 
 async function settled(page) {
   await idle(page);
@@ -25,19 +32,26 @@ async function settled(page) {
 function tlpNonlinear(send, extra = []) {
   const args = ['nonlinear', ...extra];
   for (const [k, v] of Object.entries(send.inputs)) {
-    if (!flagOf(k)) throw new Error(`no CLI flag for ${k}`);
-    args.push(flagOf(k), String(v));
+    if (k === 'periods') args.push('--periods', v.map(String).join(','));
+    else if (flagOf(k)) args.push(flagOf(k), String(v));
+    else throw new Error(`no CLI flag for ${k}`);
   }
   if (send.harmonics != null) args.push('--harmonics', String(send.harmonics));
   return JSON.parse(execFileSync(TLP, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
 }
 
-/** The largest deviation of `a` from `b` relative to b's largest magnitude; asserts it ≤ RTOL. */
-function compare(label, a, b) {
-  assert.equal(a.length, b.length, `${label}: length`);
+/** The largest deviation of `a` from `b` relative to b's largest magnitude. */
+function deviation(a, b) {
   const scale = Math.max(...b.map(Math.abs), 1e-300);
   let worst = 0;
   a.forEach((v, i) => { worst = Math.max(worst, Math.abs(v - b[i]) / scale); });
+  return worst;
+}
+
+/** deviation(a, b), asserted ≤ RTOL. */
+function compare(label, a, b) {
+  assert.equal(a.length, b.length, `${label}: length`);
+  const worst = deviation(a, b);
   assert.ok(worst <= RTOL, `${label}: page differs from the CLI by ${worst.toExponential(2)} of its largest value (tolerance ${RTOL})`);
   return worst;
 }
@@ -58,85 +72,124 @@ function curveArrays(points) {
   };
 }
 
+/** Compares every named array of two curves; prints each deviation, then asserts them. */
 function compareCurves(label, page, cli) {
   const a = curveArrays(page);
   const b = curveArrays(cli);
+  const dev = Object.keys(a).map((k) => [k, deviation(a[k], b[k])]);
+  console.log(`${label}: ${dev.map(([k, v]) => `${k} ${v.toExponential(1)}`).join(', ')}`);
   let worst = 0;
   for (const k of Object.keys(a)) worst = Math.max(worst, compare(`${label} ${k}`, a[k], b[k]));
   return worst;
 }
 
-test('the view\'s curve, a pin\'s curve and the series at the selected period equal tlp nonlinear; the plots draw them; the CSV carries them', async () => {
-  const pin = encodeURIComponent(JSON.stringify({ label: 'A = 0.6 m', amplitude: 0.6 }));
-  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40&at=9&nl=1&pin=${pin}`);
-  await settled(page);
-  const r = await page.evaluate(() => ({ job: tlpNonlinear.job(), series: tlpNonlinear.series(), pins: tlpNonlinear.pins(), landed: tlpNonlinear.landed(), open: tlpNonlinear.open(),
+test('the view\'s curve, its series and its balance at the selected period equal tlp nonlinear; the plots draw them; the URL keeps it', async () => {
+  const r = await page.evaluate(() => ({ job: tlpNonlinear.job(), series: tlpNonlinear.series(), point: tlpNonlinear.point(), landed: tlpNonlinear.landed(), open: tlpNonlinear.open(),
     curve: tlpNonlinear.data('vp-nl-curve'), diff: tlpNonlinear.data('vp-nl-diff'), harm: tlpNonlinear.data('vp-nl-harm'), time: tlpNonlinear.data('vp-nl-time'),
-    points: tlpDebug.lastPoints.map((p) => p.period), csv: tlpDebug.csv(), hash: location.hash }));
+    points: tlpDebug.lastPoints.map((p) => p.period), hash: location.hash, K: document.getElementById('nl-harmonics').value, status: document.getElementById('nl-series-status').textContent }));
   assert.equal(r.open, true, 'nl=1 opens the view');
+  assert.equal(r.K, '11', 'nlk=11 sets K');
   assert.ok(r.job && r.job.ok, `curve solved: ${JSON.stringify(r.job && r.job.error)}`);
   const sendOf = (what) => r.landed.filter((l) => l.what === what).at(-1).send;
   const curveSend = sendOf('curve');
   assert.equal(curveSend.inputs.points, 60, 'the view\'s curve has 60 periods');
+  assert.equal(curveSend.harmonics, 11);
   const cli = tlpNonlinear(curveSend).points;
   const wCurve = compareCurves('curve', r.job.points, cli);
   for (const p of r.job.points) assert.ok(p.harmonic_balance.converged && p.harmonic_balance.residual <= 1e-10, `T=${p.period}: converged, residual ${p.harmonic_balance.residual}`);
-  // The pin's curve: its own inputs (A = 0.6 m), the CLI's numbers.
-  assert.ok(r.pins[0] && r.pins[0].ok, `pin solved: ${JSON.stringify(r.pins[0])}`);
-  const pinSend = sendOf('pin');
-  assert.equal(pinSend.inputs.amplitude, 0.6);
-  const wPin = compareCurves('pin', r.pins[0].points, tlpNonlinear(pinSend).points);
-  // The series at the selected period: the grid period of the page's curve nearest 9 s.
+  // The selected period: the grid period of the page's curve nearest 9 s.
   const nearest = r.points.reduce((a, b) => (Math.abs(b - 9) < Math.abs(a - 9) ? b : a));
   assert.equal(r.series.period, nearest, 'the series is at the selected grid period');
+  assert.equal(r.point.period, nearest, 'the balance is at the selected grid period');
   const seriesSend = sendOf('series');
-  const ref = tlpNonlinear({ ...seriesSend }, ['--period', String(seriesSend.period), '--series']);
-  const d = r.series.data;
+  const ref = tlpNonlinear(seriesSend, ['--period', String(seriesSend.period), '--series']);
   let wSeries = 0;
-  for (const [k, a, b] of seriesPairs(d, ref)) wSeries = Math.max(wSeries, compare(`series ${k}`, a, b));
-  console.log(`nonlinear view against tlp nonlinear: curve ${wCurve.toExponential(2)}, pin ${wPin.toExponential(2)}, series ${wSeries.toExponential(2)} of the largest value (tolerance ${RTOL})`);
-  // The plots draw these numbers: the three curves at the view's periods, the difference, the bars.
+  for (const [k, f] of SERIES_KEYS) wSeries = Math.max(wSeries, compare(`series ${k}`, f(r.series.data), f(ref)));
+  const wPoint = compareCurves('point', [r.point.data], tlpNonlinear(sendOf('point')).points);
+  const times = r.landed.map((l) => `${l.what} ${Math.round(l.ms)} ms`).join(', ');
+  console.log(`nonlinear view against tlp nonlinear: curve ${wCurve.toExponential(2)}, series ${wSeries.toExponential(2)}, point ${wPoint.toExponential(2)} of the largest value (tolerance ${RTOL}); in the worker: ${times}`);
+  // The plots draw these numbers: the three curves at the view's periods, the difference, the bars, one closed period.
   const sorted = [...r.job.points].sort((a, b) => a.period - b.period);
   const col = (data, k) => sorted.map((p) => data[k][data[0].indexOf(p.period)]);
   assert.deepEqual(col(r.curve, 1), sorted.map((p) => p.lorentz.surge_over_a));
+  assert.deepEqual(col(r.curve, 2), sorted.map((p) => p.first_harmonic.surge_over_a));
   assert.deepEqual(col(r.curve, 3), sorted.map((p) => p.harmonic_balance.surge_over_a));
   sorted.forEach((p, i) => {
     const want = 100 * (p.lorentz.surge_over_a / p.harmonic_balance.surge_over_a - 1);
     assert.ok(Math.abs(r.diff[1][i] - want) <= 1e-12 * Math.max(1, Math.abs(want)), `difference at T=${p.period}`);
   });
-  const h = d.harmonics;
+  const h = r.point.data.harmonic_balance.harmonics;
+  assert.deepEqual(h.map((q) => q.n), [1, 3, 5, 7, 9, 11]);
   const s1 = Math.hypot(h[0].re, h[0].im);
   assert.deepEqual(r.harm[0], h.map((q) => q.n));
   h.forEach((q, i) => assert.ok(Math.abs(r.harm[1][i] - Math.hypot(q.re, q.im) / s1) <= 1e-15, `|S_${q.n}|/|S_1|`));
-  // The CSV: the view's rows for the current curve and the pin, and the series.
-  const rows = r.csv.split('\n');
-  assert.equal(rows.filter((l) => l.startsWith('nonlinear,current,')).length, 60);
-  assert.equal(rows.filter((l) => l.startsWith('nonlinear,A = 0.6 m,')).length, 60);
-  assert.ok(rows.filter((l) => l.startsWith('nonlinear_series,')).length > 10);
+  assert.equal(r.time[0].at(-1), 1, 'the period is closed at t/T = 1');
+  assert.equal(r.time[1].at(-1), r.time[1][0]);
+  assert.match(r.status, /Lorentz\/exact − 1 = /);
   assert.match(r.hash, /(^#|&)nl=1(&|$)/, 'the URL keeps the view open');
+  assert.match(r.hash, /(^#|&)nlk=11(&|$)/, 'the URL keeps K');
   assert.deepEqual(problems, []);
-  await context.close();
 });
 
-/** [name, page array, CLI array] of the series JSON. */
-function seriesPairs(d, ref) {
-  return SERIES_KEYS.map(([k, f]) => [k, f(d), f(ref)]);
-}
 const SERIES_KEYS = [
-  ['t', (s) => s.t_over_period],
-  ['surge exact', (s) => s.surge.exact],
-  ['surge lorentz', (s) => s.surge.lorentz],
+  ['t', (s) => s.t],
+  ['surge exact', (s) => s.surge_exact],
+  ['surge lorentz', (s) => s.surge_lorentz],
   ['drag top exact', (s) => s.drag[0].exact],
   ['drag top lorentz', (s) => s.drag[0].lorentz],
   ['drag mid exact', (s) => s.drag[1].exact],
   ['drag mid lorentz', (s) => s.drag[1].lorentz],
 ];
 
-test('no work while a slider moves; a job abandoned by a slider move never lands; K from the URL', async () => {
-  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=40&nl=1&nlk=7`);
+test('a pin of the same inputs takes the view\'s curve; the CSV carries the view\'s tables', async () => {
+  await page.fill('#pin-label', 'A = 0.5 m');
+  await page.click('#pin');
   await settled(page);
-  assert.equal(await page.evaluate(() => document.getElementById('nl-harmonics').value), '7');
-  assert.equal(await page.evaluate(() => tlpNonlinear.job().harmonics), 7);
+  const r = await page.evaluate(() => ({ job: tlpNonlinear.job(), pins: tlpNonlinear.pins(), requests: tlpNonlinear.requests(), csv: tlpDebug.csv(), curve: tlpNonlinear.data('vp-nl-curve'), labels: tlpNonlinear.labels('vp-nl-curve') }));
+  assert.deepEqual(r.pins[0].points, r.job.points, 'the pin shows the view\'s curve');
+  assert.ok(r.labels.includes('A = 0.5 m (harmonic balance)'), `pin drawn: ${r.labels}`);
+  const rows = r.csv.split('\n');
+  const head = rows.find((l) => l.startsWith('nonlinear,curve,'));
+  assert.ok(head, 'the nonlinear table\'s header');
+  const cols = head.split(',');
+  const cur = rows.filter((l) => l.startsWith('nonlinear,current,'));
+  assert.equal(cur.length, 60);
+  assert.equal(rows.filter((l) => l.startsWith('nonlinear,A = 0.5 m,')).length, 60);
+  const sorted = r.job.points;
+  cur.forEach((l, i) => {
+    const c = l.split(',');
+    assert.equal(Number(c[cols.indexOf('harmonic_balance_surge_over_a')]), sorted[i].harmonic_balance.surge_over_a);
+  });
+  assert.ok(rows.filter((l) => l.startsWith('nonlinear_series,')).length >= 64);
+  assert.deepEqual(problems, []);
+});
+
+test('screenshots of the view: normal, projector, phone (no sideways scrolling)', async () => {
+  const dir = await ensureOut();
+  const shoot = async (name) => {
+    await settled(page);
+    for (const part of ['nl-curves', 'nl-period']) {
+      await page.locator(`#${part}`).scrollIntoViewIfNeeded();
+      await page.locator(`#${part}`).screenshot({ path: `${dir}/${name}-${part.slice(3)}.png` });
+    }
+  };
+  const before = await page.evaluate(() => tlpNonlinear.requests());
+  await shoot('nonlinear');
+  await page.click('#projector');
+  await shoot('nonlinear-projector');
+  await page.click('#projector');
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.evaluate(() => new Promise((r) => setTimeout(r, 300))); // the views' resize observer (100 ms)
+  await shoot('nonlinear-phone');
+  const w = await page.evaluate(() => ({ doc: document.documentElement.scrollWidth, win: innerWidth, plots: [...document.querySelectorAll('#view-nonlinear .vplot canvas')].map((c) => c.getBoundingClientRect().width) }));
+  assert.ok(w.doc <= w.win, `no sideways scrolling: ${w.doc} > ${w.win}`);
+  assert.ok(w.plots.length >= 5 && w.plots.every((x) => x >= 330), `plots ${w.plots} px wide`);
+  assert.equal(await page.evaluate(() => tlpNonlinear.requests()), before, 'redrawing asks the solver nothing');
+  await page.setViewportSize({ width: 1280, height: 720 });
+  assert.deepEqual(problems, []);
+});
+
+test('no work while a slider moves; a job abandoned by a slider move never lands', async () => {
   // A drag: mass steps 60 ms apart; the view asks nothing of its worker meanwhile.
   const before = await page.evaluate(() => tlpNonlinear.requests());
   const during = await page.evaluate(async () => {
@@ -176,28 +229,3 @@ test('no work while a slider moves; a job abandoned by a slider move never lands
   await context.close();
 });
 
-test('screenshots of the view: normal, projector, phone (no sideways scrolling)', async () => {
-  const dir = await ensureOut();
-  // One page: desktop, then projector mode, then the phone's viewport.
-  const { page, problems, context } = await open(env.browser, `${env.server.url}${IDLE}#points=60&nl=1&amplitude=0.8`);
-  await settled(page);
-  const shoot = async (name) => {
-    await settled(page);
-    for (const part of ['nl-curves', 'nl-period']) {
-      await page.locator(`#${part}`).scrollIntoViewIfNeeded();
-      await page.locator(`#${part}`).screenshot({ path: `${dir}/${name}-${part.slice(3)}.png` });
-    }
-  };
-  await shoot('nonlinear');
-  await page.click('#projector');
-  await shoot('nonlinear-projector');
-  await page.click('#projector');
-  await page.setViewportSize({ width: 390, height: 844 });
-  await page.evaluate(() => new Promise((r) => setTimeout(r, 300))); // the views' resize observer (100 ms)
-  await shoot('nonlinear-phone');
-  const w = await page.evaluate(() => ({ doc: document.documentElement.scrollWidth, win: innerWidth, plots: [...document.querySelectorAll('#view-nonlinear .vplot canvas')].map((c) => c.getBoundingClientRect().width) }));
-  assert.ok(w.doc <= w.win, `no sideways scrolling: ${w.doc} > ${w.win}`);
-  assert.ok(w.plots.length >= 5 && w.plots.every((x) => x >= 330), `plots ${w.plots} px wide`);
-  assert.deepEqual(problems, []);
-  await context.close();
-});
