@@ -21,18 +21,21 @@
 // the URL opens it), in a Web Worker of its own (a SolverClient with one
 // worker, like the sea's lane), so it never waits in the curves' queue. A
 // job starts only after the last final curve has rested NL_DELAY_MS and no
-// curve is asked for; while a curve is asked for (a slider moves) or the
-// inputs change, the job in flight is abandoned: its worker is terminated
-// (a harmonic-balance sweep cannot be interrupted otherwise) and its answer
-// never lands. The selected period goes first (its series, then its
-// one-period balance), then the curve, then the pins in order. Outstanding work is counted by
-// tlpNonlinear.settled(), not by tlpDebug.idle().
+// curve is asked for. The selected period goes first (its series, then its
+// one-period balance), then the curve, then the pins asked for (a pin of
+// the curve's inputs takes the curve). A curve asked for with other inputs
+// (a slider moves) abandons the job in flight: its worker is terminated (a
+// harmonic-balance sweep cannot be interrupted otherwise) and its answer
+// never lands. Outstanding work is counted by tlpNonlinear.settled(), not
+// by tlpDebug.idle(). The plots of the selected period and the caption are
+// in views-nonlinear-plots.js.
 import { app, on, writeHash, toInputs } from './state.js';
 import { SolverClient } from './client.js';
-import { chart, joinTables } from './chart.js';
+import { joinTables } from './chart.js';
 import { nearestPoint, errorOf } from './page-helpers.js';
-import { V, el, fmt, clean, plotBox, lineSeries, draw, sizeOf } from './views-plot.js';
-import { C_DRAG, C_NODRAG, C_RED, C_PURPLE, C_GREEN, C_ORANGE, C_AXIS, MARKER } from './palette.js';
+import { V, el, fmt, clean, plotBox, lineSeries, draw } from './views-plot.js';
+import { C_DRAG, C_NODRAG, C_RED, C_PURPLE } from './palette.js';
+import { NL_CAPTION, drawTimePlots, drawHarmonics, periodMarker } from './views-nonlinear-plots.js';
 
 // Periods of the view's curve (a coarser grid than the page's curve).
 export const NL_POINTS = 60;
@@ -227,6 +230,7 @@ function settle() {
 }
 
 // ------------------------------------------------------------------ drawing
+const marker = periodMarker(() => selectedPeriod());
 const pinSeries = () => app.pins.filter((p) => nl.pins.get(p)?.points);
 
 /**
@@ -274,31 +278,13 @@ function drawCurve() {
     lineSeries('no drag', C_NODRAG, { dash: [6, 4], thin: 0.8 }),
     ...pins.map((p) => lineSeries(`${p.label} (harmonic balance)`, p.color + 'b0', { thin: 0.8 })),
   ];
-  draw('vp-nl-curve', series, joinTables(tables), { xLabel: 'period T (s)', yLabel: '|S₁|/A', yRange: (u, min, max) => [0, Math.max(0.5, max * 1.05)], hooks: { draw: periodMarker } });
+  draw('vp-nl-curve', series, joinTables(tables), { xLabel: 'period T (s)', yLabel: '|S₁|/A', yRange: (u, min, max) => [0, Math.max(0.5, max * 1.05)], hooks: { draw: marker } });
   draw('vp-nl-diff', [
     { label: 'T (s)', value: (u, v) => fmt(v, 6) },
     lineSeries('Lorentz / exact − 1 (%)', C_DRAG),
     lineSeries('first harmonic / exact − 1 (%)', C_PURPLE, { dash: [3, 3] }),
   ], [pts.map((p) => p.period), pts.map((p) => clean(pct(p.lorentz.surge_over_a, hb(p)))), pts.map((p) => clean(pct(p.first_harmonic.surge_over_a, hb(p))))],
-  { xLabel: 'period T (s)', yLabel: 'difference (%)', hooks: { draw: periodMarker } });
-}
-
-/** The selected period as a dashed vertical line. */
-function periodMarker(u) {
-  const t = selectedPeriod();
-  if (t == null) return;
-  const cx = u.valToPos(t, 'x', true);
-  if (!(cx >= u.bbox.left && cx <= u.bbox.left + u.bbox.width)) return;
-  const { ctx } = u;
-  ctx.save();
-  ctx.strokeStyle = MARKER;
-  ctx.setLineDash([4, 4]);
-  ctx.lineWidth = 1.5 * devicePixelRatio;
-  ctx.beginPath();
-  ctx.moveTo(cx, u.bbox.top);
-  ctx.lineTo(cx, u.bbox.top + u.bbox.height);
-  ctx.stroke();
-  ctx.restore();
+  { xLabel: 'period T (s)', yLabel: 'difference (%)', hooks: { draw: marker } });
 }
 
 function drawSeries() {
@@ -307,98 +293,13 @@ function drawSeries() {
     statusSeries();
     return;
   }
-  const d = s.data;
-  const A = nl.curve ? nl.curve.state.amplitude : 1;
-  // One period, closed: the first sample again at t/T = 1.
-  const t = [...d.t.map((v) => v / d.period), 1];
-  const closed = (xs, f = 1) => [...xs, xs[0]].map((v) => v * f);
-  draw('vp-nl-time', [
-    { label: 't/T', value: (u, v) => fmt(v, 4) },
-    lineSeries('ζ/A exact (harmonic balance)', C_RED),
-    lineSeries('ζ/A Lorentz', C_DRAG, { dash: [6, 4] }),
-  ], [t, closed(d.surge_exact, 1 / A), closed(d.surge_lorentz, 1 / A)], { xLabel: 't/T', yLabel: 'ζ(t)/A' });
-  const [top, mid] = d.drag;
-  draw('vp-nl-drag', [
-    { label: 't/T', value: (u, v) => fmt(v, 4) },
-    lineSeries(`top (z = ${fmt(top.z, 4)} m), exact`, C_RED),
-    lineSeries('top, Lorentz', C_RED, { dash: [6, 4], thin: 0.8 }),
-    lineSeries(`mid-length (z = ${fmt(mid.z, 4)} m), exact`, C_GREEN),
-    lineSeries('mid-length, Lorentz', C_GREEN, { dash: [6, 4], thin: 0.8 }),
-  ], [t, closed(top.exact), closed(top.lorentz), closed(mid.exact), closed(mid.lorentz)], { xLabel: 't/T', yLabel: 'drag force (N/m)' });
+  drawTimePlots(s.data, nl.curve ? nl.curve.state.amplitude : 1);
   const q = nl.point;
   if (q && q.data && q.period === s.period && q.base === s.base) drawHarmonics(q.data.harmonic_balance);
   statusSeries();
 }
 
-/**
- * |S_n|/|S_1| of the harmonic balance `hb` for the odd n as bars on a log
- * scale (its own chart: the x axis shows the odd n only).
- */
-function drawHarmonics(hb) {
-  const h = hb.harmonics || [];
-  if (!h.length) return;
-  const s1 = Math.hypot(h[0].re, h[0].im);
-  const data = [h.map((q) => q.n), h.map((q) => clean(Math.hypot(q.re, q.im) / s1))];
-  const id = 'vp-nl-harm';
-  const shape = JSON.stringify([data[0], V.ctx.projector()]);
-  const old = V.plots[id];
-  if (old && old._shape === shape) {
-    old.setData(data);
-    return;
-  }
-  if (old) old.destroy();
-  const box = document.getElementById(id);
-  const big = V.ctx.projector();
-  const font = big ? '16px system-ui, sans-serif' : '12px system-ui, sans-serif';
-  const ax = { font, labelFont: font, size: big ? 56 : 44, stroke: C_AXIS };
-  const last = data[0][data[0].length - 1];
-  const u = chart(box.querySelector('.vplot-canvas'), {
-    ...sizeOf(box),
-    series: [
-      { label: 'n', value: (uu, v) => fmt(v, 3) },
-      { label: '|S_n|/|S₁|', stroke: C_ORANGE, value: (uu, v) => fmt(v, 4), paths: () => null, points: { show: false } },
-    ],
-    scales: { x: { range: () => [0, last + 1] }, y: { distr: 3, log: 10 } },
-    axes: [{ label: 'harmonic n (odd)', ...ax, splits: () => data[0], values: (uu, v) => v.map(String) },
-      { label: '|S_n|/|S₁|', ...ax, size: big ? 70 : 56, values: (uu, vs) => vs.map((v) => (v == null ? '' : v >= 0.01 ? String(+v.toPrecision(2)) : v.toExponential(0))) }],
-    plugins: [{ hooks: { draw: bars } }],
-  }, data);
-  u._shape = shape;
-  V.plots[id] = u;
-}
-
-/** Bars from the plot's bottom to each value of series 1. */
-function bars(u) {
-  const { ctx } = u;
-  const xs = u.data[0];
-  const ys = u.data[1];
-  const w = Math.max(3, u.valToPos(1.6, 'x', true) - u.valToPos(0.4, 'x', true));
-  const bottom = u.bbox.top + u.bbox.height;
-  ctx.save();
-  ctx.fillStyle = C_ORANGE;
-  xs.forEach((x, i) => {
-    if (ys[i] == null) return;
-    const cx = u.valToPos(x, 'x', true);
-    const cy = u.valToPos(ys[i], 'y', true);
-    ctx.fillRect(cx - w / 2, Math.min(cy, bottom), w, Math.max(0, bottom - cy));
-  });
-  ctx.restore();
-}
-
 // ------------------------------------------------------------------ words
-export const NL_CAPTION = 'Lorentz\'s linearisation replaces the quadratic drag ½ρw D Cd |V|V on each tether by a linear damping with one '
-  + 'constant Rd per tether, chosen so that it does the same work over the tether in one period (the paper\'s curve, blue). The exact '
-  + 'drag is kept here: the periodic steady state in a regular wave, solved by harmonic balance with the odd harmonics n = 1, 3, 5, … '
-  + 'up to K (red; the drag of a half-wave antisymmetric motion makes odd harmonics only). Purple: the first-harmonic balance, a drag '
-  + 'coefficient that varies along the tether, (4/(3π))ρw D Cd |V₁(z)|, instead of one Rd. Dashed orange: no tether loads. Units: |S₁|/A '
-  + 'and ζ/A dimensionless (A the wave amplitude), drag force per metre of tether in N/m, t/T the time over one wave period. The '
-  + 'difference teaches two things. (1) One Rd per tether averages the drag over the water column, but the relative velocity V(z) is '
-  + 'largest at the top (the platform moves the tether) and smallest near the anchor, so the drag is not uniform: the first-harmonic '
-  + 'curve differs from Lorentz\'s by that alone. (2) The quadratic drag is not sinusoidal (the force curves are peaked, with a kink '
-  + 'where V changes sign), so the motion has higher harmonics 3σ, 5σ, … (the bars, log scale): they are small where the drag is small '
-  + 'and grow with the wave amplitude A, the diameter D and Cd; raise A to a sea-worthy amplitude to see the paper\'s answer drift from '
-  + 'the exact one near resonance.';
-
 function status(task) {
   const box = document.getElementById('nl-status');
   if (!box) return;
