@@ -10,7 +10,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, flagOf, ensureOut, TLP, IDLE } from './helpers.mjs';
+import { useBrowser, open, idle, until, flagOf, ensureOut, distUrl, TLP, IDLE } from './helpers.mjs';
 
 // The page's numbers against the native CLI's, relative to each series'
 // largest value: wasm's and glibc's libm differ in the last bits.
@@ -208,6 +208,15 @@ test('screenshots of the view: normal, projector, phone (no sideways scrolling)'
   assert.equal(await page.evaluate(() => tlpNonlinear.requests()), before, 'redrawing asks the solver nothing');
   await page.setViewportSize({ width: 1280, height: 720 });
   assert.deepEqual(problems, []);
+});
+
+test('from file:// (the single-file dist): the view opens and draws the selected period', async () => {
+  const d = await open(env.browser, `${distUrl()}${IDLE}#points=20&nl=1`);
+  const drawn = await until(d.page, () => tlpNonlinear.point() && tlpNonlinear.data('vp-nl-harm') && tlpNonlinear.data('vp-nl-time'), null, 120000);
+  const r = await d.page.evaluate(() => ({ series: tlpNonlinear.series(), point: tlpNonlinear.point() }));
+  assert.ok(drawn && r.series.ok && r.point.ok, `drawn from file://: ${JSON.stringify([r.series?.error, r.point?.error])}`);
+  assert.deepEqual(d.problems, []);
+  await d.context.close();
 });
 
 test('no work while a slider moves; a job abandoned by a slider move never lands', async () => {
