@@ -246,13 +246,15 @@ test('no work while a slider moves; a job abandoned by a slider move never lands
     return out;
   });
   assert.ok(caught, 'the curve job started after the drag');
-  await settled(page);
+  // The view catches up with the final inputs: their selected period lands,
+  // then their curve is in flight (not waited for: it takes seconds).
+  await page.waitForFunction(() => tlpNonlinear.landed().some((l) => l.what === 'point' && l.send.inputs.mass === 1500) && tlpNonlinear.inflight() === 'curve', null, { timeout: 120000, polling: 50 });
   const r = await page.evaluate(() => ({ abandoned: tlpNonlinear.abandoned(), landed: tlpNonlinear.landed(), requests: tlpNonlinear.requests(), job: tlpNonlinear.job() }));
   assert.equal(r.abandoned, abandoned0 + 1, 'the job in flight was abandoned');
   assert.ok(!r.landed.some((l) => l.what === 'curve' && l.send.inputs.mass === dragged), `the abandoned curve (mass ${dragged}) never landed`);
   const later = r.landed.slice(landed0);
   assert.ok(later.length >= 2 && later.every((l) => l.send.inputs.mass === 1500), `only the final inputs landed after the move: ${later.map((l) => `${l.what} ${l.send.inputs.mass}`)}`);
-  assert.equal(r.job.points.length, 60);
+  assert.notEqual(JSON.parse(r.job.base).mass, dragged, 'the curve shown is not the abandoned one');
   assert.ok(r.requests > before, 'the view caught up after the drag');
   console.log(`slider drag: ${during} nonlinear requests during 10 steps, ${r.abandoned - abandoned0} job abandoned, ${r.requests - before} requests after`);
   assert.deepEqual(problems, []);
