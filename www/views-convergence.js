@@ -6,7 +6,7 @@
 // abandons the running sweep after its current chunk.
 import { PAPER_MODES } from './state.js';
 import { nearestPoint } from './page-helpers.js';
-import { V, draw, lineSeries, fmt, clean, busy } from './views-plot.js';
+import { V, draw, lineSeries, fmt, clean, busy, vline } from './views-plot.js';
 import { PERIOD_COLORS as C_PERIODS, MARKER_PAPER_N, MARKER_OWN_N } from './palette.js';
 
 export const N_MAX = 60;
@@ -97,20 +97,7 @@ function nMarker(u) {
   const job = conv.job;
   const marks = [[PAPER_MODES, [3, 3], MARKER_PAPER_N]];
   if (job && job.state.method === 'plain' && job.state.modes !== PAPER_MODES) marks.push([job.state.modes, [1, 3], MARKER_OWN_N]);
-  const { ctx } = u;
-  for (const [x, dash, colour] of marks) {
-    const cx = u.valToPos(x, 'x', true);
-    if (!(cx >= u.bbox.left && cx <= u.bbox.left + u.bbox.width)) continue;
-    ctx.save();
-    ctx.strokeStyle = colour;
-    ctx.setLineDash(dash);
-    ctx.lineWidth = 1.5 * devicePixelRatio;
-    ctx.beginPath();
-    ctx.moveTo(cx, u.bbox.top);
-    ctx.lineTo(cx, u.bbox.top + u.bbox.height);
-    ctx.stroke();
-    ctx.restore();
-  }
+  for (const [x, dash, colour] of marks) vline(u, x, { stroke: colour, dash });
 }
 
 export function drawConvergence() {

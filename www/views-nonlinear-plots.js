@@ -5,7 +5,7 @@
 // number is the solver's (the series and curve JSON of `tlp nonlinear`);
 // these only draw. Units: t/T dimensionless, forces in N/m.
 import { chart } from './chart.js';
-import { V, fmt, clean, lineSeries, draw, sizeOf } from './views-plot.js';
+import { V, fmt, clean, lineSeries, draw, sizeOf, vline } from './views-plot.js';
 import { C_DRAG, C_RED, C_GREEN, C_ORANGE, C_AXIS, MARKER } from './palette.js';
 
 export const NL_CAPTION = 'Lorentz\'s linearisation replaces the quadratic drag ½ρw D Cd |V|V on each tether by a linear damping with one '
@@ -103,17 +103,5 @@ function bars(u) {
 /** A uPlot draw hook: the period `at()` (s) as a dashed vertical line. */
 export const periodMarker = (at) => (u) => {
   const t = at();
-  if (t == null) return;
-  const cx = u.valToPos(t, 'x', true);
-  if (!(cx >= u.bbox.left && cx <= u.bbox.left + u.bbox.width)) return;
-  const { ctx } = u;
-  ctx.save();
-  ctx.strokeStyle = MARKER;
-  ctx.setLineDash([4, 4]);
-  ctx.lineWidth = 1.5 * devicePixelRatio;
-  ctx.beginPath();
-  ctx.moveTo(cx, u.bbox.top);
-  ctx.lineTo(cx, u.bbox.top + u.bbox.height);
-  ctx.stroke();
-  ctx.restore();
+  if (t != null) vline(u, t, { stroke: MARKER, dash: [4, 4] });
 };

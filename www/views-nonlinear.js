@@ -358,7 +358,7 @@ function statusSeries() {
     ? `: |S₁|/A = ${fmt(p.lorentz.surge_over_a, 5)} Lorentz, ${fmt(p.first_harmonic.surge_over_a, 5)} first harmonic, ${fmt(hb.surge_over_a, 5)} exact `
       + `(Lorentz/exact − 1 = ${fmt(pct(p.lorentz.surge_over_a, hb.surge_over_a), 3)} %); max |ζ|/A = ${fmt(hb.peak_over_a, 5)}; `
       + `peak drag on tether 1: ${fmt((hb.drag_peak || [])[0], 4)} N/m at the top, ${fmt((hb.drag_peak || [])[1], 4)} N/m at mid-length; `
-      + `K = ${hb.harmonics_used}, truncation estimate |S₁|(K) − |S₁|(K − 2) = ${fmt(hb.truncation_estimate, 2)} A; `
+      + `K = ${hb.harmonics_used}, truncation estimate |S₁|(K) − |S₁|(K − 2) = ${hb.truncation_estimate == null ? '—' : hb.truncation_estimate.toExponential(1)} A; `
       + `${hb.iterations} Newton iterations, residual ${fmt(hb.residual, 2)}${hb.converged ? '' : ', NOT converged'}${p.status === 'converged' ? '' : ` (${p.status.replace(/_/g, ' ')})`}.`
     : '.');
 }

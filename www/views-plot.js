@@ -63,6 +63,22 @@ export function draw(id, series, data, { xLabel, yLabel, yRange, yLog = false, y
   return u;
 }
 
+/** A vertical line at x (in the x scale's units) across the plot area of `u`, if x is inside it. */
+export function vline(u, x, { stroke, dash, width = 1.5 }) {
+  const cx = u.valToPos(x, 'x', true);
+  if (!(cx >= u.bbox.left && cx <= u.bbox.left + u.bbox.width)) return;
+  const { ctx } = u;
+  ctx.save();
+  ctx.strokeStyle = stroke;
+  ctx.setLineDash(dash);
+  ctx.lineWidth = width * devicePixelRatio;
+  ctx.beginPath();
+  ctx.moveTo(cx, u.bbox.top);
+  ctx.lineTo(cx, u.bbox.top + u.bbox.height);
+  ctx.stroke();
+  ctx.restore();
+}
+
 // One table sorted by x ascending: [x, ...ys].
 export function table(points, state, cols) {
   const f = XAXES[xAxis()].of;
