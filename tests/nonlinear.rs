@@ -35,7 +35,7 @@ fn drag_harmonics_of_a_cosine_are_the_closed_form_and_the_quadrature_is_converge
     // A velocity with 8 harmonics and several zeros per half period: the
     // exact quadrature against itself with 4× the Gauss points, and the
     // equally spaced samples, whose aliasing error falls like M⁻³.
-    let v: Vec<C64> = (0..8).map(|h| C64::from_polar(0.6f64.powi(h as i32) * if h == 1 { 3.0 } else { 1.0 }, 0.7 * h as f64 + 0.3)).collect();
+    let v: Vec<C64> = (0..8).map(|h| C64::from_polar(0.6f64.powi(h) * if h == 1 { 3.0 } else { 1.0 }, 0.7 * h as f64 + 0.3)).collect();
     let (mut f1, mut c1) = (vec![C64::new(0.0, 0.0); 8], vec![C64::new(0.0, 0.0); 16]);
     let (mut f2, mut c2) = (f1.clone(), c1.clone());
     drag_coefficients(&v, &mut f1, &mut c1);
@@ -324,7 +324,7 @@ fn marched_mid_deflection(pb: &tlp_surge::nonlinear::PeriodBalance, intervals: u
     for step in 0..4 * per_period {
         let t = step as f64 * dt;
         let (r, dr) = ramp(t);
-        if step >= 3 * per_period && (step - 3 * per_period) % (per_period / samples) == 0 {
+        if step >= 3 * per_period && (step - 3 * per_period).is_multiple_of(per_period / samples) {
             out.push(cur[mid] - 0.5 * r * series(surge, t).0);
         }
         for i in 1..intervals {
