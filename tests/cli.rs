@@ -438,7 +438,7 @@ fn unknown_command_and_no_arguments_exit_2() {
     assert_eq!(code, 2, "{out}{err}");
     assert!(out.is_empty(), "{out}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("command:") && err.contains("'curvee' is unknown") && err.contains("curve, hydro, field, sea, fields"), "{err}");
+    assert!(err.contains("command:") && err.contains("'curvee' is unknown") && err.contains("curve, hydro, field, sea, nonlinear, fields"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     // No arguments: the usage (on stdout) and a non-zero exit.
     let (code, out, err) = tlp(&[]);
