@@ -1,5 +1,5 @@
 //! The harmonic balance at one period: Newton–GMRES on the extra drag
-//! loads P_n at the tether nodes (docs/model.md §13).
+//! loads P_n at the tether nodes (docs/model.md §16).
 //!
 //! Unknowns: P_{n,j}(s_q), the drag harmonics beyond the reference drag
 //! b_j V_n of the linear operator ([`super::string`]), for n = 1, 3, …, K,
@@ -17,7 +17,7 @@
 //! that finds no decrease: reported (`converged: false` with the residual
 //! of the best iterate), never NaN.
 
-use super::harmonics::drag_coefficients;
+use super::harmonics::{drag_coefficients_on, SampleTable};
 use super::string::HarmonicOperator;
 use num_complex::Complex64 as C64;
 
@@ -57,17 +57,6 @@ struct State {
     force_norm: f64,
 }
 
-fn matvec(op: &HarmonicOperator, p: &[C64], out: &mut [C64]) {
-    let n = p.len();
-    for (r, o) in out.iter_mut().enumerate() {
-        let mut acc = C64::new(0.0, 0.0);
-        for (c, pv) in p.iter().enumerate().take(n) {
-            acc += op.transfer[(r, c)] * pv;
-        }
-        *o = acc;
-    }
-}
-
 fn norm(x: &[Vec<C64>]) -> f64 {
     x.iter().flatten().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
 }
@@ -101,7 +90,7 @@ impl BalanceProblem<'_> {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut velocity = vec![vec![C64::new(0.0, 0.0); size]; hn];
         for (h, op) in self.harmonics.iter().enumerate() {
-            matvec(op, &p[h], &mut velocity[h]);
+            op.transfer(&p[h], &mut velocity[h]);
             for (v, f) in velocity[h].iter_mut().zip(&op.velocity_free) {
                 *v += f;
             }
@@ -110,12 +99,13 @@ impl BalanceProblem<'_> {
         let mut slopes = Vec::with_capacity(size);
         let (mut v, mut force, mut force_sq) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); hn], 0.0);
         let half = size / 2;
+        let table = SampleTable::new(hn);
         for q in 0..size {
             for h in 0..hn {
                 v[h] = velocity[h][q];
             }
             let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
-            drag_coefficients(&v, &mut force, &mut slope);
+            drag_coefficients_on(&table, &v, &mut force, &mut slope);
             let b = self.harmonics.iter().map(|op| op.tethers[q / half].reference_drag);
             for (h, bh) in b.enumerate() {
                 let f = force[h] * self.kappa;
@@ -133,7 +123,7 @@ impl BalanceProblem<'_> {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut dv = vec![vec![C64::new(0.0, 0.0); size]; hn];
         for (h, op) in self.harmonics.iter().enumerate() {
-            matvec(op, &dp[h], &mut dv[h]);
+            op.transfer(&dp[h], &mut dv[h]);
         }
         let half = size / 2;
         let mut out = dp.to_vec();

@@ -16,9 +16,9 @@
 //! tests' reference). Here the zeros of V in [0, π) are bracketed on
 //! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
 //! Newton; between two zeros the integrand ±V² e^{inθ} is a trig polynomial
-//! of degree ≤ 3K, integrated by 10-point Gauss–Legendre on sub-intervals
-//! over which its highest harmonic turns by at most 4 rad (relative error
-//! ≤ 1e-13 per sub-interval). Two zeros closer than the sample spacing
+//! of degree ≤ 3K, integrated by 12-point Gauss–Legendre on sub-intervals
+//! over which its highest harmonic turns by at most 8 rad (error of the
+//! rule about (4/2)^24/24! ≈ 3e-17 of the sub-interval's integral). Two zeros closer than the sample spacing
 //! (a near-tangency of V) may be missed; the integrand's error there is of
 //! the order of the cube of their distance. Failure modes: none (V ≡ 0
 //! gives zero coefficients).
@@ -29,10 +29,15 @@ use std::f64::consts::PI;
 /// Samples per harmonic of the zero bracketing (see the module header).
 pub const SAMPLES_PER_HARMONIC: usize = 8;
 
-/// 10-point Gauss–Legendre on [-1, 1].
-fn gauss10() -> &'static (Vec<f64>, Vec<f64>) {
+/// Gauss–Legendre points per sub-interval of the drag quadrature.
+const GAUSS_POINTS: usize = 12;
+/// Largest turn (rad) of the integrand's highest harmonic over one sub-interval.
+const SUB_INTERVAL_TURN: f64 = 8.0;
+
+/// [`GAUSS_POINTS`]-point Gauss–Legendre on [-1, 1].
+fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
     static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
-    RULE.get_or_init(|| crate::tether::gauss_legendre(10))
+    RULE.get_or_init(|| crate::tether::gauss_legendre(GAUSS_POINTS))
 }
 
 /// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
@@ -72,25 +77,51 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64) -> f64 {
     x
 }
 
+/// The bracketing samples of V for a given harmonic count: cos and sin of
+/// nθ_i on the equal grid θ_i = iπ/m, i = 0..=m (built once per balance,
+/// shared by every node).
+#[derive(Clone, Debug)]
+pub struct SampleTable {
+    harmonics: usize,
+    m: usize,
+    /// [i * harmonics + h] = (cos n_h θ_i, sin n_h θ_i).
+    trig: Vec<(f64, f64)>,
+}
+
+impl SampleTable {
+    /// The table for `harmonics` odd harmonics (n = 1, 3, …).
+    pub fn new(harmonics: usize) -> Self {
+        let m = SAMPLES_PER_HARMONIC * (2 * harmonics.max(1) - 1) + 16;
+        let trig = (0..=m).flat_map(|i| (0..harmonics).map(move |h| (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos()).map(|(s, c)| (c, s))).collect();
+        SampleTable { harmonics, m, trig }
+    }
+
+    /// The points where V changes sign in (0, π), ascending (`v` has this
+    /// table's harmonic count).
+    pub fn sign_changes(&self, v: &[C64]) -> Vec<f64> {
+        let (m, hn) = (self.m, self.harmonics);
+        let at = |i: usize| -> f64 { self.trig[i * hn..(i + 1) * hn].iter().zip(v).map(|((c, s), x)| x.re * c + x.im * s).sum() };
+        let mut zeros = Vec::new();
+        let mut prev = at(0);
+        for i in 1..=m {
+            let th = PI * i as f64 / m as f64;
+            let cur = at(i);
+            if i < m && cur == 0.0 {
+                zeros.push(th);
+            } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
+                zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
+            }
+            if cur != 0.0 {
+                prev = cur;
+            }
+        }
+        zeros
+    }
+}
+
 /// The points where V changes sign in (0, π), ascending.
 pub fn sign_changes(v: &[C64]) -> Vec<f64> {
-    let k = 2 * v.len() - 1;
-    let m = SAMPLES_PER_HARMONIC * k + 16;
-    let mut zeros = Vec::new();
-    let mut prev = velocity(v, 0.0).0;
-    for i in 1..=m {
-        let th = PI * i as f64 / m as f64;
-        let cur = velocity(v, th).0;
-        if i < m && cur == 0.0 {
-            zeros.push(th);
-        } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
-            zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
-        }
-        if cur != 0.0 {
-            prev = cur;
-        }
-    }
-    zeros
+    SampleTable::new(v.len()).sign_changes(v)
 }
 
 /// Adds `weight`·(|V|V e^{inθ}, |V| e^{ikθ}) at θ to the sums (n odd up to
@@ -102,9 +133,11 @@ fn accumulate(v: &[C64], theta: f64, weight: f64, force: &mut [C64], slope: &mut
     let mut p = w1;
     let mut val = 0.0;
     let mut odd = [C64::new(0.0, 0.0); 64];
-    for (h, c) in v.iter().enumerate() {
-        odd[h] = p;
-        val += c.re * p.re + c.im * p.im;
+    for (h, o) in odd.iter_mut().enumerate().take(v.len().max(force.len())) {
+        *o = p;
+        if let Some(c) = v.get(h) {
+            val += c.re * p.re + c.im * p.im;
+        }
         p *= w2;
     }
     let a = val.abs() * weight;
@@ -127,22 +160,32 @@ pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
     drag_coefficients_refined(v, force, slope, 1);
 }
 
+/// [`drag_coefficients`] bracketing the zeros on a prepared `table`.
+pub fn drag_coefficients_on(table: &SampleTable, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
+    coefficients_between(v, &table.sign_changes(v), force, slope, 1);
+}
+
 /// [`drag_coefficients`] with `refine` times more Gauss sub-intervals (the
 /// tests' check that the quadrature is converged).
 pub fn drag_coefficients_refined(v: &[C64], force: &mut [C64], slope: &mut [C64], refine: usize) {
+    coefficients_between(v, &sign_changes(v), force, slope, refine);
+}
+
+/// The quadrature between the given zeros of V in (0, π).
+fn coefficients_between(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut [C64], refine: usize) {
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
     let k = (2 * v.len() - 1).max(2 * force.len() - 1);
     let top = (k + 2 * (slope.len().max(1) - 1)).max(3 * (2 * v.len() - 1)) as f64;
-    let (x, w) = gauss10();
+    let (x, w) = gauss_rule();
     let mut ends = vec![0.0];
-    ends.extend(sign_changes(v));
+    ends.extend_from_slice(zeros);
     ends.push(PI);
     for piece in ends.windows(2) {
         let (lo, hi) = (piece[0], piece[1]);
         if hi <= lo {
             continue;
         }
-        let subs = ((hi - lo) * top / 4.0).ceil().max(1.0) as usize * refine.max(1);
+        let subs = ((hi - lo) * top / SUB_INTERVAL_TURN).ceil().max(1.0) as usize * refine.max(1);
         let h = (hi - lo) / subs as f64;
         for i in 0..subs {
             let mid = lo + (i as f64 + 0.5) * h;

@@ -1,7 +1,7 @@
 //! The exact quadratic drag: the periodic steady state of the coupled
 //! platform and tethers with the Morison drag ½ρw D Cd |V|V kept quadratic,
 //! by harmonic balance over the odd harmonics n = 1, 3, …, K (docs/model.md
-//! §13), beside the paper's Lorentz linearisation.
+//! §16), beside the paper's Lorentz linearisation.
 //!
 //! Conventions as in [`crate::platform`] and [`crate::tether`]: e^{-inσt}
 //! per harmonic, S_n the platform's surge harmonic (m), V = U + iω_n Z the
@@ -41,7 +41,7 @@ use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, ParamError};
 use crate::platform::{DynamicSetup, PointResponse};
 use crate::sweep::Solver;
-use crate::tether::TetherGrid;
+use crate::tether::{TetherGrid, LAYER_STEP};
 use balance::{Balance, BalanceProblem};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
@@ -52,6 +52,11 @@ use string::HarmonicOperator;
 pub const MAX_HARMONICS: usize = 63;
 /// Default highest harmonic K.
 pub const DEFAULT_HARMONICS: usize = 15;
+/// The drag grid has panels no longer than ℓ over this (the extra drag
+/// P_n is interpolated on the target's panel; measured against the
+/// independent integration of tests/nonlinear.rs: the curve's 2 coarse
+/// panels leave 2e-8 of |S_1|, 8 panels 1e-11, 16 panels 1.3e-12).
+const PANELS_AT_LEAST: usize = 16;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
 
@@ -266,7 +271,7 @@ fn drag_peak(kappa: f64, v: &[C64]) -> f64 {
 impl Solver {
     /// The fluid solution at ω (rad/s) for a harmonic above the
     /// fundamental (module header), with `modes` gap modes.
-    fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
+    pub fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
         let range = (crate::sea::fluid_floor(geometry.gravity), crate::sea::fluid_cutoff(geometry));
         let (entry, fit_solves) = self.planner_mut().spectral_fit(geometry, range.0, range.1, &crate::sea::frequencies::fit_options(geometry));
         let mut solves = fit_solves;
@@ -297,6 +302,10 @@ impl Solver {
             fluids.push(self.harmonic_fluid(geometry, omega, modes));
         }
         let mut grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        let longest = C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap());
+        if !grid.resolves(longest) {
+            grid = grid.refined(longest);
+        }
         for (h, f) in fluids.iter().enumerate() {
             for r in lorentz.rd {
                 let Ok(s) = crate::tether::StringResponse::new(&setup.tether, f.omega, r / (2 * h + 1) as f64, 0) else { return Ok(None) };
@@ -315,14 +324,19 @@ impl Solver {
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
-        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(None));
-        let start = lower.as_ref().map(|b| {
+        // K = 1 from the Lorentz solution, K − 2 from K = 1, K from K − 2
+        // (each start padded with zero loads at the new harmonics).
+        let padded = |b: &Balance, count: usize| {
             let mut p = b.loads.clone();
-            p.push(vec![C64::new(0.0, 0.0); p[0].len()]);
-            p
-        });
-        let full = if count == 1 { first.clone() } else { BalanceProblem { harmonics: &operators, kappa }.solve(start) };
+            p.resize(count, vec![C64::new(0.0, 0.0); b.loads[0].len()]);
+            Some(p)
+        };
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
+        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(padded(&first, count - 1)));
+        let full = match &lower {
+            None => first.clone(),
+            Some(l) => BalanceProblem { harmonics: &operators, kappa }.solve(padded(l, count)),
+        };
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 
