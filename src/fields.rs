@@ -58,6 +58,8 @@ pub enum Section {
     Periods,
     /// The sea state ([`SEA_FIELDS`], `tlp sea` only; not in [`Inputs`]).
     Sea,
+    /// A realisation of the sea state ([`SERIES_FIELDS`], `tlp sea --series`).
+    Series,
 }
 
 /// A field's default in [`Inputs::default`].
@@ -121,7 +123,7 @@ const fn spec(
 
 use FieldDefault::{Absent, Number as Num, Text as Txt};
 use FieldKind::{Number, OptionalNumber, OptionalNumbers, Text};
-use Section::{Dynamics as Dyn, Geometry as Geo, Periods as Per, Sea};
+use Section::{Dynamics as Dyn, Geometry as Geo, Periods as Per, Sea, Series};
 
 /// Every field of [`Inputs`], in the struct's order (tested against it and
 /// against the validation); [`Inputs::default`] is built from its defaults.
@@ -165,9 +167,19 @@ pub const SEA_FIELDS: &[FieldSpec] = &[
     spec("duration", "--duration", "S", "s", "(0, 1e7] s, and at least the zero-crossing period Tz", Some((0.0, 1.0e7, false)), Num(10800.0), "storm duration D for the most probable maximum, s (D >= Tz)", Number, Sea),
 ];
 
-/// Every row of the table: [`FIELDS`] then [`SEA_FIELDS`].
+/// The realisation group ([`crate::sea::realisation`]): the phases' seed,
+/// the component count and the series step; the series lasts the sea's
+/// `duration`. `tlp sea --series` takes their flags, the bindings'
+/// `sea_realisation` and `sea_series` requests their names.
+pub const SERIES_FIELDS: &[FieldSpec] = &[
+    spec("seed", "--seed", "S", "", "whole numbers 0 to 9007199254740991", Some((0.0, 9_007_199_254_740_991.0, true)), Num(1.0), "seed of the realisation's random phases", Number, Series),
+    spec("components", "--components", "N", "", "whole numbers 200 to 4096", Some((200.0, 4096.0, true)), Num(256.0), "wave components summed (bins of equal weight in S_eta and S_zeta)", Number, Series),
+    spec("dt", "--dt", "S", "s", "(0, 10] s, and at most 2000000 samples over the duration", Some((0.0, 10.0, false)), Absent, "time step of the series, s (default: 1/10 of the shortest component period)", OptionalNumber, Series),
+];
+
+/// Every row of the table: [`FIELDS`], [`SEA_FIELDS`], [`SERIES_FIELDS`].
 pub fn all_fields() -> impl Iterator<Item = &'static FieldSpec> {
-    FIELDS.iter().chain(SEA_FIELDS)
+    FIELDS.iter().chain(SEA_FIELDS).chain(SERIES_FIELDS)
 }
 
 /// The field of [`Inputs`] called `name` ([`FIELDS`] only).

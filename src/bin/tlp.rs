@@ -20,6 +20,7 @@ USAGE:
   tlp hydro [GEOMETRY FLAGS] [--modes N] [--water-density KG_M3] (periods as above) [--format json|csv]
   tlp field --period T [every curve flag] [--x LIST] [--z LIST]
   tlp sea --hs M --tp S [--gamma X] [--duration S] [every curve flag except --amplitude and the periods] [--format json|csv]
+  tlp sea ... --series [--seed S] [--components N] [--dt S] [--format json|csv]   (one realisation over the duration)
   tlp fields   (the input fields, the sea group included, as JSON: name, flag, unit, range, default, help)
   tlp --help
 ";
@@ -56,6 +57,12 @@ SEA OUTPUT (tlp sea; the sea-state flags are under SEA above):
     \"surge_no_drag\":{same},\"beta\":[b1,b2],\"iterations\",\"converged\",\"status\",\"residual\",\"accuracy\",\"gap_truncated\",
     \"spectrum\":[{\"omega\",\"s_eta\",\"s_surge\",\"s_surge_no_drag\"}]}  (m^2 s, m, s, m/s); csv prints the spectrum.
     beta_j = sigma Rd_j: equivalent drag velocity of tether j, the same at every frequency (Rd_j = beta_j/omega).
+  sea --series JSON: {\"method\",\"seed\",\"components\",\"dt\",\"duration\",\"surge\":{as above},\"t\":[..],\"eta_left\":[..],
+    \"eta_right\",\"zeta\",\"tether1_mid\",\"tether2_mid\",\"surge_maxima\":{\"count\",\"significant_amplitude\",\"m0\",\"largest\",\"values\"}}
+    one random-phase realisation of the linearised response over t = 0..duration (s): eta at x = -b and +b,
+    surge zeta, tether deflections at their mid-points z = -(h+d)/2 (m); csv: the columns
+    t,eta_left,eta_right,zeta,tether1_mid,tether2_mid. The same seed gives the same series (and the page's).
+    surge_maxima: the largest zeta between zero up-crossings; significant_amplitude = mean of their highest third.
 
 Invalid input: exit code 2 and one line on stderr naming the parameter and its valid range.
 Example: tlp curve --material gfrp --periods 6,8,10
@@ -72,6 +79,7 @@ fn help() -> String {
         (Section::Dynamics, "DYNAMICS (curve and field):"),
         (Section::Periods, "PERIODS:"),
         (Section::Sea, "SEA (tlp sea only; a JONSWAP sea, stochastic linearisation of the tether drag, docs/model.md §15):"),
+        (Section::Series, "SERIES (tlp sea --series only; a random-phase realisation over the sea's --duration):"),
     ] {
         out.push('\n');
         out.push_str(title);
@@ -129,6 +137,15 @@ struct FieldArgs {
     x: Option<Vec<f64>>,
     z: Option<Vec<f64>>,
     sea: tlp_surge::sea::SeaState,
+    /// `--series`, and the realisation's fields (seed, components, dt) by name.
+    series: bool,
+    realisation: Vec<(&'static str, f64)>,
+}
+
+impl FieldArgs {
+    fn realisation_field(&self, name: &str) -> Option<f64> {
+        self.realisation.iter().rev().find(|(n, _)| *n == name).map(|(_, v)| *v)
+    }
 }
 
 fn list(flag: &'static str, v: &str) -> Result<Vec<f64>, ParamError> {
@@ -164,6 +181,7 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             (None, "--period") => "period",
             (None, "--x") => "x",
             (None, "--z") => "z",
+            (None, "--series") => "series",
             _ => return Err(bad("arguments", format!("unknown flag '{flag}'; see tlp --help"))),
         };
         if spec.is_some_and(|f| f.section == Section::Dynamics) && matches!(cmd, Command::Hydro) {
@@ -172,7 +190,16 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
         if matches!(key, "period" | "x" | "z") && !matches!(cmd, Command::Field) {
             return Err(bad(key, format!("'{name}' applies to 'tlp field' only; see tlp --help")));
         }
-        let sea_field = spec.is_some_and(|f| f.section == Section::Sea);
+        if key == "series" {
+            if !matches!(cmd, Command::Sea) || inline.is_some() {
+                return Err(bad("series", format!("'{flag}' applies to 'tlp sea' only and takes no value; see tlp --help")));
+            }
+            field.series = true;
+            i += 1;
+            continue;
+        }
+        let series_field = spec.is_some_and(|f| f.section == Section::Series);
+        let sea_field = spec.is_some_and(|f| f.section == Section::Sea) || series_field;
         if sea_field && !matches!(cmd, Command::Sea) {
             return Err(bad(key, format!("'{name}' applies to 'tlp sea' only; see tlp --help")));
         }
@@ -197,10 +224,14 @@ fn parse(cmd: &Command, args: &[String]) -> Result<(Inputs, bool, FieldArgs), Pa
             "period" => field.period = Some(number(key, &value)?),
             "x" => field.x = Some(list(key, &value)?),
             "z" => field.z = Some(list(key, &value)?),
+            _ if series_field => field.realisation.push((key, number(key, &value)?)),
             _ if sea_field => field.sea.set(key, number(key, &value)?).expect("SEA_FIELDS are the SeaState's fields"),
             _ => inp.set_text(key, &value)?,
         }
         i += 1;
+    }
+    if let Some((name, _)) = field.realisation.first().filter(|_| !field.series) {
+        return Err(bad(name, format!("'--{name}' applies to 'tlp sea --series' only; see tlp --help")));
     }
     if csv && matches!(cmd, Command::Field) {
         return Err(bad("format", "'csv' is not available for 'tlp field'; valid value is json".into()));
@@ -270,6 +301,11 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             field.sea.validate()?;
             let g = inp.geometry()?;
             let d = inp.dynamics(&g)?;
+            if field.series {
+                let (seed, components) = tlp_surge::sea::realisation::realisation_options(field.realisation_field("seed"), field.realisation_field("components"))?;
+                let s = solver.sea_series(&g, &d, &field.sea, seed, components, field.realisation_field("dt"))?;
+                return Ok(if csv { series_csv(&s) } else { serde_json::to_string(&s).expect("plain records serialise") + "\n" });
+            }
             let r = solver.sea(&g, &d, &field.sea, &[])?;
             if r.gap_truncated {
                 truncation_warning("the sea state's Galerkin gap series", "beta and the drag statistics are", d.inset, g.gap(), tlp_surge::fluid::galerkin::MAX_CONVERGED_GAP_MODES);
@@ -277,6 +313,17 @@ fn run(args: &[String]) -> Result<String, ParamError> {
             Ok(if csv { to_csv(&r.spectrum) } else { serde_json::to_string(&r).expect("plain records serialise") + "\n" })
         }
     }
+}
+
+/// The realisation's columns as CSV (t, eta_left, eta_right, zeta,
+/// tether1_mid, tether2_mid; shortest round-trip decimals).
+fn series_csv(s: &tlp_surge::sea::realisation::Series) -> String {
+    use std::fmt::Write;
+    let mut out = String::from("t,eta_left,eta_right,zeta,tether1_mid,tether2_mid\n");
+    for k in 0..s.t.len() {
+        let _ = writeln!(out, "{},{},{},{},{},{}", s.t[k], s.eta_left[k], s.eta_right[k], s.zeta[k], s.tether1_mid[k], s.tether2_mid[k]);
+    }
+    out
 }
 
 /// The stderr warning of a truncated gap series (`gap_truncated`): `series`

@@ -384,6 +384,60 @@ impl TlpWorker {
     }
 }
 
+/// `req[key]` as a number, None when absent; another type is refused
+/// naming `key` and its range in the table of fields.
+fn optional_number(req: &JsValue, key: &'static str) -> Result<Option<f64>, JsValue> {
+    let v = get(req, key);
+    if v.is_undefined() || v.is_null() {
+        return Ok(None);
+    }
+    v.as_f64().map(Some).ok_or_else(|| js_error(key, &format!("{key}: {} is not a number; valid range is {}", js_type(&v), crate::inputs::range_of(key).unwrap_or("a number"))))
+}
+
+impl TlpWorker {
+    /// The sea lane's inputs of a realisation request: geometry, dynamics,
+    /// sea state (its `duration` replaced by `req.duration` when given),
+    /// seed and component count.
+    fn realisation_inputs(req: &JsValue) -> Result<(Geometry, Dynamics, crate::sea::SeaState, u64, usize), JsValue> {
+        let i = inputs_capped(get(req, "inputs"), Some(crate::params::MAX_POINTS))?;
+        let g = i.geometry()?;
+        let d = i.dynamics(&g)?;
+        let mut sea = sea_state(&get(req, "sea"))?;
+        if let Some(v) = optional_number(req, "duration")? {
+            sea.duration = v;
+        }
+        let (seed, components) = crate::sea::realisation::realisation_options(optional_number(req, "seed")?, optional_number(req, "components")?)?;
+        Ok((g, d, sea, seed, components))
+    }
+
+    /// 'sea_realisation': {inputs, sea, seed?, components?, request?: {x?, z?}}:
+    /// {realisation, cache}: the components with the scene's samples and
+    /// the statistics ([`Solver::sea_realisation`]) on the sea lane.
+    fn sea_realisation(&mut self, req: &JsValue) -> Result<JsValue, JsValue> {
+        let (g, d, sea, seed, components) = Self::realisation_inputs(req)?;
+        let request = super::field_request(get(req, "request"))?;
+        let before = self.sea.solver.fluid_solves;
+        let r = self.sea.solver.sea_realisation(&g, &d, &sea, seed, components, Some(&request))?;
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"realisation".into(), &to_js(&r)?)?;
+        js_sys::Reflect::set(&out, &"cache".into(), &to_js(&Cache::since(before, self.sea.solver.fluid_solves))?)?;
+        Ok(out.into())
+    }
+
+    /// 'sea_series': {inputs, sea, seed?, components?, duration?, dt?}:
+    /// {series, cache}, the series as the JSON of `tlp sea --series`.
+    fn sea_series(&mut self, req: &JsValue) -> Result<JsValue, JsValue> {
+        let (g, d, sea, seed, components) = Self::realisation_inputs(req)?;
+        let dt = optional_number(req, "dt")?;
+        let before = self.sea.solver.fluid_solves;
+        let s = self.sea.solver.sea_series(&g, &d, &sea, seed, components, dt)?;
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"series".into(), &to_js(&s)?)?;
+        js_sys::Reflect::set(&out, &"cache".into(), &to_js(&Cache::since(before, self.sea.solver.fluid_solves))?)?;
+        Ok(out.into())
+    }
+}
+
 #[wasm_bindgen]
 impl TlpWorker {
     /// A solver set with empty caches.
@@ -393,7 +447,7 @@ impl TlpWorker {
     }
 
     /// One request `{kind, ...}` (kinds: curve, profile, hydro, field,
-    /// convergence, sea; see each), validated once, solved: the result of its first
+    /// convergence, sea, sea_realisation, sea_series; see each), validated once, solved: the result of its first
     /// stage (`stage` "preview" or "curve" for a curve, "done" otherwise).
     /// A new request drops the stages left of the last one.
     pub fn run(&mut self, req: JsValue) -> Result<JsValue, JsValue> {
@@ -409,7 +463,9 @@ impl TlpWorker {
             "field" => self.field(&req),
             "convergence" => self.convergence(&req),
             "sea" => self.sea(&req),
-            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea"))),
+            "sea_realisation" => self.sea_realisation(&req),
+            "sea_series" => self.sea_series(&req),
+            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea, sea_realisation, sea_series"))),
         }?;
         js_sys::Reflect::set(&out, &"stage".into(), &"done".into())?;
         Ok(out)

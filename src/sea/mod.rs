@@ -9,7 +9,8 @@
 //! Parts: [`spectrum`] (JONSWAP normalised to 4√m0 = Hs, a Gaussian test
 //! band), [`linearisation`] (β_j and its map), [`quadrature`] (the adaptive
 //! response quadrature and its tail), [`frequencies`] (the fluid and tether
-//! tables at any ω, from the curve's machinery). This module runs them:
+//! tables at any ω, from the curve's machinery), [`realisation`] (one
+//! random-phase realisation and its time series). This module runs them:
 //! [`crate::sweep::Solver::sea`], on the Solver's fluid planner (the sea
 //! depends on the solver, not the reverse).
 //!
@@ -55,6 +56,7 @@
 pub mod frequencies;
 pub mod linearisation;
 pub mod quadrature;
+pub mod realisation;
 pub mod spectrum;
 
 pub use frequencies::{fluid_cutoff, fluid_floor, TP_MAX};
