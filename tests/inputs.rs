@@ -27,7 +27,7 @@ fn sea_rows_are_the_sea_state_and_its_defaults() {
     for f in SEA_FIELDS {
         assert!(FIELDS.iter().all(|g| g.name != f.name && g.flag != f.flag), "{} is in both tables", f.name);
     }
-    assert_eq!(all_fields().count(), FIELDS.len() + SEA_FIELDS.len());
+    assert_eq!(all_fields().count(), FIELDS.len() + SEA_FIELDS.len() + tlp_surge::fields::SERIES_FIELDS.len());
     assert_eq!(any_field("tp").unwrap().bounds.unwrap().1, TP_MAX);
     assert_eq!(tlp_surge::sea::TP_MAX, TP_MAX);
 }

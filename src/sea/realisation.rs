@@ -16,11 +16,13 @@
 //! `w(ω) = S_η(ω)/m0_η + S_ζ(ω)/m0_ζ` (half the components resolve the wave
 //! spectrum, half the surge response, so both a broad sea and a sharp surge
 //! resonance get resolved), each at the median of its bin; amplitude
-//! `a_i = √(2 S_η(ω_i) Δω_i)` with Δω_i the bin width, so `Σ a_i²/2` is a
-//! midpoint rule for m0 of η (relative error ≈ 1e-5 at the defaults, N =
-//! 256; reported as `m0_eta` beside the exact m0) and
-//! `Σ a_i² |ζ_i|²/2` one for m0 of ζ (≈ 1e-4; `m0_surge`). |ζ/A|² on the
-//! fine grid of w is interpolated linearly between the statistics' nodes.
+//! `a_i = √(2 ∫_bin S_η dω)` (the trapezoid rule on the fine grid of
+//! [`BIN_GRID`] points), so `Σ a_i²/2` is m0 of η over the span (reported as
+//! `m0_eta` beside the exact m0) and `Σ a_i² |ζ_i|²/2` a one-point rule per
+//! bin for m0 of ζ (`m0_surge`). Measured at the defaults (N = 256):
+//! 1.1e-5 and 4.8e-5 relative.
+//! |ζ/A|² on the fine grid of w is interpolated linearly between the
+//! statistics' nodes.
 //! The frequencies are not commensurate, so the series does not repeat.
 //!
 //! **Phases** are uniform on [0, 2π) from [`SplitMix64`] seeded with the
@@ -116,7 +118,7 @@ pub struct Component {
     pub omega: f64,
     /// Bin width Δω (rad/s).
     pub width: f64,
-    /// Wave amplitude a = √(2 S_η Δω) (m).
+    /// Wave amplitude a = √(2 ∫_bin S_η dω) (m).
     pub amplitude: f64,
     /// Phase φ (rad), uniform on [0, 2π).
     pub phase: f64,
@@ -247,14 +249,27 @@ pub fn realisation_options(seed: Option<f64>, components: Option<f64>) -> Result
     Ok((whole_field("seed", seed)?, whole_field("components", components)? as usize))
 }
 
-/// The bins: (ω_i, Δω_i) of `n` bins of equal measure of w(ω) over the span
-/// of `nodes` (module doc), with S_η from `density`.
-pub fn component_bins(nodes: &[SpectrumPoint], density: &dyn Fn(f64) -> f64, m0_eta: f64, m0_surge: f64, n: usize) -> Vec<(f64, f64)> {
+/// One bin of the components.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bin {
+    /// The median of w in the bin (rad/s).
+    pub omega: f64,
+    /// Δω (rad/s).
+    pub width: f64,
+    /// ∫ S_η dω over the bin (m²).
+    pub eta_m0: f64,
+}
+
+/// `n` bins of equal measure of w(ω) over the span of `nodes` (module
+/// doc), with S_η from `density`; each bin's ∫S_η by the trapezoid rule on
+/// the fine grid.
+pub fn component_bins(nodes: &[SpectrumPoint], density: &dyn Fn(f64) -> f64, m0_eta: f64, m0_surge: f64, n: usize) -> Vec<Bin> {
     let mut pts: Vec<(f64, f64)> = nodes.iter().filter(|p| p.s_eta > 0.0 && p.s_surge.is_finite()).map(|p| (p.omega, p.s_surge / p.s_eta)).collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (lo, hi) = (pts[0].0, pts[pts.len() - 1].0);
     let h = (hi - lo) / (BIN_GRID - 1) as f64;
     let mut j = 0;
+    let s_eta: Vec<f64> = (0..BIN_GRID).map(|i| density(lo + h * i as f64)).collect();
     let w: Vec<f64> = (0..BIN_GRID)
         .map(|i| {
             let om = lo + h * i as f64;
@@ -263,25 +278,35 @@ pub fn component_bins(nodes: &[SpectrumPoint], density: &dyn Fn(f64) -> f64, m0_
             }
             let (a, b) = (pts[j], pts[(j + 1).min(pts.len() - 1)]);
             let h2 = if b.0 > a.0 { a.1 + (b.1 - a.1) * ((om - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { a.1 };
-            let s = density(om);
-            s / m0_eta + h2 * s / m0_surge
+            s_eta[i] / m0_eta + h2 * s_eta[i] / m0_surge
         })
         .collect();
-    let mut cum = vec![0.0; BIN_GRID];
-    for i in 1..BIN_GRID {
-        cum[i] = cum[i - 1] + 0.5 * h * (w[i - 1] + w[i]);
-    }
+    let cumulative = |f: &[f64]| {
+        let mut c = vec![0.0; BIN_GRID];
+        for i in 1..BIN_GRID {
+            c[i] = c[i - 1] + 0.5 * h * (f[i - 1] + f[i]);
+        }
+        c
+    };
+    let (cum, cum_eta) = (cumulative(&w), cumulative(&s_eta));
     let total = cum[BIN_GRID - 1];
+    // The grid position (fractional index) where the cumulative w reaches `level`.
     let at = |level: f64| -> f64 {
         let k = cum.partition_point(|&c| c < level).clamp(1, BIN_GRID - 1);
         let (c0, c1) = (cum[k - 1], cum[k]);
-        let f = if c1 > c0 { (level - c0) / (c1 - c0) } else { 0.5 };
-        lo + h * ((k - 1) as f64 + f)
+        (k - 1) as f64 + if c1 > c0 { (level - c0) / (c1 - c0) } else { 0.5 }
+    };
+    // ∫S_η from lo to the fractional index p (linear S_η in the cell: its exact trapezoid part).
+    let eta_to = |p: f64| -> f64 {
+        let k = (p.floor() as usize).min(BIN_GRID - 2);
+        let f = p - k as f64;
+        cum_eta[k] + h * f * (s_eta[k] + 0.5 * f * (s_eta[k + 1] - s_eta[k]))
     };
     (0..n)
         .map(|i| {
             let (a, b) = (at(total * i as f64 / n as f64), at(total * (i + 1) as f64 / n as f64));
-            (at(total * (i as f64 + 0.5) / n as f64), b - a)
+            let mid = at(total * (i as f64 + 0.5) / n as f64);
+            Bin { omega: lo + h * mid, width: h * (b - a), eta_m0: eta_to(b) - eta_to(a) }
         })
         .collect()
 }
@@ -350,12 +375,12 @@ impl Solver {
         };
         let x: Vec<f64> = [-b, b].into_iter().chain(sx.iter().copied()).collect();
         let z: Vec<f64> = std::iter::once(mid).chain(sz.iter().copied()).collect();
-        let omegas: Vec<f64> = bins.iter().map(|bin| bin.0).collect();
+        let omegas: Vec<f64> = bins.iter().map(|bin| bin.omega).collect();
         let resp = responses(self, &setup, r.beta, &omegas, &x, &z)?;
         let mut rng = SplitMix64::new(seed);
         let mut comps = Vec::with_capacity(bins.len());
-        for (&(omega, width), q) in bins.iter().zip(&resp) {
-            let amplitude = (2.0 * spectrum.density(omega) * width).sqrt();
+        for (bin, q) in bins.iter().zip(&resp) {
+            let (omega, width, amplitude) = (bin.omega, bin.width, (2.0 * bin.eta_m0).sqrt());
             let phase = 2.0 * PI * rng.next_f64();
             let (eta_left, eta_right) = (complex(q.eta[0]), complex(q.eta[1]));
             let (tether1_mid, tether2_mid) = (complex(q.tethers[0][0]), complex(q.tethers[1][0]));
@@ -378,24 +403,34 @@ impl Solver {
     /// The time series of one realisation over the storm duration
     /// `sea.duration` with step `dt` (None: the realisation's default).
     pub fn sea_series(&mut self, geometry: &Geometry, dynamics: &Dynamics, sea: &SeaState, seed: u64, components: usize, dt: Option<f64>) -> Result<Series, ParamError> {
-        let dt_spec = crate::fields::SERIES_FIELDS.iter().find(|f| f.name == "dt").expect("a dt row");
-        if let Some(v) = dt {
-            dt_spec.check(v)?;
-        }
+        check_dt(dt)?;
         let r = self.sea_realisation(geometry, dynamics, sea, seed, components, None)?;
-        let step = dt.unwrap_or(r.dt);
-        let duration = sea.duration;
-        let samples = (duration / step + 1e-9).floor() + 1.0;
-        if samples > MAX_SAMPLES as f64 {
-            let parameter = if dt.is_some() { "dt" } else { "duration" };
-            return Err(ParamError { parameter, message: format!("{duration} s at dt = {step} s is {samples} samples; at most {MAX_SAMPLES} (a longer step, at least {:.6} s, or a shorter duration)", duration / (MAX_SAMPLES - 1) as f64) });
-        }
-        let n = samples as usize;
-        let [eta_left, eta_right, zeta, tether1_mid, tether2_mid] = superpose(&r.components, n, step);
-        let surge_maxima = maxima(&zeta);
-        let t = (0..n).map(|k| k as f64 * step).collect();
-        Ok(Series { method: r.method, seed, components: r.components.len(), dt: step, duration, surge: r.surge, t, eta_left, eta_right, zeta, tether1_mid, tether2_mid, surge_maxima })
+        series(&r, sea.duration, dt)
     }
+}
+
+fn check_dt(dt: Option<f64>) -> Result<(), ParamError> {
+    let spec = crate::fields::SERIES_FIELDS.iter().find(|f| f.name == "dt").expect("a dt row");
+    dt.map_or(Ok(()), |v| spec.check(v))
+}
+
+/// The time series of the realisation `r` over [0, `duration`] (s) with
+/// step `dt` (None: `r.dt`); `duration` as validated by the sea state.
+pub fn series(r: &Realisation, duration: f64, dt: Option<f64>) -> Result<Series, ParamError> {
+    check_dt(dt)?;
+    crate::fields::SEA_FIELDS.iter().find(|f| f.name == "duration").expect("a duration row").check(duration)?;
+    let step = dt.unwrap_or(r.dt);
+    let seed = r.seed;
+    let samples = (duration / step + 1e-9).floor() + 1.0;
+    if samples > MAX_SAMPLES as f64 {
+        let parameter = if dt.is_some() { "dt" } else { "duration" };
+        return Err(ParamError { parameter, message: format!("{duration} s at dt = {step} s is {samples} samples; at most {MAX_SAMPLES} (a longer step, at least {:.6} s, or a shorter duration)", duration / (MAX_SAMPLES - 1) as f64) });
+    }
+    let n = samples as usize;
+    let [eta_left, eta_right, zeta, tether1_mid, tether2_mid] = superpose(&r.components, n, step);
+    let surge_maxima = maxima(&zeta);
+    let t = (0..n).map(|k| k as f64 * step).collect();
+    Ok(Series { method: r.method, seed, components: r.components.len(), dt: step, duration, surge: r.surge, t, eta_left, eta_right, zeta, tether1_mid, tether2_mid, surge_maxima })
 }
 
 /// The five series (η(-b), η(+b), ζ, Z_1 mid, Z_2 mid) at t = kΔt,
