@@ -446,3 +446,70 @@ fn unknown_command_and_no_arguments_exit_2() {
     assert!(out.contains("tlp curve") && out.contains("tlp hydro") && out.contains("tlp sea"), "{out}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// `tlp sea --series`: the realisation's columns as JSON (the solver's
+/// series, value for value) and as CSV (the same numbers), and its named
+/// errors.
+#[test]
+fn sea_series_prints_the_realisation_as_json_and_csv() {
+    use tlp_surge::sea::{realisation::DEFAULT_COMPONENTS, SeaState};
+    let args = ["sea", "--series", "--duration", "300", "--seed", "42", "--dt", "0.5"];
+    let (code, out, err) = tlp(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let columns = ["t", "eta_left", "eta_right", "zeta", "tether1_mid", "tether2_mid"];
+    let col = |name: &str| -> Vec<f64> { v[name].as_array().unwrap_or_else(|| panic!("{name}")).iter().map(|x| x.as_f64().unwrap()).collect() };
+    assert_eq!(v["seed"], 42);
+    assert_eq!(v["components"], DEFAULT_COMPONENTS);
+    assert_eq!(col("t").len(), 601);
+    assert_eq!(col("t")[600], 300.0);
+    // The library's series for the same inputs.
+    let i = tlp_surge::inputs::Inputs::default();
+    let g = i.geometry().unwrap();
+    let d = i.dynamics(&g).unwrap();
+    let sea = SeaState { duration: 300.0, ..SeaState::default() };
+    let lib = tlp_surge::sweep::Solver::new().sea_series(&g, &d, &sea, 42, DEFAULT_COMPONENTS, Some(0.5)).unwrap();
+    let lib_cols = [&lib.t, &lib.eta_left, &lib.eta_right, &lib.zeta, &lib.tether1_mid, &lib.tether2_mid];
+    let mut worst = 0.0f64;
+    for (name, want) in columns.iter().zip(lib_cols) {
+        for (a, b) in col(name).iter().zip(want) {
+            worst = worst.max((a - b).abs());
+        }
+        assert_eq!(col(name).len(), want.len());
+    }
+    eprintln!("tlp sea --series against the solver: max |Δ| {worst:.1e} m");
+    assert!(worst <= 1e-15, "{worst}");
+    assert_eq!(v["surge_maxima"]["count"], lib.surge_maxima.count);
+    // CSV: the header and the same numbers (shortest round-trip decimals).
+    let (code, csv, err) = tlp(&[&args[..], &["--format", "csv"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], columns.join(","));
+    assert_eq!(lines.len(), 602);
+    for (k, line) in lines[1..].iter().enumerate() {
+        for (cell, want) in line.split(',').zip(lib_cols) {
+            assert_eq!(cell.parse::<f64>().unwrap().to_bits(), want[k].to_bits(), "row {k}: {cell}");
+        }
+    }
+}
+
+#[test]
+fn sea_series_flags_are_named_errors() {
+    for (args, name, words) in [
+        (&["sea", "--series", "--seed", "-1"][..], "seed", "valid range is whole numbers 0 to 9007199254740991"),
+        (&["sea", "--series", "--seed", "1.5"][..], "seed", "is not a whole number"),
+        (&["sea", "--series", "--seed", "x"][..], "seed", "is not a number"),
+        (&["sea", "--series", "--components", "100"][..], "components", "valid range is whole numbers 200 to 4096"),
+        (&["sea", "--series", "--dt", "0"][..], "dt", "valid range is (0, 10] s"),
+        (&["sea", "--series", "--duration", "3000", "--dt", "0.001"][..], "dt", "at most 2000000"),
+        (&["sea", "--series", "--duration", "0"][..], "duration", "valid range"),
+        (&["sea", "--seed", "3"][..], "seed", "'tlp sea --series' only"),
+        (&["curve", "--series", "--periods", "4"][..], "series", "'tlp sea' only"),
+        (&["curve", "--seed", "3", "--periods", "4"][..], "seed", "'tlp sea' only"),
+    ] {
+        let (code, out, err) = tlp(args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(err.starts_with(&format!("error: {name}: ")) && err.contains(words), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}

@@ -77,7 +77,7 @@ pub const STEPS_PER_PERIOD: f64 = 10.0;
 /// Steps between exact re-starts of the rotating phasors.
 pub const BLOCK: usize = 256;
 /// Points of the fine grid on which the bins are laid out.
-const BIN_GRID: usize = 50_000;
+pub const BIN_GRID: usize = 50_000;
 
 /// SplitMix64 (Steele, Lea & Flood 2014): a 64-bit counter through a
 /// bijective mixer; integer operations only.
