@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 use std::sync::{Mutex, OnceLock};
 use tlp_surge::inputs::Inputs;
 use tlp_surge::params::{Dynamics, Geometry};
-use tlp_surge::sea::realisation::{rayleigh_density, realisation_options, series, Realisation, Series, SplitMix64, DEFAULT_COMPONENTS, MIN_COMPONENTS};
+use tlp_surge::sea::realisation::{rayleigh_density, realisation_options, series, Component, Realisation, Series, SplitMix64, DEFAULT_COMPONENTS, MIN_COMPONENTS};
 use tlp_surge::sea::{Jonswap, SeaResponse, SeaState};
 use tlp_surge::sweep::Solver;
 
@@ -193,16 +193,14 @@ fn the_welch_spectrum_of_the_surge_matches_s_zeta_within_its_chi2_band() {
 fn eta_and_the_tether_mid_points_sample_their_own_spectra() {
     let c = case();
     let (r, s) = (&c.realisation, &c.series);
-    let col = |name: &str| -> (&[f64], Box<dyn Fn(&tlp_surge::sea::realisation::Component) -> f64>) {
-        match name {
-            "eta_left" => (&s.eta_left, Box::new(|k| k.eta_left.re.hypot(k.eta_left.im))),
-            "eta_right" => (&s.eta_right, Box::new(|k| k.eta_right.re.hypot(k.eta_right.im))),
-            "tether1_mid" => (&s.tether1_mid, Box::new(|k| k.tether1_mid.re.hypot(k.tether1_mid.im))),
-            _ => (&s.tether2_mid, Box::new(|k| k.tether2_mid.re.hypot(k.tether2_mid.im))),
-        }
-    };
-    for name in ["eta_left", "eta_right", "tether1_mid", "tether2_mid"] {
-        let (x, h) = col(name);
+    type Pick = fn(&Component) -> f64;
+    let columns: [(&str, &[f64], Pick); 4] = [
+        ("eta_left", &s.eta_left, |k| k.eta_left.re.hypot(k.eta_left.im)),
+        ("eta_right", &s.eta_right, |k| k.eta_right.re.hypot(k.eta_right.im)),
+        ("tether1_mid", &s.tether1_mid, |k| k.tether1_mid.re.hypot(k.tether1_mid.im)),
+        ("tether2_mid", &s.tether2_mid, |k| k.tether2_mid.re.hypot(k.tether2_mid.im)),
+    ];
+    for (name, x, h) in columns {
         // The line spectrum's m0 and, as a continuous density per bin, the spread.
         let m0: f64 = r.components.iter().map(|k| 0.5 * (k.amplitude * h(k)).powi(2)).sum();
         let spread = variance_spread(r.components.iter().map(|k| (k.width, 0.5 * (k.amplitude * h(k)).powi(2) / k.width)), s.duration);
