@@ -262,10 +262,13 @@ pub struct Bin {
 
 /// `n` bins of equal measure of w(ω) over the span of `nodes` (module
 /// doc), with S_η from `density`; each bin's ∫S_η by the trapezoid rule on
-/// the fine grid.
+/// the fine grid. Empty when fewer than two nodes carry a finite response.
 pub fn component_bins(nodes: &[SpectrumPoint], density: &dyn Fn(f64) -> f64, m0_eta: f64, m0_surge: f64, n: usize) -> Vec<Bin> {
     let mut pts: Vec<(f64, f64)> = nodes.iter().filter(|p| p.s_eta > 0.0 && p.s_surge.is_finite()).map(|p| (p.omega, p.s_surge / p.s_eta)).collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if pts.len() < 2 || !(m0_eta > 0.0 && m0_surge > 0.0) {
+        return Vec::new();
+    }
     let (lo, hi) = (pts[0].0, pts[pts.len() - 1].0);
     let h = (hi - lo) / (BIN_GRID - 1) as f64;
     let mut j = 0;
@@ -364,6 +367,9 @@ impl Solver {
         let spectrum = Jonswap::new(sea, geometry.gravity);
         let density = |om: f64| spectrum.density(om);
         let bins = component_bins(&r.spectrum, &density, r.sea.m0, r.surge.m0, components);
+        if bins.is_empty() {
+            return Err(ParamError { parameter: "sea", message: "no realisation: the sea state's response spectrum has no finite values to sample".into() });
+        }
         let mut d = *dynamics;
         d.amplitude = 1.0;
         let setup = DynamicSetup::new(geometry, &d);
