@@ -455,13 +455,18 @@ fn ten_thousand_hostile_values_never_panic_any_entry_point() {
 #[wasm_bindgen_test]
 fn fields_and_defaults_come_from_the_table() {
     let f = tlp_surge::bindings::fields().unwrap().dyn_into::<Array>().unwrap();
-    assert_eq!(f.length() as usize, tlp_surge::inputs::FIELDS.len() + tlp_surge::inputs::SEA_FIELDS.len());
+    assert_eq!(f.length() as usize, tlp_surge::inputs::FIELDS.len() + tlp_surge::inputs::SEA_FIELDS.len() + tlp_surge::fields::SERIES_FIELDS.len());
     let d = tlp_surge::bindings::defaults().unwrap();
     let sea = serde_json::to_value(tlp_surge::sea::SeaState::default()).unwrap();
     let mut sea_rows = Vec::new();
     for row in f.iter() {
         let name = get(&row, "name").as_string().unwrap();
         let default = get(&row, "default");
+        if get(&row, "section").as_string().as_deref() == Some("series") {
+            // The realisation's arguments (seed, components, dt): neither inputs nor the sea state.
+            assert!(get(&d, &name).is_undefined(), "{name} is not an input field");
+            continue;
+        }
         if get(&row, "section").as_string().as_deref() == Some("sea") {
             // The sea group: SeaState's defaults, not fields of the inputs.
             assert_eq!(default.as_f64(), sea[&name].as_f64(), "{name}");
