@@ -164,7 +164,7 @@ pub const SEA_FIELDS: &[FieldSpec] = &[
     spec("hs", "--hs", "M", "m", "(0, 100] m", Some((0.0, 100.0, false)), Num(0.2), "significant wave height Hs = 4 sqrt(m0), m", Number, Sea),
     spec("tp", "--tp", "S", "s", "(0, 60] s", Some((0.0, TP_MAX, false)), Num(9.6), "peak period Tp, s", Number, Sea),
     spec("gamma", "--gamma", "X", "", "[1, 20]", Some((1.0, 20.0, true)), Num(3.3), "JONSWAP peak enhancement gamma (1 = Pierson-Moskowitz)", Number, Sea),
-    spec("duration", "--duration", "S", "s", "(0, 1e7] s, and at least the zero-crossing period Tz", Some((0.0, 1.0e7, false)), Num(10800.0), "storm duration D for the most probable maximum, s (D >= Tz)", Number, Sea),
+    spec("duration", "--duration", "S", "s", "(0, 1e7] s, and at least the zero-crossing period Tz", Some((0.0, 1.0e7, false)), Num(10800.0), "storm duration D for the most probable maximum and of the --series realisation, s (D >= Tz)", Number, Sea),
 ];
 
 /// The realisation group ([`crate::sea::realisation`]): the phases' seed,
