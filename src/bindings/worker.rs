@@ -476,7 +476,8 @@ impl TlpWorker {
     }
 
     /// One request `{kind, ...}` (kinds: curve, profile, hydro, field,
-    /// convergence, sea, sea_realisation, sea_series; see each), validated once, solved: the result of its first
+    /// convergence, sea, sea_realisation, sea_series, nonlinear,
+    /// nonlinear_series; see each), validated once, solved: the result of its first
     /// stage (`stage` "preview" or "curve" for a curve, "done" otherwise).
     /// A new request drops the stages left of the last one.
     pub fn run(&mut self, req: JsValue) -> Result<JsValue, JsValue> {
@@ -494,13 +495,9 @@ impl TlpWorker {
             "sea" => self.sea(&req),
             "nonlinear" => self.nonlinear(&req, false),
             "nonlinear_series" => self.nonlinear(&req, true),
-            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea, nonlinear, nonlinear_series"))),
-    }
-}
-
             "sea_realisation" => self.sea_realisation(&req),
             "sea_series" => self.sea_series(&req),
-            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea, sea_realisation, sea_series"))),
+            other => Err(js_error("kind", &format!("kind: unknown request kind \"{other}\"; valid values are curve, profile, hydro, field, convergence, sea, sea_realisation, sea_series, nonlinear, nonlinear_series"))),
         }?;
         js_sys::Reflect::set(&out, &"stage".into(), &"done".into())?;
         Ok(out)
