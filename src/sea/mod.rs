@@ -286,8 +286,15 @@ impl Solver {
         let want = modes.unwrap_or_else(|| frequencies::wanted_modes(entry, d.inset));
         let mut cache: SeaCache = match entry.derived.take().map(|b| b.downcast::<SeaCache>()) {
             Some(Ok(c)) if c.tables.first().is_some_and(|t| t.fits(d.inset, None) && t.modes == want) => *c,
-            _ => SeaCache { tables: vec![SeaTables::new(entry, d.inset, None, modes)], last: None },
+            _ => SeaCache { tables: vec![SeaTables::new(entry, d.inset, None, modes)], last: None, answer: None },
         };
+        // The same request again: the same answer, bit for bit.
+        let request = SeaRequest { dynamics: d, spectrum: *spectrum, echo, periods: periods.to_vec(), tolerance, modes };
+        if let Some((_, r)) = cache.answer.as_ref().filter(|(q, _)| *q == request) {
+            let r = r.clone();
+            entry.derived = Some(Box::new(cache));
+            return Ok(r);
+        }
         // The last solve's β and grid start this one when only the sea
         // state moved (the dynamics and the gap modes are the same).
         let warm = cache.last.filter(|l| l.dynamics == d && l.current < cache.tables.len());
@@ -298,6 +305,7 @@ impl Solver {
             Ok(r) if r.converged && current < 2 => Some(LastSolve { dynamics: d, beta: r.beta, current }),
             _ => None,
         };
+        cache.answer = out.as_ref().ok().map(|r| (request, r.clone()));
         cache.tables.truncate(2);
         entry.derived = Some(Box::new(cache));
         self.fluid_solves += solves;
@@ -313,6 +321,21 @@ impl Solver {
 struct SeaCache {
     tables: Vec<SeaTables>,
     last: Option<LastSolve>,
+    /// The last request and its answer: a repeat of it is answered from
+    /// here, the same numbers bit for bit (a warm start would move them
+    /// within the fixed point's 1e-12).
+    answer: Option<(SeaRequest, SeaResponse)>,
+}
+
+/// Everything a sea answer depends on besides the geometry (the entry's).
+#[derive(Clone, PartialEq)]
+struct SeaRequest {
+    dynamics: Dynamics,
+    spectrum: WaveSpectrum,
+    echo: SeaEcho,
+    periods: Vec<f64>,
+    tolerance: f64,
+    modes: Option<usize>,
 }
 
 /// The dynamics, β and the index of the tables of a converged solve.

@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 pub const SUPPORT_LEVEL: f64 = 1e-12;
 
 /// The JONSWAP spectrum of a sea state, normalised so that 4√m0 = Hs.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jonswap {
     /// α (dimensionless).
     pub alpha: f64,
@@ -84,7 +84,7 @@ impl Jonswap {
 }
 
 /// A wave spectrum the sea solver integrates over.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WaveSpectrum {
     /// JONSWAP.
     Jonswap(Jonswap),
