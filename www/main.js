@@ -8,6 +8,9 @@ import { mountViews } from './views.js';
 import { mountSea, startSeaLane } from './sea.js';
 import { buildControls, mountButtons, mountKeys, loadHash, pickPeriod } from './controls.js';
 import { buildCsv, mountExport } from './export.js';
+import { mountSeaScene } from './scene-sea.js';
+import { mountRecorder } from './scene-record.js';
+import { mountPrint } from './print.js';
 
 debug.csv = () => buildCsv();
 app.pickPeriod = pickPeriod;
@@ -36,6 +39,9 @@ async function main() {
   mountButtons();
   mountExport();
   mountScene();
+  mountSeaScene();
+  mountRecorder();
+  mountPrint();
   mountKeys({ togglePlay: () => togglePlay(), toggleProjector: () => setProjector(!app.projector) });
   $('#projector').addEventListener('click', () => setProjector(!app.projector));
   if (params.has('projector')) setProjector(true);

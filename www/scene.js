@@ -18,6 +18,11 @@
 // Frames: requestAnimationFrame only, none while paused or while the tab is
 // hidden (document.visibilityState); a paused scene is redrawn once when its
 // data, size or settings change.
+//
+// Another source (the sea state's realisation, scene-sea.js) can take the
+// picture over (`setSceneSource`): it hands a field of the same shape whose
+// values are already those at time t (im = 0), its exaggeration and caption;
+// `onSceneFrame` listeners (the sea trace, the recorder) run after each frame.
 import { app, debug, on, $, begin, end } from './state.js';
 import { C_DRAG, C_NODRAG } from './palette.js';
 import { nearestPoint } from './page-helpers.js';
@@ -43,7 +48,34 @@ const scene = {
   wanted: null, // {inputs, period} waiting while a field request is in flight
   inflight: false,
   drawn: null, // what the last frame drew, in canvas pixels (tests)
+  source: null, // {field(t), exaggeration(f, L), caption(f, E, L, t)} while another source draws
+  listeners: [], // called after each frame with (scene.drawn)
 };
+
+/** Lets `source` draw the scene (null: back to the regular wave). */
+export function setSceneSource(source) {
+  scene.source = source;
+  requestDraw();
+}
+
+/** Calls `cb(drawn)` after every drawn frame. */
+export function onSceneFrame(cb) {
+  scene.listeners.push(cb);
+}
+
+/** The scene's clock and settings: {t, speed, playing} (live object). */
+export const sceneClock = () => scene;
+/** Sets the simulated time (s) and draws (at once with `now`). */
+export function setSceneTime(t, { now = false } = {}) {
+  scene.t = t;
+  if (!now) {
+    requestDraw();
+    return;
+  }
+  // The clock runs on from here (the next frame adds only the time since now).
+  if (scene.lastNow != null) scene.lastNow = performance.now();
+  draw(performance.now());
+}
 
 /** Re(a e^{-iσt}) for a = {re, im}. */
 const at = (a, c, s) => a.re * c + a.im * s;
@@ -55,7 +87,7 @@ function niceFloor(v) {
 }
 
 // ------------------------------------------------------------------ requests
-function sampleX(b, lambda, n, depth) {
+export function sampleX(b, lambda, n, depth) {
   // Uniform at X_PER_WAVELENGTH per wavelength over n wavelengths each side,
   // plus a graded cluster within one depth of each wall (the evanescent modes).
   const dx = lambda / X_PER_WAVELENGTH;
@@ -68,7 +100,7 @@ function sampleX(b, lambda, n, depth) {
   return [...r.slice().reverse().map((x) => -x), ...r];
 }
 
-function sampleZ(h, d) {
+export function sampleZ(h, d) {
   return Array.from({ length: Z_SAMPLES }, (_, i) => (i === Z_SAMPLES - 1 ? -d : -h + (h - d) * i / (Z_SAMPLES - 1)));
 }
 
@@ -121,12 +153,17 @@ const waiters = [];
 
 // ------------------------------------------------------------------ drawing
 function exaggerationOf(f, ph, sz) {
-  if (scene.exaggeration !== 'auto') return Number(scene.exaggeration);
   let eta = 0;
   for (const sol of [f.drag, f.no_drag]) {
     if (!sol || !sol.eta) continue;
     sol.eta.re.forEach((re, i) => { eta = Math.max(eta, Math.hypot(re, sol.eta.im[i])); });
   }
+  return exaggerationFor(eta, ph, sz);
+}
+
+/** The chosen exaggeration, or auto: the largest that keeps a wave of amplitude `eta` (m) within 22 % of the picture. */
+export function exaggerationFor(eta, ph, sz) {
+  if (scene.exaggeration !== 'auto') return Number(scene.exaggeration);
   if (!(eta > 0)) return 1;
   return niceFloor((0.22 * ph) / (eta * sz));
 }
@@ -252,7 +289,8 @@ function draw(now) {
 function drawFrame(now) {
   const canvas = $('#scene');
   if (!canvas) return;
-  const f = scene.field;
+  const src = scene.source;
+  const f = src ? src.field(scene.t) : scene.field;
   const ctx = canvas.getContext('2d');
   fitCanvas(canvas);
   ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -261,23 +299,28 @@ function drawFrame(now) {
   scene.frames += 1;
   debug.sceneFrames = scene.frames;
   if (!f) {
-    text(ctx, scene.error ? `No scene: ${scene.error.message}` : 'Scene: waiting for the solution…', 10, 24, canvas);
+    const wait = src ? src.waiting() : 'Scene: waiting for the solution…';
+    text(ctx, scene.error && !src ? `No scene: ${scene.error.message}` : wait, 10, 24, canvas);
     return;
   }
   // The caption's lines are counted before the layout (the picture starts
   // below them), with its widest values (E = 1000, t = T), so the picture
   // does not jump from frame to frame as t runs.
-  const shown = scene.show === 'no_drag' ? f.no_drag : f.drag;
+  // A source without a no-drag solution shows its drag one.
+  const noDrag = scene.show === 'no_drag' && !!f.no_drag;
+  const shown = noDrag ? f.no_drag : f.drag;
   const status = shown && shown.status !== 'converged' ? ` · ${shown.status.replace(/_/g, ' ')}${shown.surge ? '' : ': no bounded response'}` : '';
-  const lines = captionLines(ctx, canvas, captionText(f, 1000, layout(canvas, f), status, f.period));
+  const caption = src ? src.caption : captionText;
+  const lines = captionLines(ctx, canvas, caption(f, 1000, layout(canvas, f), status, src ? 1e5 : f.period));
   const L = layout(canvas, f, lines.length);
-  const E = exaggerationOf(f, L.ph, L.sz);
-  const phase = f.omega * scene.t;
+  const E = src ? src.exaggeration(f, L) : exaggerationOf(f, L.ph, L.sz);
+  // A source's values are those at time t already (re, with im = 0).
+  const phase = src ? 0 : f.omega * scene.t;
   const c = Math.cos(phase);
   const s = Math.sin(phase);
   const { dpr, big } = L;
   // Water (to the still-water line between the walls: the platform covers it).
-  const main = scene.show === 'no_drag' ? f.no_drag : f.drag;
+  const main = shown;
   const mainOff = surgeOffset(L, main, E, c, s);
   const left = surface(ctx, L, f, main, E, c, s, -1, mainOff);
   const right = surface(ctx, L, f, main, E, c, s, 1, mainOff);
@@ -308,15 +351,15 @@ function drawFrame(now) {
   for (const xt of f.tether_x) ctx.fillRect(L.X(xt) - 4 * dpr, L.Y(-f.depth) - 2 * dpr, 8 * dpr, 5 * dpr);
   const w = app.projector ? 4 : 2;
   const drawn = {};
-  const sol = scene.show === 'no_drag' ? f.no_drag : f.drag;
-  const col = scene.show === 'no_drag' ? C_NODRAG : C_DRAG;
-  drawn[scene.show === 'no_drag' ? 'no_drag' : 'drag'] = drawSolution(ctx, L, f, sol, E, c, s, { surface: col, tether: app.projector ? '#000' : '#222', platform: '#000', width: w, fill: PLATFORM_FILL });
-  if (scene.show === 'both') {
+  const sol = shown;
+  const col = noDrag ? C_NODRAG : C_DRAG;
+  drawn[noDrag ? 'no_drag' : 'drag'] = drawSolution(ctx, L, f, sol, E, c, s, { surface: col, tether: app.projector ? '#000' : '#222', platform: '#000', width: w, fill: PLATFORM_FILL });
+  if (scene.show === 'both' && f.no_drag) {
     // The no-drag solution as dashed outlines on top.
     drawn.no_drag = drawSolution(ctx, L, f, f.no_drag, E, c, s, { surface: C_NODRAG, tether: C_NODRAG, platform: C_NODRAG, width: w * 0.8, dash: [6, 4] });
   }
   // Labels: the scales, the exaggeration, the period (wrapped on a narrow canvas).
-  const label = captionText(f, E, L, status, scene.t % f.period);
+  const label = caption(f, E, L, status, src ? scene.t : scene.t % f.period);
   captionLines(ctx, canvas, label).forEach((line, i) => text(ctx, line, L.left, 20 * dpr * big + i * lineHeight(), canvas));
   scene.caption = label;
   scaleBar(ctx, L, f);
@@ -326,6 +369,7 @@ function drawFrame(now) {
     waterY: L.y0, bottomY: L.Y(-f.draft), topY: L.Y(Math.max(0.35 * f.draft, 0.04 * f.depth)), width: canvas.width, height: canvas.height,
   };
   debug.sceneDrawn = scene.drawn;
+  for (const cb of scene.listeners) cb(scene.drawn);
   void now;
 }
 

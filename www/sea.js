@@ -148,8 +148,30 @@ function settle() {
   w.forEach((r) => r());
 }
 
+/**
+ * Runs `send` (a 'sea_realisation' or 'sea_series' request, scene-sea.js) on
+ * the lane's worker, in turn with the view's own jobs; resolves with its
+ * result, or {aborted: true} when the lane was restarted meanwhile.
+ */
+export function seaLaneRequest(send) {
+  return sea.queue.request({ send, raw: true });
+}
+
+async function runRaw(send) {
+  const aborted = new Promise((r) => { sea.abort = () => r({ aborted: true }); });
+  try {
+    const client = await lane();
+    return await Promise.race([client.request(send), aborted]);
+  } catch (e) {
+    return { ok: false, error: { parameter: null, message: `The sea solver failed: ${(e && e.message) || e}` } };
+  } finally {
+    sea.abort = null;
+  }
+}
+
 /** Runs one job on the lane: the current state's (coalesced) or a pin's. */
 async function runJob(job) {
+  if (job.raw) return runRaw(job.send);
   const { send, pin } = job;
   job.building = !send.solver && job.seaTable !== sea.tableKey;
   sea.inflight = job;

@@ -139,7 +139,9 @@ export function setSolverFields(fields, materials) {
 }
 
 // View settings kept in the hash beside the parameters.
-export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8 });
+// `scene`: what the scene plays ('regular' wave or 'sea' state), `seed`: the
+// sea realisation's seed (an integer in [0, 2^32), null: none drawn yet).
+export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8, scene: 'regular', seed: null });
 
 /** The solver's `inputs` object for a page state. */
 export function toInputs(s) {
@@ -179,6 +181,8 @@ export function encodeHash(state, view, pins) {
   for (const [k, v] of Object.entries(diff(state))) q.set(k, String(v));
   if (view.x !== VIEW_DEFAULTS.x) q.set('x', view.x);
   if (view.at !== VIEW_DEFAULTS.at) q.set('at', String(view.at));
+  if (view.scene === 'sea') q.set('scene', 'sea');
+  if (view.seed != null) q.set('seed', String(view.seed));
   for (const p of pins) q.append('pin', JSON.stringify({ label: p.label, ...diff(p.state) }));
   const str = q.toString();
   return str ? '#' + str : '';
@@ -246,6 +250,13 @@ export function decodeHash(hash) {
       const t = urlNumber(v);
       if (Number.isFinite(t) && t > 0) view.at = t;
       else ignored.push(`at=${v.slice(0, 16)}`);
+    } else if (k === 'scene') {
+      if (v === 'sea' || v === 'regular') view.scene = v;
+      else ignored.push(`scene=${v.slice(0, 16)}`);
+    } else if (k === 'seed') {
+      const n = urlNumber(v);
+      if (Number.isInteger(n) && n >= 0 && n < 2 ** 32) view.seed = n;
+      else ignored.push(`seed=${v.slice(0, 16)} (an integer in [0, 2^32))`);
     } else if (k === 'pin') {
       if (pins.length >= MAX_URL_PINS) dropped += 1;
       else pins.push(parsePin(v));

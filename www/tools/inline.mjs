@@ -82,7 +82,7 @@ const appSrc = bundle('main.js');
 // wasm URL of the glue is never used.
 const workerSrc = bundle('worker.js').replace(/import\.meta\.url/g, 'self.location.href');
 const wasm = readFileSync(join(wwwDir, 'pkg/tlp_surge_bg.wasm')).toString('base64');
-const STYLES = ['vendor/uPlot.min.css', 'style.css', 'views.css'];
+const STYLES = ['vendor/uPlot.min.css', 'style.css', 'views.css', 'print.css'];
 const css = STYLES.map((f) => readFileSync(join(wwwDir, f), 'utf8')).join('\n');
 
 const boot = `
