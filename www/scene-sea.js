@@ -28,7 +28,7 @@ export const TRACE_WINDOW_S = 600;
 const TRACE_DT = 0.25;
 // The histogram's realisation: at least 3 h of simulated time.
 export const LONG_DURATION_S = 3 * 3600;
-const LONG_DT = 0.5;
+// New seeds are drawn below 2^32 (the solver takes any integer up to 2^53 - 1).
 const SEED_MAX = 2 ** 32;
 
 const ss = {
@@ -63,32 +63,35 @@ function coefficients(a, phi, re, im) {
   return [pr, pi];
 }
 
-/** A channel given per component as {re: [n][m], im: [n][m]} → m coefficient pairs. */
-function channels(a, phi, h) {
-  const m = h.re[0].length;
+/** A sampled channel given per component ([{re: [m], im: [m]}] over n) → m coefficient pairs. */
+function channels(a, phi, perComponent) {
+  const m = perComponent[0].re.length;
   const out = [];
-  for (let j = 0; j < m; j++) out.push(coefficients(a, phi, h.re.map((r) => r[j]), h.im.map((r) => r[j])));
+  for (let j = 0; j < m; j++) out.push(coefficients(a, phi, perComponent.map((h) => h.re[j]), perComponent.map((h) => h.im[j])));
   return out;
 }
 
-/** The solver's realisation → {omega, surge, eta[], tether1[], tether2[], x, z, m0, sig, mpm, ...}. */
-function adapt(r, send) {
-  const { amplitude: a, phase: phi } = r;
+/** The solver's realisation (`sea_realisation`) → the coefficients of each channel and the statistics. */
+function adapt(r) {
+  const cs = r.components;
+  const a = cs.map((c) => c.amplitude);
+  const phi = cs.map((c) => c.phase);
   return {
     seed: r.seed,
-    n: a.length,
-    omega: Float64Array.from(r.omega),
-    surge: coefficients(a, phi, r.surge.re, r.surge.im),
-    eta: channels(a, phi, r.eta),
-    tether1: channels(a, phi, r.tether1),
-    tether2: channels(a, phi, r.tether2),
-    x: send.request.x,
-    z: send.request.z,
-    m0: r.m0,
-    sig: r.significant_amplitude,
-    mpm: r.mpm,
-    hours: (r.duration || LONG_DURATION_S) / 3600,
-    m0Eta: a.reduce((s, v) => s + v * v / 2, 0),
+    n: cs.length,
+    omega: Float64Array.from(cs, (c) => c.omega),
+    surge: coefficients(a, phi, cs.map((c) => c.surge.re), cs.map((c) => c.surge.im)),
+    eta: channels(a, phi, r.scene.eta),
+    tether1: channels(a, phi, r.scene.tether1),
+    tether2: channels(a, phi, r.scene.tether2),
+    x: r.scene.x,
+    z: r.scene.z,
+    tether_x: r.tether_x,
+    m0: r.surge.m0,
+    sig: r.surge.significant_amplitude,
+    mpm: r.surge.mpm,
+    hours: r.sea.duration / 3600,
+    m0Eta: r.m0_eta,
   };
 }
 
@@ -116,8 +119,7 @@ export function zetaAt(t) {
 // ------------------------------------------------------------------ scene source
 function fieldAt(t) {
   const R = ss.real;
-  const base = sceneClock().field;
-  if (!R || !base) return null;
+  if (!R) return null;
   const all = evaluate(R, t, [R.surge, ...R.eta, ...R.tether1, ...R.tether2]);
   const nx = R.eta.length;
   const nz = R.tether1.length;
@@ -125,7 +127,7 @@ function fieldAt(t) {
   const inputs = ss.send.inputs;
   return {
     x: R.x, z: R.z, depth: inputs.depth, draft: inputs.draft, half_width: inputs.half_width,
-    tether_x: base.tether_x, period: ss.send.sea.tp, wavelength: R.lambda, omega: 0,
+    tether_x: R.tether_x, period: ss.send.sea.tp, wavelength: R.lambda, omega: 0,
     drag: {
       status: 'converged',
       surge: { re: all[0], im: 0 },
@@ -177,7 +179,7 @@ async function want() {
     const res = await seaLaneRequest(req);
     if (!sameSend(send, ss.asked)) return;
     if (res && res.ok) {
-      ss.real = { ...adapt(res.realisation || res, send), lambda };
+      ss.real = { ...adapt(res.realisation), lambda };
       ss.send = send;
       ss.error = null;
       resetTrace();
@@ -192,22 +194,6 @@ async function want() {
   showSeed();
 }
 
-/** The surge maxima of the 3 h series: the largest ζ between successive zero up-crossings. */
-export function maximaOf(zeta) {
-  const out = [];
-  let best = -Infinity;
-  let inCycle = false;
-  for (let i = 1; i < zeta.length; i++) {
-    if (zeta[i - 1] < 0 && zeta[i] >= 0) {
-      if (inCycle) out.push(best);
-      inCycle = true;
-      best = -Infinity;
-    }
-    if (inCycle && zeta[i] > best) best = zeta[i];
-  }
-  return out;
-}
-
 async function wantLong(send) {
   ss.long = null;
   ss.longError = null;
@@ -216,13 +202,11 @@ async function wantLong(send) {
     const { lambda, request, ...rest } = send;
     void lambda;
     void request;
-    const res = await seaLaneRequest({ ...rest, kind: 'sea_series', duration: LONG_DURATION_S, dt: LONG_DT });
+    const res = await seaLaneRequest({ ...rest, kind: 'sea_series', duration: LONG_DURATION_S });
     if (send !== ss.send) return;
     if (res && res.ok) {
-      const series = res.series || res;
-      const maxima = maximaOf(series.zeta);
-      const top = maxima.slice().sort((p, q) => q - p).slice(0, Math.max(1, Math.floor(maxima.length / 3)));
-      ss.long = { maxima, count: maxima.length, a13: top.reduce((a, b) => a + b, 0) / top.length, duration: LONG_DURATION_S, m0: ss.real.m0 };
+      const m = res.series.surge_maxima;
+      ss.long = { maxima: m.values, count: m.count, a13: m.significant_amplitude, duration: res.series.duration, m0Sample: m.m0 };
     } else if (res && !res.aborted) {
       ss.longError = res.error;
     }

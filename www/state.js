@@ -140,7 +140,7 @@ export function setSolverFields(fields, materials) {
 
 // View settings kept in the hash beside the parameters.
 // `scene`: what the scene plays ('regular' wave or 'sea' state), `seed`: the
-// sea realisation's seed (an integer in [0, 2^32), null: none drawn yet).
+// sea realisation's seed (an integer in [0, 2^53 - 1], null: none drawn yet).
 export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8, scene: 'regular', seed: null });
 
 /** The solver's `inputs` object for a page state. */
@@ -255,8 +255,8 @@ export function decodeHash(hash) {
       else ignored.push(`scene=${v.slice(0, 16)}`);
     } else if (k === 'seed') {
       const n = urlNumber(v);
-      if (Number.isInteger(n) && n >= 0 && n < 2 ** 32) view.seed = n;
-      else ignored.push(`seed=${v.slice(0, 16)} (an integer in [0, 2^32))`);
+      if (Number.isSafeInteger(n) && n >= 0) view.seed = n;
+      else ignored.push(`seed=${v.slice(0, 16)} (an integer in [0, 2^53 - 1])`);
     } else if (k === 'pin') {
       if (pins.length >= MAX_URL_PINS) dropped += 1;
       else pins.push(parsePin(v));

@@ -181,3 +181,29 @@ export async function ensureOut() {
   await mkdir(OUT, { recursive: true });
   return OUT;
 }
+
+/**
+ * The platform's drawn left edge in canvas pixels: the centre of the first
+ * run of black outline pixels on the row half-way between the still-water
+ * line and the platform's bottom (pixel i spans [i, i + 1]).
+ */
+export async function platformEdgePx(page) {
+  return page.evaluate(() => {
+    const d = tlpDebug.scene.drawn();
+    const canvas = document.getElementById('scene');
+    // A copy for the readback (reading the page's own canvas more than once warns).
+    const copy = document.createElement('canvas');
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    const ctx = copy.getContext('2d', { willReadFrequently: true });
+    ctx.drawImage(canvas, 0, 0);
+    const y = Math.round((d.waterY + d.bottomY) / 2);
+    const row = ctx.getImageData(0, y, canvas.width, 1).data;
+    const dark = (i) => row[4 * i] < 70 && row[4 * i + 1] < 70 && row[4 * i + 2] < 70;
+    let i = 0;
+    while (i < canvas.width && !dark(i)) i++;
+    let j = i;
+    while (j < canvas.width && dark(j)) j++;
+    return i < canvas.width ? (i + j) / 2 : null;
+  });
+}

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, idle, ensureOut, flagOf, TLP, distUrl, frames, IDLE } from './helpers.mjs';
+import { useBrowser, open, idle, ensureOut, flagOf, TLP, distUrl, frames, IDLE, platformEdgePx } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -22,32 +22,6 @@ function cliField(inputs, period, x, z) {
 }
 
 const near = (a, b, rel) => Math.abs(a - b) <= rel * Math.max(Math.abs(a), Math.abs(b), 1e-300);
-
-/**
- * The platform's drawn left edge in canvas pixels: the centre of the first
- * run of black outline pixels on the row half-way between the still-water
- * line and the platform's bottom (pixel i spans [i, i + 1]).
- */
-async function platformEdgePx(page) {
-  return page.evaluate(() => {
-    const d = tlpDebug.scene.drawn();
-    const canvas = document.getElementById('scene');
-    // A copy for the readback (reading the page's own canvas more than once warns).
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const ctx = copy.getContext('2d', { willReadFrequently: true });
-    ctx.drawImage(canvas, 0, 0);
-    const y = Math.round((d.waterY + d.bottomY) / 2);
-    const row = ctx.getImageData(0, y, canvas.width, 1).data;
-    const dark = (i) => row[4 * i] < 70 && row[4 * i + 1] < 70 && row[4 * i + 2] < 70;
-    let i = 0;
-    while (i < canvas.width && !dark(i)) i++;
-    let j = i;
-    while (j < canvas.width && dark(j)) j++;
-    return i < canvas.width ? (i + j) / 2 : null;
-  });
-}
 
 // Each exaggeration offered by the page, smallest first.
 const EXAGGERATIONS = [1, 2, 5, 10, 20, 50, 100, 200, 500];

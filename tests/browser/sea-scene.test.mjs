@@ -13,7 +13,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
-import { useBrowser, open, ensureOut, flagOf, TLP, IDLE, until } from './helpers.mjs';
+import { useBrowser, open, ensureOut, flagOf, TLP, IDLE, until, platformEdgePx } from './helpers.mjs';
 
 const env = useBrowser();
 
@@ -165,4 +165,101 @@ test('Print: A4 layout with the parameters, every plot and caption, no control, 
   await page.evaluate(() => tlpPrint.end());
   assert.deepEqual(problems, []);
   await context.close();
+});
+
+// ------------------------------------------------------------------ sea state
+const NOT_SEA = new Set(['amplitude', 'period_min', 'period_max', 'points', 'periods']);
+
+/** `tlp sea --series` for the page's inputs and sea state. */
+function cliSeries(inputs, sea, seed, duration, dt) {
+  const args = ['sea', '--series', '--format', 'json', '--seed', String(seed), '--duration', String(duration), '--dt', String(dt)];
+  for (const [k, v] of Object.entries(inputs)) {
+    if (NOT_SEA.has(k)) continue;
+    if (!flagOf(k)) throw new Error(`no CLI flag for ${k}`);
+    args.push(flagOf(k), String(v));
+  }
+  for (const [k, v] of Object.entries(sea)) args.push(flagOf(k) || `--${k}`, String(v));
+  return JSON.parse(execFileSync(TLP, args, { encoding: 'utf8', maxBuffer: 256 << 20 }));
+}
+
+const seaReady = (page) => until(page, () => tlpDebug.seaScene && tlpDebug.seaScene.realisation() && (tlpDebug.seaScene.long() || tlpDebug.seaScene.longError()), null, 240000);
+// wasm's and the native libm differ in the last bits; the sea's β (a
+// fixed point) carries that to about 1e-8 (sea.test.mjs allows 1e-7).
+const SERIES_RTOL = Number(process.env.TLP_SERIES_RTOL || 1e-7);
+const SEED = 2024;
+
+test('sea-state scene: ζ(t) = `tlp sea --series` (same seed), another seed differs; drawn offset = E·ζ(t); seed in the URL; trace and histogram; screenshots', async () => {
+  const dir = await ensureOut();
+  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60&at=7&scene=sea&seed=${SEED}`);
+  assert.ok(await seaReady(page), 'realisation and 3 h series received');
+  const st = await page.evaluate(() => ({ mode: tlpDebug.seaScene.mode(), seed: tlpDebug.seaScene.seed(), send: tlpDebug.seaScene.send(), real: tlpDebug.seaScene.realisation(), long: tlpDebug.seaScene.long(), longError: tlpDebug.seaScene.longError(), error: tlpDebug.seaScene.error(), hash: location.hash, link: document.getElementById('sea-link').href, shownSeed: document.getElementById('sea-seed').textContent }));
+  assert.equal(st.mode, 'sea');
+  assert.equal(st.seed, SEED);
+  assert.equal(st.error, null);
+  assert.equal(st.longError, null);
+  assert.equal(st.shownSeed, String(SEED));
+  assert.match(st.hash, new RegExp(`scene=sea.*seed=${SEED}|seed=${SEED}.*scene=sea`));
+  assert.ok(st.link.endsWith(st.hash), `link ${st.link}`);
+  assert.ok(st.real.n >= 200, `${st.real.n} components`);
+
+  // The page's sum at the CLI's times equals the CLI's series.
+  const ref = cliSeries(st.send.inputs, st.send.sea, SEED, 300, 0.5);
+  const z = await page.evaluate((ts) => tlpDebug.seaScene.zeta(ts), ref.t);
+  const scale = Math.max(...ref.zeta.map(Math.abs));
+  const dev = Math.max(...z.map((v, i) => Math.abs(v - ref.zeta[i]))) / scale;
+  const other = cliSeries(st.send.inputs, st.send.sea, SEED + 1, 300, 0.5);
+  const apart = Math.max(...other.zeta.map((v, i) => Math.abs(v - ref.zeta[i]))) / scale;
+  console.log(`sea series: page vs tlp sea --series (seed ${SEED}, ${ref.t.length} samples): max |Δζ|/max|ζ| = ${dev.toExponential(2)}; seed ${SEED + 1} differs by ${apart.toFixed(2)} × max|ζ|`);
+  assert.ok(dev <= SERIES_RTOL, `page ζ vs CLI: ${dev}`);
+  assert.ok(apart > 0.3, `another seed gives another series (${apart})`);
+  assert.ok(Math.abs(st.real.m0 - ref.surge.m0) <= 1e-6 * ref.surge.m0, `m0 ${st.real.m0} vs ${ref.surge.m0}`);
+
+  // The drawn platform at the series' largest |ζ|: offset E·ζ(t)·sx within a pixel.
+  const k = ref.zeta.reduce((b, v, i) => (Math.abs(v) > Math.abs(ref.zeta[b]) ? i : b), 0);
+  let d = await page.evaluate((t) => tlpDebug.scene.drawAt(t), ref.t[k]);
+  const E = [1, 2, 5, 10, 20, 50, 100, 200, 500].find((e) => e * Math.abs(ref.zeta[k]) * d.sx >= 25) || 500;
+  await page.selectOption('#scene-exag', String(E));
+  for (const t of [ref.t[k], ref.t[Math.floor(k / 2)]]) {
+    d = await page.evaluate((tt) => tlpDebug.scene.drawAt(tt), t);
+    const zeta = ref.zeta[ref.t.indexOf(t)];
+    const expected = d.restLeft + E * zeta * d.sx;
+    const edge = await platformEdgePx(page);
+    console.log(`sea scene at t = ${t} s: ζ = ${zeta.toExponential(3)} m, E = ${E}: drawn edge ${edge} px, expected ${expected.toFixed(2)} px`);
+    assert.equal(d.exaggeration, E);
+    assert.ok(edge != null && Math.abs(edge - expected) <= 1.0 * d.dpr + 0.5, `t = ${t}: edge ${edge} vs ${expected}`);
+    d.drag.tetherBottoms.forEach(([x], j) => assert.ok(Math.abs(x - d.anchors[j][0]) < 1e-6, `tether ${j + 1} on its anchor`));
+  }
+  // The trace and the histogram: the statistics named with their values.
+  const cap = await page.evaluate(() => document.getElementById('sea-panel-caption').textContent);
+  assert.match(cap, /2√m0 = [\d.]+ m \(significant amplitude\)/);
+  assert.match(cap, /most probable maximum in 3 h = [\d.]+ m/);
+  assert.match(cap, /histogram: \d+ maxima of 3 h, sample significant amplitude/);
+  assert.ok(st.long.count > 500, `${st.long.count} maxima in 3 h`);
+  await page.evaluate(() => tlpDebug.scene.play(true));
+  await page.screenshot({ path: `${dir}/sea-scene-desktop.png` });
+  // "new sea": another seed, in the URL, another realisation.
+  await page.click('#sea-new');
+  assert.ok(await until(page, (s) => tlpDebug.seaScene.realisation() && tlpDebug.seaScene.realisation().seed !== s, SEED, 120000), 'new sea drawn');
+  const again = await page.evaluate(() => ({ seed: tlpDebug.seaScene.seed(), hash: location.hash }));
+  assert.notEqual(again.seed, SEED);
+  assert.ok(again.hash.includes(`seed=${again.seed}`));
+  await page.click('#projector');
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.screenshot({ path: `${dir}/sea-scene-projector.png` });
+  // Back to the regular wave: the scene draws the field again.
+  await page.click('#scene-mode-regular');
+  d = await page.evaluate(() => tlpDebug.scene.drawAt(0));
+  assert.equal(await page.evaluate(() => tlpDebug.seaScene.mode()), 'regular');
+  assert.ok(!(await page.evaluate(() => location.hash)).includes('scene=sea'));
+  assert.deepEqual(problems, []);
+  await context.close();
+
+  const phone = await open(env.browser, `${env.server.url}#points=60&at=7&scene=sea&seed=${SEED}`, { viewport: { width: 390, height: 844 } });
+  assert.ok(await seaReady(phone.page));
+  const m = await phone.page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, width: innerWidth, trace: document.getElementById('sea-trace').getBoundingClientRect().width }));
+  assert.ok(m.scroll <= m.width, `no sideways scrolling (${m.scroll} > ${m.width})`);
+  assert.ok(m.trace >= 330, `trace ${m.trace} px wide`);
+  await phone.page.screenshot({ path: `${dir}/sea-scene-phone.png`, fullPage: false });
+  assert.deepEqual(phone.problems, []);
+  await phone.context.close();
 });
