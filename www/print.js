@@ -11,6 +11,8 @@ import { SYMBOLS } from './views-text.js';
 
 // The A4 page's printable width (210 mm − 2 × 12 mm margins) in CSS px.
 export const PRINT_WIDTH_PX = Math.floor((186 / 25.4) * 96);
+// The views' plots that span the page (the others: two side by side).
+const FULL_WIDTH = new Set(['vp-sea', 'vp-energy']);
 
 function symbolOf(label) {
   const row = SYMBOLS.find((r) => r[0] === label);
@@ -63,7 +65,7 @@ export function preparePrint() {
     const legend = Number(document.getElementById(`plot-${kind}`)?.dataset.legend || 0);
     u.setSize({ width: PRINT_WIDTH_PX - legend - 8, height: kind === 'response' ? 300 : 260 });
   }
-  for (const u of Object.values(V.plots)) u.setSize({ width: Math.floor(PRINT_WIDTH_PX / 2) - 12, height: 200 });
+  for (const [id, u] of Object.entries(V.plots)) u.setSize({ width: FULL_WIDTH.has(id) ? PRINT_WIDTH_PX - 8 : Math.floor(PRINT_WIDTH_PX / 2) - 12, height: 200 });
   document.body.classList.add('printing');
 }
 
