@@ -72,7 +72,7 @@ function compose(out) {
 function lengthOptions() {
   const sel = $('#rec-length');
   const sea = seaMode();
-  const opts = sea ? SEA_SECONDS.map((s) => [String(s), `${s} s`]) : PERIODS.map((n) => [String(n), `${n} period${n > 1 ? 's' : ''} (loop)`]);
+  const opts = sea ? SEA_SECONDS.map((s) => [String(s), `${s} s`]) : PERIODS.map((n) => [String(n), `${n} T loop`]);
   const keep = sel.dataset.mode === String(sea) ? sel.value : null;
   sel.innerHTML = '';
   for (const [v, label] of opts) sel.appendChild(new Option(label, v));
