@@ -432,13 +432,15 @@ function scaleBar(ctx, L, f) {
   ctx.fillText(`h = ${f.depth} m`, L.left + L.pw - ctx.measureText(`h = ${f.depth} m`).width, y);
 }
 
-function fitCanvas(canvas) {
+/** Sizes the canvas's pixels to its box × devicePixelRatio; returns the ratio. */
+export function fitCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
   const r = canvas.getBoundingClientRect();
   const w = Math.max(1, Math.round(r.width * dpr));
   const h = Math.max(1, Math.round(r.height * dpr));
   if (canvas.width !== w) canvas.width = w;
   if (canvas.height !== h) canvas.height = h;
+  return dpr;
 }
 
 // ------------------------------------------------------------------ animation

@@ -9,17 +9,8 @@
 // Nothing here is physics beyond that density: the values are the
 // realisation's (scene-sea.js), this module only draws.
 import { app } from './state.js';
+import { fitCanvas } from './scene.js';
 import { C_DRAG, C_GREEN, C_ORANGE as C_SIG, C_PURPLE as C_MPM, C_RED as C_MAX } from './palette.js';
-
-function fitCanvas(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const r = canvas.getBoundingClientRect();
-  const w = Math.max(1, Math.round(r.width * dpr));
-  const h = Math.max(1, Math.round(r.height * dpr));
-  if (canvas.width !== w) canvas.width = w;
-  if (canvas.height !== h) canvas.height = h;
-  return dpr;
-}
 
 /** About `n` round tick values (1, 2, 5 × 10^k) covering [lo, hi]. */
 export function ticks(lo, hi, n = 5) {

@@ -237,6 +237,14 @@ test('sea-state scene: ζ(t) = `tlp sea --series` (same seed), another seed diff
   assert.ok(st.long.count > 500, `${st.long.count} maxima in 3 h`);
   await page.evaluate(() => tlpDebug.scene.play(true));
   await page.screenshot({ path: `${dir}/sea-scene-desktop.png` });
+  // A recording of the sea: the scene with the trace and histogram, 5 s.
+  if (!(await page.evaluate(() => tlpRecord.unsupported()))) {
+    await page.selectOption('#rec-length', '5');
+    const r = await record(page);
+    assert.equal(r.name, 'tlp-sea.webm');
+    assert.equal(r.last.requested_s, 5);
+    checkRecording(r, 'sea state, 5 s');
+  }
   // "new sea": another seed, in the URL, another realisation.
   await page.click('#sea-new');
   assert.ok(await until(page, (s) => tlpDebug.seaScene.realisation() && tlpDebug.seaScene.realisation().seed !== s, SEED, 120000), 'new sea drawn');
