@@ -20,6 +20,7 @@
 import { app, debug, on, $, writeHash, seaOf } from './state.js';
 import { setSceneSource, onSceneFrame, sceneClock, sampleX, sampleZ, exaggerationFor } from './scene.js';
 import { seaLaneRequest } from './sea.js';
+import { resizePlots } from './plots.js';
 import { nearestPoint } from './page-helpers.js';
 import { drawTrace, drawHistogram, drawMessage } from './sea-trace.js';
 
@@ -145,8 +146,8 @@ const SOURCE = {
   caption: (f, E, L, status, t) => {
     const V = L.sz / L.sx;
     const s = ss.send.sea;
-    return `sea state Hs = ${+s.hs.toPrecision(3)} m, Tp = ${+s.tp.toPrecision(3)} s, γ = ${+s.gamma.toPrecision(3)} · seed ${ss.real.seed} · ${ss.real.n} components`
-      + ` · motions ×${E}${V > 1.05 ? ` · depth drawn ×${+V.toPrecision(2)} the x scale` : ''} · t = ${t.toFixed(1)} s${status}`;
+    return `sea Hs = ${+s.hs.toPrecision(3)} m, Tp = ${+s.tp.toPrecision(3)} s, γ = ${+s.gamma.toPrecision(3)} · seed ${ss.real.seed}`
+      + ` · motions ×${E}${V > 1.05 ? ` · depth ×${+V.toPrecision(2)} the x scale` : ''} · t = ${t.toFixed(1)} s${status}`;
   },
   waiting: () => (ss.error ? `No sea realisation: ${ss.error.message}` : 'Sea state: computing the realisation…'),
 };
@@ -264,11 +265,12 @@ function drawPanel() {
   const ts = tr.values.map((_, i) => (tr.k0 + i) * TRACE_DT);
   drawTrace(trace, { t: ts, zeta: tr.values, t1: Math.max(t, TRACE_WINDOW_S), window: TRACE_WINDOW_S, sig: R.sig, mpm: R.mpm, maxSeen: ss.maxSeen, hours: R.hours });
   const L = ss.long;
-  if (L) drawHistogram(hist, { maxima: L.maxima, m0: R.m0, note: `${L.duration / 3600} h (${L.count} maxima)` });
+  if (L) drawHistogram(hist, { maxima: L.maxima, m0: R.m0, note: `${L.duration / 3600} h, N = ${L.count}` });
   else drawMessage(hist, ss.longError ? `no 3 h series: ${ss.longError.message}` : 'computing a 3 h realisation…');
   const cap = $('#sea-panel-caption');
-  cap.textContent = `2√m0 = ${fmt(R.sig)} m (significant amplitude), most probable maximum in ${fmt(R.hours)} h = ${fmt(R.mpm)} m, largest |ζ| so far ${fmt(ss.maxSeen)} m`
-    + (L ? ` · histogram: ${L.count} maxima of ${L.duration / 3600} h, sample significant amplitude (mean of the highest third) ${fmt(L.a13)} m` : '');
+  cap.textContent = `2√m0 = ${fmt(R.sig)} m (significant amplitude) · most probable maximum in ${fmt(R.hours)} h = ${fmt(R.mpm)} m · largest |ζ| so far ${fmt(ss.maxSeen)} m`
+    + (L ? ` · histogram: ${L.count} maxima of ${L.duration / 3600} h, sample significant amplitude ${fmt(L.a13)} m (mean of the highest third)` : '')
+    + ` · ${R.n} components`;
 }
 
 const fmt = (v) => String(+v.toPrecision(3));
@@ -295,6 +297,8 @@ export function setSceneMode(mode) {
   $('#scene-mode-regular').setAttribute('aria-pressed', String(!sea));
   $('#scene-mode-sea').setAttribute('aria-pressed', String(sea));
   $('#scene-box').classList.toggle('sea-mode', sea);
+  document.body.classList.toggle('sea-scene', sea);
+  resizePlots();
   $('#sea-bar').hidden = !sea;
   $('#sea-panel').hidden = !sea;
   setSceneSource(sea ? SOURCE : null);

@@ -301,6 +301,7 @@ function drawFrame(now) {
   if (!f) {
     const wait = src ? src.waiting() : 'Scene: waiting for the solution…';
     text(ctx, scene.error && !src ? `No scene: ${scene.error.message}` : wait, 10, 24, canvas);
+    for (const cb of scene.listeners) cb(null);
     return;
   }
   // The caption's lines are counted before the layout (the picture starts

@@ -87,11 +87,14 @@ function hline(ctx, P, y, color, dash, dpr) {
 /** One line of legend entries [color, dash, text] under the title. */
 function legend(ctx, P, dpr, entries) {
   let x = P.box.l + 4 * dpr;
-  const y = P.box.t + P.font + 2 * dpr;
+  let y = P.box.t + P.font + 2 * dpr;
   ctx.font = `${P.font}px system-ui, sans-serif`;
   for (const [color, dash, label] of entries) {
     const w = ctx.measureText(label).width;
-    if (x + 22 * dpr + w > P.box.r) break;
+    if (x + 22 * dpr + w > P.box.r) {
+      x = P.box.l + 4 * dpr;
+      y += P.font * 1.25;
+    }
     ctx.save();
     ctx.strokeStyle = color;
     ctx.lineWidth = 2 * dpr;
@@ -116,7 +119,7 @@ export function drawTrace(canvas, { t, zeta, t1, window, sig, mpm, maxSeen, hour
   const ctx = canvas.getContext('2d');
   const top = Math.max(mpm || 0, maxSeen || 0, sig || 0) * 1.15 || 1;
   const t0 = t1 - window;
-  const P = axes(ctx, canvas, dpr, { xr: [t0 / 60, t1 / 60], yr: [-top, top], xLabel: 'simulated time t (min)', yLabel: 'surge ζ (m)', title: `Surge ζ(t), with drag, last ${num(window / 60)} min` });
+  const P = axes(ctx, canvas, dpr, { xr: [t0 / 60, t1 / 60], yr: [-top, top], xLabel: 'simulated time t (min)', yLabel: 'surge ζ (m)', title: `Surge ζ(t), last ${num(window / 60)} min` });
   ctx.save();
   ctx.beginPath();
   ctx.rect(P.box.l, P.box.t, P.box.r - P.box.l, P.box.b - P.box.t);
@@ -159,7 +162,7 @@ export function drawHistogram(canvas, { maxima, m0, bins = 24, note }) {
   const dens = counts.map((c) => c / (maxima.length * width || 1));
   const ray = (a) => (a / m0) * Math.exp((-a * a) / (2 * m0));
   const peak = Math.max(...dens, ray(sigma)) * 1.3;
-  const P = axes(ctx, canvas, dpr, { xr: [0, amax], yr: [0, peak], xLabel: 'surge maximum a (m)', yLabel: 'density (1/m)', title: `Maxima of ζ in ${note}` });
+  const P = axes(ctx, canvas, dpr, { xr: [0, amax], yr: [0, peak], xLabel: 'surge maximum a (m)', yLabel: 'density (1/m)', title: `Maxima of ζ, ${note}` });
   ctx.fillStyle = 'rgba(31, 78, 156, 0.35)';
   ctx.strokeStyle = C_DRAG;
   ctx.lineWidth = dpr;

@@ -183,14 +183,16 @@ function cliSeries(inputs, sea, seed, duration, dt) {
 }
 
 const seaReady = (page) => until(page, () => tlpDebug.seaScene && tlpDebug.seaScene.realisation() && (tlpDebug.seaScene.long() || tlpDebug.seaScene.longError()), null, 240000);
-// wasm's and the native libm differ in the last bits; the sea's β (a
-// fixed point) carries that to about 1e-8 (sea.test.mjs allows 1e-7).
-const SERIES_RTOL = Number(process.env.TLP_SERIES_RTOL || 1e-7);
+// The page's sum (wasm responses, JS cos/sin) against the native series:
+// measured 2.3e-10 of max|ζ| at the defaults.
+const SERIES_RTOL = Number(process.env.TLP_SERIES_RTOL || 1e-9);
 const SEED = 2024;
 
 test('sea-state scene: ζ(t) = `tlp sea --series` (same seed), another seed differs; drawn offset = E·ζ(t); seed in the URL; trace and histogram; screenshots', async () => {
   const dir = await ensureOut();
-  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60&at=7&scene=sea&seed=${SEED}`);
+  const { page, problems, context } = await open(env.browser, `${env.server.url}#points=60&at=7&scene=sea&seed=${SEED}`, { viewport: { width: 1600, height: 1000 } });
+  // One wavelength each side: the platform wide enough on the canvas to find its edge.
+  await page.selectOption('#scene-waves', '1');
   assert.ok(await seaReady(page), 'realisation and 3 h series received');
   const st = await page.evaluate(() => ({ mode: tlpDebug.seaScene.mode(), seed: tlpDebug.seaScene.seed(), send: tlpDebug.seaScene.send(), real: tlpDebug.seaScene.realisation(), long: tlpDebug.seaScene.long(), longError: tlpDebug.seaScene.longError(), error: tlpDebug.seaScene.error(), hash: location.hash, link: document.getElementById('sea-link').href, shownSeed: document.getElementById('sea-seed').textContent }));
   assert.equal(st.mode, 'sea');
@@ -224,7 +226,7 @@ test('sea-state scene: ζ(t) = `tlp sea --series` (same seed), another seed diff
     const zeta = ref.zeta[ref.t.indexOf(t)];
     const expected = d.restLeft + E * zeta * d.sx;
     const edge = await platformEdgePx(page);
-    console.log(`sea scene at t = ${t} s: ζ = ${zeta.toExponential(3)} m, E = ${E}: drawn edge ${edge} px, expected ${expected.toFixed(2)} px`);
+    console.log(`sea scene at t = ${t} s: ζ = ${zeta.toExponential(3)} m, E = ${E}: drawn edge ${edge} px, expected ${expected.toFixed(2)} px (page: left ${d.drag.platformLeft.toFixed(2)}, offset ${d.drag.offsetPx.toFixed(2)} px, rest ${d.restLeft.toFixed(2)}, sx ${d.sx.toFixed(4)})`);
     assert.equal(d.exaggeration, E);
     assert.ok(edge != null && Math.abs(edge - expected) <= 1.0 * d.dpr + 0.5, `t = ${t}: edge ${edge} vs ${expected}`);
     d.drag.tetherBottoms.forEach(([x], j) => assert.ok(Math.abs(x - d.anchors[j][0]) < 1e-6, `tether ${j + 1} on its anchor`));
