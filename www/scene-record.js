@@ -92,7 +92,13 @@ function startRecording() {
   const n = Number($('#rec-length').value);
   if (seaMode()) {
     rec.requested = n;
-    rec.until = (now) => (now - rec.t0) / 1000 >= n;
+    // Stop at the frame nearest the requested end: when the next one would
+    // end past it by more than half a frame (the mean interval so far).
+    rec.until = (now) => {
+      const el = (now - rec.t0) / 1000;
+      const half = rec.frames > 1 ? rec.times[rec.times.length - 1] / (rec.frames - 1) / 2 : 0;
+      return el + half >= n;
+    };
   } else {
     if (!field) {
       status('Record: no scene yet');

@@ -80,7 +80,7 @@ function checkRecording({ bytes, last }, label) {
   assert.ok(bytes.length > 1000, `${label}: a non-empty file (${bytes.length} bytes)`);
   assert.deepEqual([...bytes.subarray(0, 4)], [0x1a, 0x45, 0xdf, 0xa3], `${label}: an EBML (WebM) file`);
   const { times, codec } = webmFrames(bytes);
-  assert.ok(times.length >= 10, `${label}: ${times.length} frames in the WebM`);
+  assert.ok(times.length >= 10, `${label}: ${times.length} frames in the WebM (page drew ${last.frames} in ${last.wall_s} s)`);
   const span = times[times.length - 1] - times[0];
   const interval = span / (times.length - 1);
   const duration = span + interval;
@@ -241,6 +241,7 @@ test('sea-state scene: ζ(t) = `tlp sea --series` (same seed), another seed diff
   await page.screenshot({ path: `${dir}/sea-scene-desktop.png` });
   // A recording of the sea: the scene with the trace and histogram, 5 s.
   if (!(await page.evaluate(() => tlpRecord.unsupported()))) {
+    await page.setViewportSize({ width: 1280, height: 720 });
     await page.selectOption('#rec-length', '5');
     const r = await record(page);
     assert.equal(r.name, 'tlp-sea.webm');
