@@ -243,6 +243,8 @@ function traceUpTo(t) {
     tr.values.splice(0, k0 - have0);
     tr.k0 = k0;
   }
+  // Back in time (a jump, a loop): the samples after t are dropped.
+  if (tr.k0 + tr.values.length - 1 > k1) tr.values.length = Math.max(0, k1 - tr.k0 + 1);
   for (let k = tr.k0 + tr.values.length; k <= k1; k++) {
     const v = zetaAt(k * TRACE_DT);
     tr.values.push(v);
