@@ -8,9 +8,9 @@
 // the page drew, at their wall-clock times.
 //
 // Length: in regular-wave mode one, two or four periods of simulated time,
-// started at t = 0 (phase zero) and stopped before the frame that would
-// repeat it, so the video loops; its wall duration is n·T / speed. In
-// sea-state mode a chosen wall duration (s). Where the browser has no
+// started at t = 0 (phase zero) and stopped at the frame nearest t = nT
+// (halfFrame), so the video loops; its wall duration is n·T / speed. In
+// sea-state mode a chosen wall duration (s), stopped the same way. Where the browser has no
 // MediaRecorder, no canvas captureStream or no WebM codec, the Record
 // button is disabled and the reason is shown beside it.
 import { app, debug, $ } from './state.js';
@@ -92,13 +92,7 @@ function startRecording() {
   const n = Number($('#rec-length').value);
   if (seaMode()) {
     rec.requested = n;
-    // Stop at the frame nearest the requested end: when the next one would
-    // end past it by more than half a frame (the mean interval so far).
-    rec.until = (now) => {
-      const el = (now - rec.t0) / 1000;
-      const half = rec.frames > 1 ? rec.times[rec.times.length - 1] / (rec.frames - 1) / 2 : 0;
-      return el + half >= n;
-    };
+    rec.until = (now) => (now - rec.t0) / 1000 + halfFrame() >= n;
   } else {
     if (!field) {
       status('Record: no scene yet');
@@ -107,7 +101,7 @@ function startRecording() {
     // n periods of simulated time from phase zero: a loop.
     const T = field.period;
     rec.requested = (n * T) / clock.speed;
-    rec.until = () => clock.t >= n * T - 1e-9;
+    rec.until = () => clock.t + halfFrame() * clock.speed >= n * T - 1e-9;
   }
   // A loop starts at phase zero, drawn before the first frame is taken.
   if (!seaMode()) setSceneTime(0, { now: true });
@@ -134,6 +128,15 @@ function startRecording() {
   $('#scene-record').textContent = 'Stop';
   $('#scene-record').setAttribute('aria-pressed', 'true');
   status(`recording ${fmtS(rec.requested)} s…`);
+}
+
+/**
+ * Half the mean frame interval so far (s): a recording stops at the frame
+ * nearest its requested end, when the next one would end past it by more
+ * than half a frame.
+ */
+function halfFrame() {
+  return rec.frames > 1 ? rec.times[rec.times.length - 1] / (rec.frames - 1) / 2 : 0;
 }
 
 const fmtS = (s) => (+s.toPrecision(3)).toString();
