@@ -23,7 +23,7 @@ const WEBM_TYPES = ['video/webm;codecs=vp8', 'video/webm;codecs=vp9', 'video/web
 const PERIODS = [1, 2, 4];
 const SEA_SECONDS = [5, 10, 30, 60];
 // After the last frame, the time the encoder is given to take the frames still queued.
-const FLUSH_MS = 700;
+const FLUSH_MS = 1000;
 
 const rec = {
   recorder: null,

@@ -84,8 +84,12 @@ function checkRecording({ bytes, last }, label) {
   const span = times[times.length - 1] - times[0];
   const interval = span / (times.length - 1);
   const duration = span + interval;
-  console.log(`${label}: ${codec}, ${times.length} frames (page drew ${last.frames}), duration ${duration.toFixed(3)} s, requested ${last.requested_s.toFixed(3)} s (page: ${last.wall_s.toFixed(3)} s from its first frame to the stop), frame interval ${(interval * 1000).toFixed(1)} ms, ${bytes.length} bytes`);
-  assert.ok(Math.abs(duration - last.requested_s) <= interval, `${label}: duration ${duration} s vs requested ${last.requested_s} s (one frame: ${interval} s)`);
+  // The frames come as the page draws them (irregular on a busy machine,
+  // and the encoder may skip one): "one frame" is the longest gap between
+  // consecutive frames of this recording.
+  const longest = Math.max(...times.slice(1).map((t, i) => t - times[i]));
+  console.log(`${label}: ${codec}, ${times.length} frames (page drew ${last.frames}), duration ${duration.toFixed(3)} s, requested ${last.requested_s.toFixed(3)} s (page: ${last.wall_s.toFixed(3)} s from its first frame to the stop), frame interval ${(interval * 1000).toFixed(1)} ms (longest ${(longest * 1000).toFixed(1)} ms), ${bytes.length} bytes`);
+  assert.ok(Math.abs(duration - last.requested_s) <= longest, `${label}: duration ${duration} s vs requested ${last.requested_s} s (one frame: ${longest} s)`);
 }
 
 test('Record: a regular-wave loop of one period (n·T/speed) as WebM, or the page says why not; Snapshot: a PNG of the scene', async () => {
