@@ -139,9 +139,11 @@ export function setSolverFields(fields, materials) {
 }
 
 // View settings kept in the hash beside the parameters: the x axis, the
-// selected period, and the nonlinear-drag view (views-nonlinear.js): `nl=1`
-// open, `nlk` its highest harmonic K (null: the solver's default).
-export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8, nl: 0, nlk: null });
+// selected period, the nonlinear-drag view (views-nonlinear.js): `nl=1`
+// open, `nlk` its highest harmonic K (null: the solver's default); `scene`:
+// what the scene plays ('regular' wave or 'sea' state), `seed`: the sea
+// realisation's seed (an integer in [0, 2^53 - 1], null: none drawn yet).
+export const VIEW_DEFAULTS = Object.freeze({ x: 'T', at: 8, nl: 0, nlk: null, scene: 'regular', seed: null });
 
 /** The solver's `inputs` object for a page state. */
 export function toInputs(s) {
@@ -183,6 +185,8 @@ export function encodeHash(state, view, pins) {
   if (view.at !== VIEW_DEFAULTS.at) q.set('at', String(view.at));
   if (view.nl) q.set('nl', '1');
   if (view.nlk != null) q.set('nlk', String(view.nlk));
+  if (view.scene === 'sea') q.set('scene', 'sea');
+  if (view.seed != null) q.set('seed', String(view.seed));
   for (const p of pins) q.append('pin', JSON.stringify({ label: p.label, ...diff(p.state) }));
   const str = q.toString();
   return str ? '#' + str : '';
@@ -255,6 +259,13 @@ export function decodeHash(hash) {
     } else if (k === 'nlk') {
       // Judged by the solver (a bad K is refused with its valid range).
       view.nlk = urlNumber(v);
+    } else if (k === 'scene') {
+      if (v === 'sea' || v === 'regular') view.scene = v;
+      else ignored.push(`scene=${v.slice(0, 16)}`);
+    } else if (k === 'seed') {
+      const n = urlNumber(v);
+      if (Number.isSafeInteger(n) && n >= 0) view.seed = n;
+      else ignored.push(`seed=${v.slice(0, 16)} (an integer in [0, 2^53 - 1])`);
     } else if (k === 'pin') {
       if (pins.length >= MAX_URL_PINS) dropped += 1;
       else pins.push(parsePin(v));
