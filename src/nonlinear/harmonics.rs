@@ -124,11 +124,11 @@ pub fn sign_changes(v: &[C64]) -> Vec<f64> {
     SampleTable::new(v.len()).sign_changes(v)
 }
 
-/// Adds `weight`·(|V|V e^{inθ}, |V| e^{ikθ}) at θ to the sums (n odd up to
-/// 2·force.len() − 1, k even from 0 up to 2(slope.len() − 1)).
+/// Adds `weight`·(|V|V e^{inθ}, |V| e^{ikθ}) at θ, given `w1` = e^{iθ}, to
+/// the sums (n odd up to 2·force.len() − 1, k even from 0 up to
+/// 2(slope.len() − 1)).
 #[inline]
-fn accumulate(v: &[C64], theta: f64, weight: f64, force: &mut [C64], slope: &mut [C64]) {
-    let w1 = C64::from_polar(1.0, theta);
+fn accumulate(v: &[C64], w1: C64, weight: f64, force: &mut [C64], slope: &mut [C64]) {
     let w2 = w1 * w1;
     let mut p = w1;
     let mut val = 0.0;
@@ -187,11 +187,16 @@ fn coefficients_between(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut
         }
         let subs = ((hi - lo) * top / SUB_INTERVAL_TURN).ceil().max(1.0) as usize * refine.max(1);
         let h = (hi - lo) / subs as f64;
-        for i in 0..subs {
-            let mid = lo + (i as f64 + 0.5) * h;
-            for (xg, wg) in x.iter().zip(w) {
-                accumulate(v, mid + 0.5 * h * xg, 0.5 * h * wg, force, slope);
+        // e^{iθ} at the Gauss points: e^{i mid} (advanced by e^{ih} from
+        // one sub-interval to the next) times the shared offsets e^{i h x/2}.
+        let offsets: Vec<C64> = x.iter().map(|xg| C64::from_polar(1.0, 0.5 * h * xg)).collect();
+        let advance = C64::from_polar(1.0, h);
+        let mut mid = C64::from_polar(1.0, lo + 0.5 * h);
+        for _ in 0..subs {
+            for (off, wg) in offsets.iter().zip(w) {
+                accumulate(v, mid * off, 0.5 * h * wg, force, slope);
             }
+            mid *= advance;
         }
     }
     let scale = 2.0 / PI;
@@ -204,7 +209,7 @@ pub fn drag_coefficients_sampled(v: &[C64], force: &mut [C64], slope: &mut [C64]
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
     let w = PI / m as f64;
     for i in 0..m {
-        accumulate(v, (i as f64 + 0.5) * w, w, force, slope);
+        accumulate(v, C64::from_polar(1.0, (i as f64 + 0.5) * w), w, force, slope);
     }
     let scale = 2.0 / PI;
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c *= scale);

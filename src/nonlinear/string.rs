@@ -106,6 +106,52 @@ pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64
     }
 }
 
+/// The matrix G with Z_P(s_p) = Σ_q G_pq P_q at the nodes of `grid`: the
+/// rows of [`green_row`], with the kernel's factors sinh(a s_q) and
+/// sinh(a(ℓ − s_q)) tabulated once per node in the sinh form (the same
+/// floating-point products as [`GreenKernel::at`]).
+pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
+    let nodes = grid.len();
+    let mut g = DMatrix::from_element(nodes, nodes, C64::new(0.0, 0.0));
+    let mut row = vec![C64::new(0.0, 0.0); nodes];
+    if !kernel.sinh_form {
+        for p in 0..nodes {
+            green_row(grid, kernel, grid.s[p], &mut row);
+            g.row_mut(p).iter_mut().zip(&row).for_each(|(o, r)| *o = *r);
+        }
+        return g;
+    }
+    let (a, l) = (kernel.a, kernel.length);
+    let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
+    let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
+    let (x, w) = split_rule();
+    for p in 0..nodes {
+        let own = p / GAUSS_ORDER;
+        let s = grid.s[p];
+        for q in 0..nodes {
+            if q / GAUSS_ORDER == own {
+                continue;
+            }
+            let (lo, hi) = if s < grid.s[q] { (p, q) } else { (q, p) };
+            g[(p, q)] = lower[lo] * upper[hi] * kernel.scale * grid.weights[q];
+        }
+        let (start, level) = grid.panels[own];
+        let len = grid.level_length[level];
+        let q0 = own * GAUSS_ORDER;
+        for (lo, hi) in [(start, s), (s, start + len)] {
+            for (xg, wg) in x.iter().zip(w) {
+                let t = lo + (hi - lo) * xg;
+                let k = kernel.at(s, t) * (wg * (hi - lo));
+                let basis = lagrange(&grid.fractions, (t - start) / len);
+                for (r, b) in basis.iter().enumerate() {
+                    g[(p, q0 + r)] += k * b;
+                }
+            }
+        }
+    }
+    g
+}
+
 /// One tether's part of a harmonic (module header).
 #[derive(Clone, Debug)]
 pub struct TetherPart {
@@ -172,14 +218,7 @@ impl HarmonicOperator {
             string.relative_velocity_nodes(grid, &sc, &d_sc, |q, v| v_sc[q] = v);
             string.relative_velocity_nodes(grid, &rad, &d_rad, |q, v| v_rad[q] = v);
             let kernel = GreenKernel::new(string.a, setup.tether.pretension, string.length());
-            let mut g = DMatrix::from_element(nodes, nodes, zero);
-            let mut row = vec![zero; nodes];
-            for p in 0..nodes {
-                green_row(grid, &kernel, grid.s[p], &mut row);
-                for (q, r) in row.iter().enumerate() {
-                    g[(p, q)] = *r;
-                }
-            }
+            let g = green_matrix(grid, &kernel);
             // ∂F_j/∂P_q = w_q + deflection_load Σ_p w_p G_pq.
             let dl = string.deflection_load;
             for q in 0..nodes {
