@@ -16,9 +16,10 @@
 //! tests' reference). Here the zeros of V in [0, π) are bracketed on
 //! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
 //! Newton; between two zeros the integrand ±V² e^{inθ} is a trig polynomial
-//! of degree ≤ 3K, integrated by 12-point Gauss–Legendre on sub-intervals
-//! over which its highest harmonic turns by at most 8 rad (error of the
-//! rule about (4/2)^24/24! ≈ 3e-17 of the sub-interval's integral). Two zeros closer than the sample spacing
+//! of degree ≤ 3K, integrated by 24-point Gauss–Legendre on sub-intervals
+//! over which its highest harmonic turns by at most 32 rad (the rule's
+//! error for e^{iωx} on [−1, 1], 2^{2n+1}(n!)^4 ω^{2n}/((2n+1)((2n)!)^3)
+//! at n = 24, ω = 16: 6e-18 of the sub-interval's length). Two zeros closer than the sample spacing
 //! (a near-tangency of V) may be missed; the integrand's error there is of
 //! the order of the cube of their distance. Failure modes: none (V ≡ 0
 //! gives zero coefficients).
@@ -30,9 +31,9 @@ use std::f64::consts::PI;
 pub const SAMPLES_PER_HARMONIC: usize = 8;
 
 /// Gauss–Legendre points per sub-interval of the drag quadrature.
-const GAUSS_POINTS: usize = 12;
+const GAUSS_POINTS: usize = 24;
 /// Largest turn (rad) of the integrand's highest harmonic over one sub-interval.
-const SUB_INTERVAL_TURN: f64 = 8.0;
+const SUB_INTERVAL_TURN: f64 = 32.0;
 
 /// [`GAUSS_POINTS`]-point Gauss–Legendre on [-1, 1].
 fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
@@ -132,18 +133,16 @@ fn accumulate(v: &[C64], w1: C64, weight: f64, force: &mut [C64], slope: &mut [C
     let w2 = w1 * w1;
     let mut p = w1;
     let mut val = 0.0;
-    let mut odd = [C64::new(0.0, 0.0); 64];
-    for (h, o) in odd.iter_mut().enumerate().take(v.len().max(force.len())) {
-        *o = p;
-        if let Some(c) = v.get(h) {
-            val += c.re * p.re + c.im * p.im;
-        }
+    for c in v {
+        val += c.re * p.re + c.im * p.im;
         p *= w2;
     }
     let a = val.abs() * weight;
     let av = a * val;
-    for (h, f) in force.iter_mut().enumerate() {
-        *f += odd[h] * av;
+    let mut p = w1;
+    for f in force.iter_mut() {
+        *f += p * av;
+        p *= w2;
     }
     let mut q = C64::new(1.0, 0.0);
     for s in slope.iter_mut() {
