@@ -239,37 +239,47 @@ fn ten_thousand_extreme_inputs_hold_the_physics() {
             inputs.extend(group);
         }
         inputs.truncate(cases / 2);
-        // Split over the machine's cores (each part its own Solver and grid;
-        // parts hold whole geometries, so the per-geometry caches are reused
-        // as in one sequential pass): the same inputs and checks.
+        // Shared over the machine's cores: each thread takes the next whole
+        // geometry (its `per_geometry` inputs) from a common counter, so a
+        // thread that drew cheap geometries does not sit idle while another
+        // works through expensive ones. Each thread keeps one Solver and
+        // grid, and the inputs of a geometry run in order on one thread, so
+        // the per-geometry caches are reused as in one sequential pass: the
+        // same inputs and checks. The libm map runs at every
+        // `DIRECT_EVERY`-th point by its place in the input list, whichever
+        // thread solves it.
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 8);
-        let part = inputs.len().div_ceil(threads).div_ceil(per_geometry).max(1) * per_geometry;
+        let groups: Vec<(usize, &[Inputs])> = inputs.chunks(per_geometry).enumerate().map(|(k, c)| (k * per_geometry, c)).collect();
+        let next = std::sync::atomic::AtomicUsize::new(0);
         let parts: Vec<_> = std::thread::scope(|scope| {
-            let handles: Vec<_> = inputs
-                .chunks(part)
-                .map(|chunk| {
+            let handles: Vec<_> = (0..threads)
+                .map(|_| {
+                    let (groups, next) = (&groups, &next);
                     scope.spawn(move || {
                         let mut solver = Solver::new();
                         let (mut failures, mut not_converged, mut points_checked, mut in_check) = (Vec::new(), Vec::new(), 0usize, 0.0);
                         let mut grid = CheckGrid::default();
-                        for inp in chunk {
-                            let (g, d, periods) = inp.resolve().unwrap();
-                            let points = solver.curve(&g, &d, &periods).unwrap();
-                            let t0 = std::time::Instant::now();
-                            assert_eq!(points.len(), periods.len());
-                            let responses = solver.last_responses().to_vec();
-                            let fluid = solver.fluid(&g, &periods).unwrap().to_vec();
-                            for (f, p) in fluid.iter().zip(&responses) {
-                                points_checked += 1;
-                                if let DragOutcome::NotConverged { residual } = p.status {
-                                    not_converged.push(format!("{method} T = {} s: residual {residual:e} after {} evaluations\n  {inp:?}", p.period, p.iterations));
-                                    continue;
+                        while let Some(&(first, group)) = groups.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                            for (j, inp) in group.iter().enumerate() {
+                                let (g, d, periods) = inp.resolve().unwrap();
+                                let points = solver.curve(&g, &d, &periods).unwrap();
+                                let t0 = std::time::Instant::now();
+                                assert_eq!(points.len(), periods.len());
+                                let responses = solver.last_responses().to_vec();
+                                let fluid = solver.fluid(&g, &periods).unwrap().to_vec();
+                                for (k, (f, p)) in fluid.iter().zip(&responses).enumerate() {
+                                    points_checked += 1;
+                                    if let DragOutcome::NotConverged { residual } = p.status {
+                                        not_converged.push(format!("{method} T = {} s: residual {residual:e} after {} evaluations\n  {inp:?}", p.period, p.iterations));
+                                        continue;
+                                    }
+                                    let place = (first + j) * periods.len() + k;
+                                    if let Err(e) = check_point(&g, &d, f, p, &mut grid, place % DIRECT_EVERY == 0) {
+                                        failures.push(format!("{method} T = {} s: {e}\n  {inp:?}", p.period));
+                                    }
                                 }
-                                if let Err(e) = check_point(&g, &d, f, p, &mut grid, points_checked % DIRECT_EVERY == 1) {
-                                    failures.push(format!("{method} T = {} s: {e}\n  {inp:?}", p.period));
-                                }
+                                in_check += t0.elapsed().as_secs_f64();
                             }
-                            in_check += t0.elapsed().as_secs_f64();
                         }
                         (failures, not_converged, points_checked, in_check, grid.seconds)
                     })
