@@ -152,6 +152,59 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
     g
 }
 
+/// iω_n G of one tether in the sinh form as a semiseparable operator:
+/// off the target's own panel G_pq = sinh(a s_<) sinh(a(ℓ − s_>)) c w_q
+/// (c the kernel's scale), so `G P` costs O(N) by running sums over the
+/// panels below and above the target; the own panel's 8 × 8 block is kept.
+#[derive(Clone, Debug)]
+pub struct SemiSeparableGreen {
+    /// sinh(a s_p) (at the target).
+    lower: Vec<C64>,
+    /// sinh(a(ℓ − s_p)) (at the target).
+    upper: Vec<C64>,
+    /// iω c w_q sinh(a s_q) (at the source).
+    lower_source: Vec<C64>,
+    /// iω c w_q sinh(a(ℓ − s_q)) (at the source).
+    upper_source: Vec<C64>,
+    /// iω G on the own panel, row-major per node ([p * GAUSS_ORDER + r]).
+    block: Vec<C64>,
+}
+
+impl SemiSeparableGreen {
+    /// From the kernel (sinh form only) and iω G (whose own-panel blocks are taken).
+    fn new(grid: &TetherGrid, kernel: &GreenKernel, iw: C64, green: &DMatrix<C64>) -> Option<Self> {
+        if !kernel.sinh_form {
+            return None;
+        }
+        let (a, l) = (kernel.a, kernel.length);
+        let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
+        let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
+        let c = |q: usize| iw * kernel.scale * grid.weights[q];
+        let lower_source = lower.iter().enumerate().map(|(q, v)| v * c(q)).collect();
+        let upper_source = upper.iter().enumerate().map(|(q, v)| v * c(q)).collect();
+        let block = (0..grid.len()).flat_map(|p| (0..GAUSS_ORDER).map(move |r| green[(p, (p / GAUSS_ORDER) * GAUSS_ORDER + r)])).collect();
+        Some(SemiSeparableGreen { lower, upper, lower_source, upper_source, block })
+    }
+
+    /// out += iω G p.
+    fn apply(&self, p: &[C64], out: &mut [C64]) {
+        let zero = C64::new(0.0, 0.0);
+        let mut below = zero;
+        let mut above: C64 = self.upper_source.iter().zip(p).map(|(u, v)| u * v).sum();
+        for (panel, (panel_p, panel_out)) in p.chunks(GAUSS_ORDER).zip(out.chunks_mut(GAUSS_ORDER)).enumerate() {
+            let q0 = panel * GAUSS_ORDER;
+            let range = q0..q0 + GAUSS_ORDER;
+            above -= self.upper_source[range.clone()].iter().zip(panel_p).map(|(u, v)| u * v).sum::<C64>();
+            for (r, o) in panel_out.iter_mut().enumerate() {
+                let i = q0 + r;
+                let own: C64 = self.block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER].iter().zip(panel_p).map(|(b, v)| b * v).sum();
+                *o += self.upper[i] * below + self.lower[i] * above + own;
+            }
+            below += self.lower_source[range].iter().zip(panel_p).map(|(l, v)| l * v).sum::<C64>();
+        }
+    }
+}
+
 /// One tether's part of a harmonic (module header).
 #[derive(Clone, Debug)]
 pub struct TetherPart {
@@ -186,6 +239,9 @@ pub struct HarmonicOperator {
     pub velocity_free: Vec<C64>,
     /// Per tether, iω_n G (N × N): the string's own part of ∂V_n/∂P.
     pub green: [DMatrix<C64>; 2],
+    /// Per tether, `green` as a semiseparable operator (None in the
+    /// exponential form, where the dense product is used).
+    pub semiseparable: [Option<SemiSeparableGreen>; 2],
     /// V per unit S_n at the nodes, tether 1 then 2: with `surge_row` the
     /// platform's rank-one part of ∂V_n/∂P.
     pub radiation_velocity: Vec<C64>,
@@ -238,7 +294,8 @@ impl HarmonicOperator {
         let radiation_velocity = parts.iter().flat_map(|part| part.velocity[1].iter().copied()).collect();
         let green = [greens.remove(0) * iw, greens.remove(0) * iw];
         let tethers = [parts.remove(0), parts.remove(0)];
-        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, radiation_velocity })
+        let semiseparable = [0, 1].map(|j| SemiSeparableGreen::new(grid, &tethers[j].kernel, iw, &green[j]));
+        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, semiseparable, radiation_velocity })
     }
 
     /// ∂V_n/∂P · p into `out` (both tethers' nodes).
@@ -250,6 +307,10 @@ impl HarmonicOperator {
         }
         for (j, g) in self.green.iter().enumerate() {
             let o = &mut out[j * nodes..(j + 1) * nodes];
+            if let Some(ss) = &self.semiseparable[j] {
+                ss.apply(&p[j * nodes..(j + 1) * nodes], o);
+                continue;
+            }
             for (q, pq) in p[j * nodes..(j + 1) * nodes].iter().enumerate() {
                 for (oi, gi) in o.iter_mut().zip(g.column(q).iter()) {
                     *oi += gi * pq;
