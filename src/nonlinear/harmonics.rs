@@ -44,11 +44,14 @@ fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
 /// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
 fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
     let (mut f, mut df) = (0.0, 0.0);
+    let w1 = C64::from_polar(1.0, theta);
+    let w2 = w1 * w1;
+    let mut p = w1;
     for (h, c) in v.iter().enumerate() {
         let n = (2 * h + 1) as f64;
-        let (s, co) = (n * theta).sin_cos();
-        f += c.re * co + c.im * s;
-        df += n * (c.im * co - c.re * s);
+        f += c.re * p.re + c.im * p.im;
+        df += n * (c.im * p.re - c.re * p.im);
+        p *= w2;
     }
     (f, df)
 }

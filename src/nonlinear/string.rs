@@ -80,6 +80,14 @@ fn lagrange(fractions: &[f64], t: f64) -> [f64; GAUSS_ORDER] {
     out
 }
 
+/// The split-panel rule's Lagrange bases for a target at a panel's own
+/// node r: [r][side * 12 + g] for the points t = x_g f_r (side 0) and
+/// f_r + x_g (1 − f_r) (side 1), as fractions of the panel.
+fn node_split_bases(fractions: &[f64]) -> Vec<Vec<[f64; GAUSS_ORDER]>> {
+    let (x, _) = split_rule();
+    fractions.iter().map(|&f| [(0.0, f), (f, 1.0)].iter().flat_map(|&(lo, hi)| x.iter().map(move |xg| lagrange(fractions, lo + (hi - lo) * xg))).collect()).collect()
+}
+
 /// Weights g_q with Z_P(s) = Σ_q g_q P_q on `grid` (module header).
 pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64]) {
     let (x, w) = split_rule();
@@ -125,6 +133,7 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
     let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
     let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
     let (x, w) = split_rule();
+    let bases = node_split_bases(&grid.fractions);
     for p in 0..nodes {
         let own = p / GAUSS_ORDER;
         let s = grid.s[p];
@@ -138,11 +147,11 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
         let (start, level) = grid.panels[own];
         let len = grid.level_length[level];
         let q0 = own * GAUSS_ORDER;
-        for (lo, hi) in [(start, s), (s, start + len)] {
-            for (xg, wg) in x.iter().zip(w) {
+        for (side, (lo, hi)) in [(start, s), (s, start + len)].into_iter().enumerate() {
+            for (gi, (xg, wg)) in x.iter().zip(w).enumerate() {
                 let t = lo + (hi - lo) * xg;
                 let k = kernel.at(s, t) * (wg * (hi - lo));
-                let basis = lagrange(&grid.fractions, (t - start) / len);
+                let basis = &bases[p % GAUSS_ORDER][side * x.len() + gi];
                 for (r, b) in basis.iter().enumerate() {
                     g[(p, q0 + r)] += k * b;
                 }
