@@ -155,20 +155,94 @@ fn accumulate(v: &[C64], w1: C64, weight: f64, force: &mut [C64], slope: &mut [C
 }
 
 /// The coefficients (|V|V)_n, n = 1, 3, …, 2·force.len() − 1, into `force`
-/// and c_k of 2|V|, k = 0, 2, …, 2(slope.len() − 1), into `slope`, by the
-/// exact quadrature between the zeros of V (module header). `v` holds at
-/// most 32 harmonics, `force.len()` ≤ `v.len()`.
+/// and c_k of 2|V|, k = 0, 2, …, 2(slope.len() − 1), into `slope`, exact
+/// between the zeros of V (module header). `v` holds at most 32
+/// harmonics, `force.len()` ≤ `v.len()`.
 pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
-    drag_coefficients_refined(v, force, slope, 1);
+    coefficients_closed(v, &sign_changes(v), force, slope);
 }
 
 /// [`drag_coefficients`] bracketing the zeros on a prepared `table`.
 pub fn drag_coefficients_on(table: &SampleTable, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
-    coefficients_between(v, &table.sign_changes(v), force, slope, 1);
+    coefficients_closed(v, &table.sign_changes(v), force, slope);
 }
 
-/// [`drag_coefficients`] with `refine` times more Gauss sub-intervals (the
-/// tests' check that the quadrature is converged).
+/// The coefficients in closed form: with V = Σ_j u_j e^{ijθ} (j odd, |j| ≤
+/// K, u_{−n} = v_n/2, u_n = conj(v_n)/2) and V² = Σ_m d_m e^{imθ}, each
+/// piece between zeros contributes its sign σ times Σ_m d_m E_{m+n} and
+/// Σ_j u_j E_{j+k} between its ends, E_p(θ) = e^{ipθ}/(ip) (p is odd in
+/// both, never 0); summed by breakpoint: −σ_0 at 0, σ_{i−1} − σ_i at the
+/// i-th zero, σ_last at π.
+fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut [C64]) {
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
+    if v.is_empty() {
+        return;
+    }
+    let zero = C64::new(0.0, 0.0);
+    let k = 2 * v.len() - 1;
+    let mut u = vec![zero; 2 * k + 1];
+    for (h, c) in v.iter().enumerate() {
+        let n = 2 * h + 1;
+        u[k - n] = c * 0.5;
+        u[k + n] = c.conj() * 0.5;
+    }
+    let mut d = vec![zero; 4 * k + 1];
+    for j in (0..=2 * k).step_by(2) {
+        for l in (0..=2 * k).step_by(2) {
+            d[j + l] += u[j] * u[l];
+        }
+    }
+    // Powers e^{ipθ}, p in [−2K, 2K + 2(slope.len() − 1)] (and 3K for the force).
+    let top = (3 * k).max(k + 2 * slope.len()) + 1;
+    let bottom = 2 * k;
+    let inv: Vec<f64> = (0..=top.max(bottom)).map(|p| if p == 0 { 0.0 } else { 1.0 / p as f64 }).collect();
+    let mut pw = vec![zero; bottom + top + 1];
+    let mut e = vec![zero; (bottom + top) / 2];
+    let u_even: Vec<C64> = u.iter().step_by(2).copied().collect();
+    let d_even: Vec<C64> = d.iter().step_by(2).copied().collect();
+    let mut ends = vec![0.0];
+    ends.extend_from_slice(zeros);
+    ends.push(PI);
+    let sign = |a: f64, b: f64| velocity(v, 0.5 * (a + b)).0.signum();
+    let sigma: Vec<f64> = ends.windows(2).map(|w| if w[1] > w[0] { sign(w[0], w[1]) } else { 0.0 }).collect();
+    for (i, &t) in ends.iter().enumerate() {
+        let left = if i == 0 { 0.0 } else { sigma[i - 1] };
+        let right = sigma.get(i).copied().unwrap_or(0.0);
+        let jump = left - right;
+        if jump == 0.0 {
+            continue;
+        }
+        let w = C64::from_polar(1.0, t);
+        pw[bottom] = C64::new(1.0, 0.0);
+        for p in 1..=top {
+            pw[bottom + p] = pw[bottom + p - 1] * w;
+        }
+        for p in 1..=bottom {
+            pw[bottom - p] = pw[bottom + p].conj();
+        }
+        // jump · E_p = −i jump e^{ipθ}/p for the odd p only (index bottom + p
+        // odd): e[t] at bottom + p = 2t + 1.
+        for (t, z) in e.iter_mut().enumerate() {
+            let idx = 2 * t + 1;
+            let r = jump * if idx >= bottom { inv[idx - bottom] } else { -inv[bottom - idx] };
+            *z = C64::new(pw[idx].im * r, -pw[idx].re * r);
+        }
+        // Force: p = m + n, m = 2i − 2K (d_even[i] = d[2i]), so bottom + p = 2(h + i) + 1.
+        for (h, f) in force.iter_mut().enumerate() {
+            *f += d_even.iter().zip(&e[h..]).map(|(a, b)| a * b).sum::<C64>();
+        }
+        // Slope: p = j + 2h, j = 2i − K (u_even[i] = u[2i]), so bottom + p = 2((K − 1)/2 + h + i) + 1.
+        for (h, c) in slope.iter_mut().enumerate() {
+            *c += u_even.iter().zip(&e[(k - 1) / 2 + h..]).map(|(a, b)| a * b).sum::<C64>();
+        }
+    }
+    let scale = 2.0 / PI;
+    force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c *= scale);
+}
+
+/// The same coefficients by Gauss–Legendre between the zeros, `refine`
+/// times the sub-intervals of the module header's rule (the tests'
+/// independent reference of the closed form).
 pub fn drag_coefficients_refined(v: &[C64], force: &mut [C64], slope: &mut [C64], refine: usize) {
     coefficients_between(v, &sign_changes(v), force, slope, refine);
 }
