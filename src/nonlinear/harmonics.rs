@@ -28,7 +28,7 @@ use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
 /// Samples per harmonic of the zero bracketing (see the module header).
-pub const SAMPLES_PER_HARMONIC: usize = 8;
+pub const SAMPLES_PER_HARMONIC: usize = 4;
 
 /// Gauss–Legendre points per sub-interval of the drag quadrature.
 const GAUSS_POINTS: usize = 24;
@@ -205,10 +205,11 @@ fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut 
     ends.push(PI);
     let sign = |a: f64, b: f64| velocity(v, 0.5 * (a + b)).0.signum();
     let sigma: Vec<f64> = ends.windows(2).map(|w| if w[1] > w[0] { sign(w[0], w[1]) } else { 0.0 }).collect();
-    for (i, &t) in ends.iter().enumerate() {
-        let left = if i == 0 { 0.0 } else { sigma[i - 1] };
-        let right = sigma.get(i).copied().unwrap_or(0.0);
-        let jump = left - right;
+    let jump_at = |i: usize| (if i == 0 { 0.0 } else { sigma[i - 1] }) - sigma.get(i).copied().unwrap_or(0.0);
+    // E_p(π) = −E_p(0) for odd p: the ends 0 and π act as one breakpoint at 0.
+    let last = ends.len() - 1;
+    let breakpoints = std::iter::once((0.0, jump_at(0) - jump_at(last))).chain((1..last).map(|i| (ends[i], jump_at(i))));
+    for (t, jump) in breakpoints {
         if jump == 0.0 {
             continue;
         }
