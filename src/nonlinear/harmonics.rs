@@ -15,10 +15,12 @@
 //! them with an error of order M⁻³ ([`drag_coefficients_sampled`], the
 //! tests' reference). Here the zeros of V in [0, π) are bracketed on
 //! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
-//! Newton; between two zeros the integrand ±V² e^{inθ} is a trig polynomial
-//! of degree ≤ 3K, integrated by 24-point Gauss–Legendre on sub-intervals
-//! over which its highest harmonic turns by at most 32 rad (the rule's
-//! error for e^{iωx} on [−1, 1], 2^{2n+1}(n!)^4 ω^{2n}/((2n+1)((2n)!)^3)
+//! Newton; between two zeros the integrands ±V² e^{inθ} and ±V e^{ikθ} are
+//! trig polynomials, integrated in closed form from V's exponential
+//! coefficients (`coefficients_closed`). The independent reference
+//! ([`drag_coefficients_refined`]) is 24-point Gauss–Legendre on
+//! sub-intervals over which the highest harmonic 3K turns by at most 32 rad
+//! (the rule's error for e^{iωx} on [−1, 1], 2^{2n+1}(n!)^4 ω^{2n}/((2n+1)((2n)!)^3)
 //! at n = 24, ω = 16: 6e-18 of the sub-interval's length). Two zeros closer than the sample spacing
 //! (a near-tangency of V) may be missed; the integrand's error there is of
 //! the order of the cube of their distance. Failure modes: none (V ≡ 0
