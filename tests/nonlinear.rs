@@ -382,3 +382,32 @@ fn the_string_part_equals_a_time_marching_of_the_string_with_quadratic_drag() {
     assert!(errs[2] < 1e-3, "the time-marching does not approach the balance");
     assert!(errs[0] / errs[1] > 2.5 && errs[1] / errs[2] > 2.5, "the difference is not the time-marching's second-order error");
 }
+
+#[test]
+fn the_semiseparable_green_products_equal_the_dense_ones() {
+    // ∂V_n/∂P · p by the O(N) running sums against the dense N × N product
+    // of the same Green's matrices plus the platform's rank one, every
+    // harmonic of a K = 15 case, for an arbitrary load p.
+    let (g, d, periods) = case(&[("periods", "11"), ("cd", "3"), ("amplitude", "3")]);
+    let mut solver = Solver::new();
+    let pb = solver.balance_at(&g, &d, &periods, 11.0, 15).unwrap().unwrap();
+    let mut worst = 0.0f64;
+    for op in &pb.operators {
+        let nodes = op.green[0].nrows();
+        let p: Vec<C64> = (0..2 * nodes).map(|q| C64::new((0.37 * q as f64).sin(), (1.3 * q as f64).cos())).collect();
+        let mut fast = vec![C64::new(0.0, 0.0); 2 * nodes];
+        op.transfer(&p, &mut fast);
+        let ds: C64 = op.surge_row.iter().zip(&p).map(|(r, v)| r * v).sum();
+        let dense: Vec<C64> = (0..2 * nodes)
+            .map(|i| {
+                let j = i / nodes;
+                let row: C64 = (0..nodes).map(|q| op.green[j][(i % nodes, q)] * p[j * nodes + q]).sum();
+                op.radiation_velocity[i] * ds + row
+            })
+            .collect();
+        assert!(op.semiseparable.iter().all(|s| s.is_some()), "n = {}: not in the sinh form", op.n);
+        worst = worst.max(max_rel(&fast, &dense));
+    }
+    eprintln!("semiseparable against dense Green's products, n = 1..15: {worst:.1e} relative");
+    assert!(worst < 2e-14, "{worst:e}");
+}

@@ -195,21 +195,27 @@ impl SemiSeparableGreen {
         Some(SemiSeparableGreen { lower, upper, lower_source, upper_source, block })
     }
 
-    /// out += iω G p.
+    /// out += iω G p. Both running sums are accumulated from the target's
+    /// side outwards (no total minus a prefix: their terms grow like e^{Re a ℓ}
+    /// away from the target and would cancel).
     fn apply(&self, p: &[C64], out: &mut [C64]) {
         let zero = C64::new(0.0, 0.0);
+        let panels = p.len() / GAUSS_ORDER;
+        let panel_sum = |src: &[C64], k: usize| -> C64 { src[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER].iter().zip(&p[k * GAUSS_ORDER..]).map(|(u, v)| u * v).sum() };
+        // above[k]: the panels above panel k.
+        let mut above = vec![zero; panels];
+        for k in (0..panels.saturating_sub(1)).rev() {
+            above[k] = above[k + 1] + panel_sum(&self.upper_source, k + 1);
+        }
         let mut below = zero;
-        let mut above: C64 = self.upper_source.iter().zip(p).map(|(u, v)| u * v).sum();
         for (panel, (panel_p, panel_out)) in p.chunks(GAUSS_ORDER).zip(out.chunks_mut(GAUSS_ORDER)).enumerate() {
             let q0 = panel * GAUSS_ORDER;
-            let range = q0..q0 + GAUSS_ORDER;
-            above -= self.upper_source[range.clone()].iter().zip(panel_p).map(|(u, v)| u * v).sum::<C64>();
             for (r, o) in panel_out.iter_mut().enumerate() {
                 let i = q0 + r;
                 let own: C64 = self.block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER].iter().zip(panel_p).map(|(b, v)| b * v).sum();
-                *o += self.upper[i] * below + self.lower[i] * above + own;
+                *o += self.upper[i] * below + self.lower[i] * above[panel] + own;
             }
-            below += self.lower_source[range].iter().zip(panel_p).map(|(l, v)| l * v).sum::<C64>();
+            below += panel_sum(&self.lower_source, panel);
         }
     }
 }
