@@ -80,6 +80,14 @@ fn lagrange(fractions: &[f64], t: f64) -> [f64; GAUSS_ORDER] {
     out
 }
 
+/// The split-panel rule's Lagrange bases for a target at a panel's own
+/// node r: [r][side * 12 + g] for the points t = x_g f_r (side 0) and
+/// f_r + x_g (1 − f_r) (side 1), as fractions of the panel.
+fn node_split_bases(fractions: &[f64]) -> Vec<Vec<[f64; GAUSS_ORDER]>> {
+    let (x, _) = split_rule();
+    fractions.iter().map(|&f| [(0.0, f), (f, 1.0)].iter().flat_map(|&(lo, hi)| x.iter().map(move |xg| lagrange(fractions, lo + (hi - lo) * xg))).collect()).collect()
+}
+
 /// Weights g_q with Z_P(s) = Σ_q g_q P_q on `grid` (module header).
 pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64]) {
     let (x, w) = split_rule();
@@ -125,6 +133,7 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
     let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
     let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
     let (x, w) = split_rule();
+    let bases = node_split_bases(&grid.fractions);
     for p in 0..nodes {
         let own = p / GAUSS_ORDER;
         let s = grid.s[p];
@@ -138,11 +147,11 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
         let (start, level) = grid.panels[own];
         let len = grid.level_length[level];
         let q0 = own * GAUSS_ORDER;
-        for (lo, hi) in [(start, s), (s, start + len)] {
-            for (xg, wg) in x.iter().zip(w) {
+        for (side, (lo, hi)) in [(start, s), (s, start + len)].into_iter().enumerate() {
+            for (gi, (xg, wg)) in x.iter().zip(w).enumerate() {
                 let t = lo + (hi - lo) * xg;
                 let k = kernel.at(s, t) * (wg * (hi - lo));
-                let basis = lagrange(&grid.fractions, (t - start) / len);
+                let basis = &bases[p % GAUSS_ORDER][side * x.len() + gi];
                 for (r, b) in basis.iter().enumerate() {
                     g[(p, q0 + r)] += k * b;
                 }
@@ -150,6 +159,65 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
         }
     }
     g
+}
+
+/// iω_n G of one tether in the sinh form as a semiseparable operator:
+/// off the target's own panel G_pq = sinh(a s_<) sinh(a(ℓ − s_>)) c w_q
+/// (c the kernel's scale), so `G P` costs O(N) by running sums over the
+/// panels below and above the target; the own panel's 8 × 8 block is kept.
+#[derive(Clone, Debug)]
+pub struct SemiSeparableGreen {
+    /// sinh(a s_p) (at the target).
+    lower: Vec<C64>,
+    /// sinh(a(ℓ − s_p)) (at the target).
+    upper: Vec<C64>,
+    /// iω c w_q sinh(a s_q) (at the source).
+    lower_source: Vec<C64>,
+    /// iω c w_q sinh(a(ℓ − s_q)) (at the source).
+    upper_source: Vec<C64>,
+    /// iω G on the own panel, row-major per node ([p * GAUSS_ORDER + r]).
+    block: Vec<C64>,
+}
+
+impl SemiSeparableGreen {
+    /// From the kernel (sinh form only) and iω G (whose own-panel blocks are taken).
+    fn new(grid: &TetherGrid, kernel: &GreenKernel, iw: C64, green: &DMatrix<C64>) -> Option<Self> {
+        if !kernel.sinh_form {
+            return None;
+        }
+        let (a, l) = (kernel.a, kernel.length);
+        let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
+        let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
+        let c = |q: usize| iw * kernel.scale * grid.weights[q];
+        let lower_source = lower.iter().enumerate().map(|(q, v)| v * c(q)).collect();
+        let upper_source = upper.iter().enumerate().map(|(q, v)| v * c(q)).collect();
+        let block = (0..grid.len()).flat_map(|p| (0..GAUSS_ORDER).map(move |r| green[(p, (p / GAUSS_ORDER) * GAUSS_ORDER + r)])).collect();
+        Some(SemiSeparableGreen { lower, upper, lower_source, upper_source, block })
+    }
+
+    /// out += iω G p. Both running sums are accumulated from the target's
+    /// side outwards (no total minus a prefix: their terms grow like e^{Re a ℓ}
+    /// away from the target and would cancel).
+    fn apply(&self, p: &[C64], out: &mut [C64]) {
+        let zero = C64::new(0.0, 0.0);
+        let panels = p.len() / GAUSS_ORDER;
+        let panel_sum = |src: &[C64], k: usize| -> C64 { src[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER].iter().zip(&p[k * GAUSS_ORDER..]).map(|(u, v)| u * v).sum() };
+        // above[k]: the panels above panel k.
+        let mut above = vec![zero; panels];
+        for k in (0..panels.saturating_sub(1)).rev() {
+            above[k] = above[k + 1] + panel_sum(&self.upper_source, k + 1);
+        }
+        let mut below = zero;
+        for (panel, (panel_p, panel_out)) in p.chunks(GAUSS_ORDER).zip(out.chunks_mut(GAUSS_ORDER)).enumerate() {
+            let q0 = panel * GAUSS_ORDER;
+            for (r, o) in panel_out.iter_mut().enumerate() {
+                let i = q0 + r;
+                let own: C64 = self.block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER].iter().zip(panel_p).map(|(b, v)| b * v).sum();
+                *o += self.upper[i] * below + self.lower[i] * above[panel] + own;
+            }
+            below += panel_sum(&self.lower_source, panel);
+        }
+    }
 }
 
 /// One tether's part of a harmonic (module header).
@@ -186,6 +254,9 @@ pub struct HarmonicOperator {
     pub velocity_free: Vec<C64>,
     /// Per tether, iω_n G (N × N): the string's own part of ∂V_n/∂P.
     pub green: [DMatrix<C64>; 2],
+    /// Per tether, `green` as a semiseparable operator (None in the
+    /// exponential form, where the dense product is used).
+    pub semiseparable: [Option<SemiSeparableGreen>; 2],
     /// V per unit S_n at the nodes, tether 1 then 2: with `surge_row` the
     /// platform's rank-one part of ∂V_n/∂P.
     pub radiation_velocity: Vec<C64>,
@@ -238,7 +309,8 @@ impl HarmonicOperator {
         let radiation_velocity = parts.iter().flat_map(|part| part.velocity[1].iter().copied()).collect();
         let green = [greens.remove(0) * iw, greens.remove(0) * iw];
         let tethers = [parts.remove(0), parts.remove(0)];
-        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, radiation_velocity })
+        let semiseparable = [0, 1].map(|j| SemiSeparableGreen::new(grid, &tethers[j].kernel, iw, &green[j]));
+        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, semiseparable, radiation_velocity })
     }
 
     /// ∂V_n/∂P · p into `out` (both tethers' nodes).
@@ -250,6 +322,10 @@ impl HarmonicOperator {
         }
         for (j, g) in self.green.iter().enumerate() {
             let o = &mut out[j * nodes..(j + 1) * nodes];
+            if let Some(ss) = &self.semiseparable[j] {
+                ss.apply(&p[j * nodes..(j + 1) * nodes], o);
+                continue;
+            }
             for (q, pq) in p[j * nodes..(j + 1) * nodes].iter().enumerate() {
                 for (oi, gi) in o.iter_mut().zip(g.column(q).iter()) {
                     *oi += gi * pq;
