@@ -295,3 +295,32 @@ fn rd_matches_a_dense_reference_over_insets_modes_and_periods() {
         assert!(res < 1e-9, "{name}: {res:e} at {what}");
     }
 }
+
+/// The mode rows in mode order (`TetherGrid::mode_rows`) are cos(λ_m s_q)
+/// from libm at every node to 1e-14 + 1e-15 λ_m s_q (libm's cos of the
+/// rounded argument is itself off by up to about 4e-16 λ_m s), inside the grid's
+/// table and past it,
+/// where they come from the rotation (re-evaluated every `COS_RESYNC`
+/// rows); a grid with modes past its table (ε = 1e-3 b at N = 1205, as in
+/// tests/quadrature.rs, with 4000 gap modes).
+#[test]
+fn mode_rows_past_the_table_equal_libm_cos() {
+    let (l, modes) = (18.0, 4000);
+    let grid = TetherGrid::for_inset(l, modes, 0.004);
+    assert!(grid.tabulated_modes() < modes / 2, "{} of {modes} rows tabulated: not past the table", grid.tabulated_modes());
+    let mut rows = grid.mode_rows();
+    let mut worst = (0.0f64, 0usize);
+    for m in 0..modes {
+        let lam = tlp_surge::waves::gap_wavenumber(m, l);
+        let row = rows.next_row();
+        assert_eq!(row.len(), grid.len());
+        for (&c, &s) in row.iter().zip(&grid.s) {
+            let e = (c - (lam * s).cos()).abs() / (1e-14 + 1e-15 * lam * s);
+            if e > worst.0 {
+                worst = (e, m);
+            }
+        }
+    }
+    eprintln!("{} nodes, {} rows tabulated: largest |row - cos| / (1e-14 + 1e-15 λ_m s) {:.2} at m = {}", grid.len(), grid.tabulated_modes(), worst.0, worst.1);
+    assert!(worst.0 <= 1.0, "row of mode {} off by {:.2} of the bound", worst.1, worst.0);
+}

@@ -119,6 +119,7 @@ function startRecording() {
   rec.stopping = 0;
   rec.times = []; // wall time (s) of each recorded frame from the start
   rec.wasPlaying = clock.playing;
+  clock.recording = true; // every frame drawn, even while a curve is solved
   // The video's time runs from start() (Chromium stamps frames from there,
   // the first at zero): the first frame is handed over at once.
   recorder.start();
@@ -172,6 +173,7 @@ function stopRecording() {
 }
 
 function finish(blob, mime) {
+  sceneClock().recording = false;
   rec.last = { bytes: blob.size, requested_s: rec.requested, frames: rec.frames, wall_s: rec.wall, mime, times: rec.times };
   debug.recording = rec.last;
   rec.recorder = null;

@@ -17,7 +17,12 @@
 //
 // Frames: requestAnimationFrame only, none while paused or while the tab is
 // hidden (document.visibilityState); a paused scene is redrawn once when its
-// data, size or settings change.
+// data, size or settings change. The curves come first: while a curve is
+// being solved, and until the curves have rested for VIEWS_REST_MS (as the
+// views' requests wait), a playing scene keeps its clock but draws no frame
+// (measured: a playing scene costs Chromium about 40 % of a core in raster
+// and compositing, taken from the solver's workers on a 2-core machine).
+// A recording draws every frame.
 //
 // Another source (the sea state's realisation, scene-sea.js) can take the
 // picture over (`setSceneSource`): it hands a field of the same shape whose
@@ -26,6 +31,7 @@
 import { app, debug, on, $, begin, end } from './state.js';
 import { C_DRAG, C_NODRAG } from './palette.js';
 import { nearestPoint } from './page-helpers.js';
+import { VIEWS_REST_MS } from './client.js';
 
 const Z_SAMPLES = 41;
 const X_PER_WAVELENGTH = 40;
@@ -50,6 +56,9 @@ const scene = {
   drawn: null, // what the last frame drew, in canvas pixels (tests)
   source: null, // {field(t), exaggeration(f, L), caption(f, E, L, t)} while another source draws
   listeners: [], // called after each frame with (scene.drawn)
+  curvesAt: -Infinity, // performance.now() of the last frame a curve was in flight
+  held: 0, // frames not drawn while the curves were busy or resting
+  recording: false, // set by the recorder: every frame drawn
 };
 
 /** Lets `source` draw the scene (null: back to the regular wave). */
@@ -450,7 +459,9 @@ function frame(now) {
   if (!scene.playing || document.visibilityState === 'hidden') return;
   if (scene.lastNow != null) scene.t += ((now - scene.lastNow) / 1000) * scene.speed;
   scene.lastNow = now;
-  draw(now);
+  if (app.client && app.client.curvesBusy) scene.curvesAt = now;
+  if (scene.recording || now - scene.curvesAt >= VIEWS_REST_MS) draw(now);
+  else scene.held += 1;
   scene.raf = requestAnimationFrame(frame);
 }
 
@@ -524,7 +535,7 @@ export function mountScene() {
   let rt = 0;
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(requestDraw, 100); });
   debug.scene = {
-    state: () => ({ playing: scene.playing, speed: scene.speed, show: scene.show, exaggeration: scene.exaggeration, frames: scene.frames, t: scene.t, drawMs: scene.drawMs }),
+    state: () => ({ held: scene.held, playing: scene.playing, speed: scene.speed, show: scene.show, exaggeration: scene.exaggeration, frames: scene.frames, t: scene.t, drawMs: scene.drawMs }),
     field: () => scene.field,
     request: () => scene.request && { inputs: scene.request.inputs, period: scene.request.period, ...scene.request.request },
     drawn: () => scene.drawn,

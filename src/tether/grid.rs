@@ -33,7 +33,7 @@
 //! independent dense map, 33 cases over ε = 1e-3 b..0.99 b, N up to 1200,
 //! T = 0.8..60 s, h = 2 m..3 km): ≤ 5.7e-10. Memory: one mode table of at
 //! most [`MAX_TABLE_ENTRIES`] f64 (or the first [`LOW_ROWS`] modes); the
-//! rows past it are evaluated on the fly ([`TetherGrid::mode_row`]), so a
+//! rows past it are generated on the fly ([`TetherGrid::mode_rows`]), so a
 //! grid's size is bounded by time ([`MAX_PANELS`]), not memory. The table is
 //! filled by rotation (`cos_table`, re-evaluated every [`COS_RESYNC`]
 //! modes: within 1e-14 of a libm cos per entry, about a fifth of its cost).
@@ -64,7 +64,7 @@ pub struct TetherGrid {
     /// `cos_by_mode.len() / nodes` modes, for loops over the nodes that carry
     /// no dependency and vectorise (the only mode table: at most
     /// [`MAX_TABLE_ENTRIES`] entries, or all modes below [`LOW_ROWS`]); the
-    /// rows beyond are evaluated on the fly ([`TetherGrid::mode_row`]).
+    /// rows beyond are generated on the fly ([`TetherGrid::mode_rows`]).
     pub cos_by_mode: Vec<f64>,
     /// The inset ε (m) a smooth grid ([`TetherGrid::smooth`]) was graded
     /// for; `None` for the ripple-resolving grids.
@@ -119,7 +119,7 @@ pub const LAYER_STEP: f64 = 0.5;
 
 /// Cap on the node × mode entries of a grid's mode table (memory: 8 bytes
 /// each, 64 MB at the cap; the grid has one table, mode-major). Rows past
-/// it are evaluated on the fly ([`TetherGrid::mode_row`]). With Galerkin's
+/// it are generated on the fly ([`TetherGrid::mode_rows`]). With Galerkin's
 /// 1200-mode cap the ripple rule ([`TetherGrid::ripple`]) stops at the table
 /// (≤ 825 coarse panels, λ_max h ≤ 4.57 ≤ [`RIPPLE_ACCEPT_STEP`]); plain
 /// matching above about 1200 modes at an inset its modes do not resolve
@@ -265,7 +265,7 @@ impl TetherGrid {
     /// λ_max h = 12.8 from the table alone (N = 2000, ε = 1e-3 b: 3e-6
     /// measured), so past [`RIPPLE_ACCEPT_STEP`] it gets the rule's panels,
     /// up to [`MAX_PANELS`], with the mode rows past the table evaluated on
-    /// the fly ([`TetherGrid::mode_row`]).
+    /// the fly ([`TetherGrid::mode_rows`]).
     pub fn ripple(gap_length: f64, modes: usize, inset: f64) -> Self {
         let phase = waves::gap_wavenumber(modes.saturating_sub(1), gap_length) * gap_length;
         let r = if inset.is_finite() && inset > 0.0 { (-phase / gap_length * inset).exp() } else { 1.0 };
@@ -368,19 +368,13 @@ impl TetherGrid {
         self.cos_by_mode.len().checked_div(self.len()).unwrap_or(0)
     }
 
-    /// cos(λ_m s_q) at every node q: the table's row while it holds mode m,
-    /// else evaluated into `scratch` (which is resized to the node count).
-    #[inline]
-    pub fn mode_row<'a>(&'a self, m: usize, scratch: &'a mut Vec<f64>) -> &'a [f64] {
-        let n = self.len();
-        if m < self.tabulated_modes() {
-            &self.cos_by_mode[m * n..(m + 1) * n]
-        } else {
-            let lam = waves::gap_wavenumber(m, self.length);
-            scratch.clear();
-            scratch.extend(self.s.iter().map(|&sq| (lam * sq).cos()));
-            scratch
-        }
+    /// The rows cos(λ_m s_q) at every node q in mode order m = 0, 1, 2, …
+    /// ([`ModeRows::next_row`]): the table's rows while it holds them, then
+    /// by the table's own rotation (one complex product per entry instead of
+    /// a libm cos, re-evaluated directly every [`COS_RESYNC`] rows: the
+    /// accuracy of [`cos_table`]).
+    pub fn mode_rows(&self) -> ModeRows<'_> {
+        ModeRows { grid: self, m: 0, wr: Vec::new(), wi: Vec::new(), zr: Vec::new(), zi: Vec::new() }
     }
 
     /// Largest panel length allowed at distance `dist` (m) from the nearer
@@ -511,6 +505,55 @@ impl TetherGrid {
             y.push(yq);
         });
         (x, y)
+    }
+}
+
+/// The mode rows of a grid in mode order ([`TetherGrid::mode_rows`]).
+pub struct ModeRows<'a> {
+    grid: &'a TetherGrid,
+    /// The mode of the next row.
+    m: usize,
+    /// Re, Im e^{iλ_m s_q} past the table (the row handed out next).
+    wr: Vec<f64>,
+    wi: Vec<f64>,
+    /// Re, Im e^{iλ_1 s_q}: one rotation step.
+    zr: Vec<f64>,
+    zi: Vec<f64>,
+}
+
+impl ModeRows<'_> {
+    /// The row of the next mode, cos(λ_m s_q) for every node q.
+    pub fn next_row(&mut self) -> &[f64] {
+        let g = self.grid;
+        let n = g.len();
+        let m = self.m;
+        self.m += 1;
+        let table = g.tabulated_modes();
+        if m < table {
+            return &g.cos_by_mode[m * n..(m + 1) * n];
+        }
+        if self.zr.is_empty() {
+            let lam1 = waves::gap_wavenumber(1, g.length);
+            (self.zr, self.zi) = g.s.iter().map(|&sq| { let (si, co) = (lam1 * sq).sin_cos(); (co, si) }).unzip();
+            self.wr = vec![0.0; n];
+            self.wi = vec![0.0; n];
+        } else {
+            // e^{iλ_m s} = e^{iλ_{m-1} s} e^{iλ_1 s}.
+            for q in 0..n {
+                let r = self.wr[q] * self.zr[q] - self.wi[q] * self.zi[q];
+                self.wi[q] = self.wr[q] * self.zi[q] + self.wi[q] * self.zr[q];
+                self.wr[q] = r;
+            }
+        }
+        if (m - table).is_multiple_of(COS_RESYNC) {
+            let lam = waves::gap_wavenumber(m, g.length);
+            for ((r, i), &sq) in self.wr.iter_mut().zip(self.wi.iter_mut()).zip(&g.s) {
+                let (si, co) = (lam * sq).sin_cos();
+                *r = co;
+                *i = si;
+            }
+        }
+        &self.wr
     }
 }
 

@@ -296,10 +296,10 @@ impl StringResponse {
             heap_im.resize(n, 0.0);
             (&mut heap_re, &mut heap_im)
         };
-        let mut scratch = Vec::new();
-        for (m, (um, am)) in u.iter().zip(&defl.alpha).take(nm).enumerate() {
+        let mut rows = grid.mode_rows();
+        for (um, am) in u.iter().zip(&defl.alpha).take(nm) {
             let vm = um + iw * am;
-            let row = grid.mode_row(m, &mut scratch);
+            let row = rows.next_row();
             for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
                 *r += vm.re * c;
                 *i += vm.im * c;

@@ -90,9 +90,9 @@ impl PreparedFlow {
         let lam_l2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { 1.0 };
         let scale: f64 = (low_n..nm).map(|m| u[m].norm() / waves::gap_wavenumber(m, grid.length).powi(2)).sum();
         // Mode by mode, all nodes at once: no dependency between nodes.
-        let mut scratch = Vec::new();
+        let mut rows = grid.mode_rows();
         for m in 0..nm {
-            let row = grid.mode_row(m, &mut scratch);
+            let row = rows.next_row();
             let [nr, ni] = &mut nodes;
             axpy(nr, ni, u[m], row);
             if m < low_n {
@@ -255,10 +255,10 @@ impl FastString {
             }
         }
         // The exact low modes: α_m = iσ f g_m (u_sc,m ks + u_rad,m kr).
-        let mut scratch = Vec::new();
+        let mut rows = grid.mode_rows();
         for m in 0..nl {
             let am = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
-            axpy(vre, vim, am, grid.mode_row(m, &mut scratch)); // tabulated for m < LOW_ROWS at least
+            axpy(vre, vim, am, rows.next_row()); // tabulated for m < LOW_ROWS at least
         }
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
