@@ -6,6 +6,7 @@ use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 use tlp_surge::inputs::Inputs;
 use tlp_surge::nonlinear::harmonics::{drag_coefficients, drag_coefficients_refined, drag_coefficients_sampled};
+use tlp_surge::nonlinear::string::{green_matrix, TetherGreen};
 use tlp_surge::params::{Dynamics, Geometry};
 use tlp_surge::platform::{DynamicSetup, TetherFlow};
 use tlp_surge::sweep::Solver;
@@ -391,9 +392,11 @@ fn the_semiseparable_green_products_equal_the_dense_ones() {
     let (g, d, periods) = case(&[("periods", "11"), ("cd", "3"), ("amplitude", "3")]);
     let mut solver = Solver::new();
     let pb = solver.balance_at(&g, &d, &periods, 11.0, 15).unwrap().unwrap();
-    let mut worst = 0.0f64;
+    let (mut worst, mut coupling) = (0.0f64, 0.0f64);
     for op in &pb.operators {
-        let nodes = op.green[0].nrows();
+        let nodes = pb.grid.len();
+        let iw = C64::new(0.0, op.omega);
+        let dense_green: Vec<_> = op.tethers.iter().map(|t| green_matrix(&pb.grid, &t.kernel) * iw).collect();
         let p: Vec<C64> = (0..2 * nodes).map(|q| C64::new((0.37 * q as f64).sin(), (1.3 * q as f64).cos())).collect();
         let mut fast = vec![C64::new(0.0, 0.0); 2 * nodes];
         op.transfer(&p, &mut fast);
@@ -401,13 +404,21 @@ fn the_semiseparable_green_products_equal_the_dense_ones() {
         let dense: Vec<C64> = (0..2 * nodes)
             .map(|i| {
                 let j = i / nodes;
-                let row: C64 = (0..nodes).map(|q| op.green[j][(i % nodes, q)] * p[j * nodes + q]).sum();
+                let row: C64 = (0..nodes).map(|q| dense_green[j][(i % nodes, q)] * p[j * nodes + q]).sum();
                 op.radiation_velocity[i] * ds + row
             })
             .collect();
-        assert!(op.semiseparable.iter().all(|s| s.is_some()), "n = {}: not in the sinh form", op.n);
+        assert!(op.green.iter().all(|g| matches!(g, TetherGreen::SemiSeparable(_))), "n = {}: not in the sinh form", op.n);
         worst = worst.max(max_rel(&fast, &dense));
+        // The platform coupling's column sums Σ_p w_p G_pq by the transposed running sums.
+        for (j, t) in op.tethers.iter().enumerate() {
+            let dl = t.string.deflection_load;
+            let denom = op.surge_row[j * nodes] / (dl * (0..nodes).map(|p| dense_green[j][(p, 0)] * pb.grid.weights[p]).sum::<C64>() / iw + pb.grid.weights[0]);
+            let reference: Vec<C64> = (0..nodes).map(|q| (dl * (0..nodes).map(|p| dense_green[j][(p, q)] * pb.grid.weights[p]).sum::<C64>() / iw + pb.grid.weights[q]) * denom).collect();
+            coupling = coupling.max(max_rel(&reference, &op.surge_row[j * nodes..(j + 1) * nodes]));
+        }
     }
-    eprintln!("semiseparable against dense Green's products, n = 1..15: {worst:.1e} relative");
+    eprintln!("semiseparable against dense Green's products, n = 1..15: {worst:.1e} relative; the coupling's column sums {coupling:.1e}");
     assert!(worst < 2e-14, "{worst:e}");
+    assert!(coupling < 2e-14, "{coupling:e}");
 }

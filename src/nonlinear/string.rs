@@ -161,10 +161,53 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
     g
 }
 
+/// The own-panel rule of one panel level in the sinh form, by the addition
+/// theorem: on a panel [s_0, s_0 + h] the split-panel points t = s_0 + hφ
+/// below a target node r (side 0) need sinh(a t) = sinh(a s_0) cosh(a hφ)
+/// + cosh(a s_0) sinh(a hφ), those above it (side 1) sinh(a(ℓ − t)) with
+/// ℓ − t = e + h(1 − φ), e = ℓ − s_0 − h; so the panel's 8 × 8 block is
+/// `upper_r (sinh(a s_0) C0 + cosh(a s_0) S0) + lower_r (sinh(a e) C1 +
+/// cosh(a e) S1)` with the level's C, S (the rule's weights times the
+/// Lagrange bases times cosh and sinh of a hφ or a h(1 − φ)).
+struct LevelRule {
+    /// [side][r * GAUSS_ORDER + r'] (cosh part, sinh part).
+    rule: [Vec<(C64, C64)>; 2],
+    /// (cosh, sinh) of a h f_r and of a h (1 − f_r) at the panel's nodes.
+    nodes: [Vec<(C64, C64)>; 2],
+}
+
+impl LevelRule {
+    fn new(a: C64, len: f64, fractions: &[f64], bases: &[Vec<[f64; GAUSS_ORDER]>]) -> Self {
+        let (x, w) = split_rule();
+        let ch_sh = |v: f64| {
+            let z = a * v;
+            (z.cosh(), z.sinh())
+        };
+        let zero = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+        let mut rule = [vec![zero; GAUSS_ORDER * GAUSS_ORDER], vec![zero; GAUSS_ORDER * GAUSS_ORDER]];
+        for (r, &f) in fractions.iter().enumerate() {
+            for (side, (width, rule_side)) in [f, 1.0 - f].into_iter().zip(rule.iter_mut()).enumerate() {
+                for (g, (xg, wg)) in x.iter().zip(w).enumerate() {
+                    // Side 0: hφ = h f x_g; side 1: h(1 − φ) = h(1 − f)(1 − x_g).
+                    let (c, s) = ch_sh(len * width * if side == 0 { *xg } else { 1.0 - xg });
+                    let weight = wg * len * width;
+                    for (o, b) in rule_side[r * GAUSS_ORDER..(r + 1) * GAUSS_ORDER].iter_mut().zip(&bases[r][side * x.len() + g]) {
+                        o.0 += c * (weight * b);
+                        o.1 += s * (weight * b);
+                    }
+                }
+            }
+        }
+        let nodes = [fractions.iter().map(|&f| ch_sh(len * f)).collect(), fractions.iter().map(|&f| ch_sh(len * (1.0 - f))).collect()];
+        LevelRule { rule, nodes }
+    }
+}
+
 /// iω_n G of one tether in the sinh form as a semiseparable operator:
 /// off the target's own panel G_pq = sinh(a s_<) sinh(a(ℓ − s_>)) c w_q
 /// (c the kernel's scale), so `G P` costs O(N) by running sums over the
-/// panels below and above the target; the own panel's 8 × 8 block is kept.
+/// panels below and above the target; the own panel's 8 × 8 block is kept
+/// (built by [`LevelRule`], without the dense matrix).
 #[derive(Clone, Debug)]
 pub struct SemiSeparableGreen {
     /// sinh(a s_p) (at the target).
@@ -180,18 +223,39 @@ pub struct SemiSeparableGreen {
 }
 
 impl SemiSeparableGreen {
-    /// From the kernel (sinh form only) and iω G (whose own-panel blocks are taken).
-    fn new(grid: &TetherGrid, kernel: &GreenKernel, iw: C64, green: &DMatrix<C64>) -> Option<Self> {
+    /// From the kernel (sinh form only) and iω.
+    fn new(grid: &TetherGrid, kernel: &GreenKernel, iw: C64) -> Option<Self> {
         if !kernel.sinh_form {
             return None;
         }
         let (a, l) = (kernel.a, kernel.length);
-        let lower: Vec<C64> = grid.s.iter().map(|&s| (a * s).sinh()).collect();
-        let upper: Vec<C64> = grid.s.iter().map(|&s| (a * (l - s)).sinh()).collect();
-        let c = |q: usize| iw * kernel.scale * grid.weights[q];
-        let lower_source = lower.iter().enumerate().map(|(q, v)| v * c(q)).collect();
-        let upper_source = upper.iter().enumerate().map(|(q, v)| v * c(q)).collect();
-        let block = (0..grid.len()).flat_map(|p| (0..GAUSS_ORDER).map(move |r| green[(p, (p / GAUSS_ORDER) * GAUSS_ORDER + r)])).collect();
+        let bases = node_split_bases(&grid.fractions);
+        let levels: Vec<LevelRule> = grid.level_length.iter().map(|&len| LevelRule::new(a, len, &grid.fractions, &bases)).collect();
+        let nodes = grid.len();
+        let zero = C64::new(0.0, 0.0);
+        let (mut lower, mut upper) = (vec![zero; nodes], vec![zero; nodes]);
+        let mut block = vec![zero; nodes * GAUSS_ORDER];
+        let c = iw * kernel.scale;
+        for (panel, &(start, level)) in grid.panels.iter().enumerate() {
+            let rule = &levels[level];
+            let len = grid.level_length[level];
+            let (z0, z1) = (a * start, a * (l - start - len));
+            let (s0, c0, s1, c1) = (z0.sinh(), z0.cosh(), z1.sinh(), z1.cosh());
+            let q0 = panel * GAUSS_ORDER;
+            for r in 0..GAUSS_ORDER {
+                let i = q0 + r;
+                let ((ch, sh), (chc, shc)) = (rule.nodes[0][r], rule.nodes[1][r]);
+                lower[i] = s0 * ch + c0 * sh;
+                upper[i] = s1 * chc + c1 * shc;
+                let (below, above) = (upper[i] * c, lower[i] * c);
+                let row = r * GAUSS_ORDER..(r + 1) * GAUSS_ORDER;
+                for ((o, r0), r1) in block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER].iter_mut().zip(&rule.rule[0][row.clone()]).zip(&rule.rule[1][row]) {
+                    *o = below * (s0 * r0.0 + c0 * r0.1) + above * (s1 * r1.0 + c1 * r1.1);
+                }
+            }
+        }
+        let lower_source = lower.iter().zip(&grid.weights).map(|(v, w)| v * c * w).collect();
+        let upper_source = upper.iter().zip(&grid.weights).map(|(v, w)| v * c * w).collect();
         Some(SemiSeparableGreen { lower, upper, lower_source, upper_source, block })
     }
 
@@ -216,6 +280,71 @@ impl SemiSeparableGreen {
                 *o += self.upper[i] * below + self.lower[i] * above[panel] + own;
             }
             below += panel_sum(&self.lower_source, panel);
+        }
+    }
+
+    /// Σ_p w_p (iω G)_pq for every source q (the transposed running sums).
+    fn weighted_columns(&self, w: &[f64]) -> Vec<C64> {
+        let zero = C64::new(0.0, 0.0);
+        let nodes = w.len();
+        let panels = nodes / GAUSS_ORDER;
+        let panel_sum = |v: &[C64], k: usize| -> C64 { v[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER].iter().zip(&w[k * GAUSS_ORDER..]).map(|(u, x)| u * x).sum() };
+        let mut above = vec![zero; panels];
+        for k in (0..panels.saturating_sub(1)).rev() {
+            above[k] = above[k + 1] + panel_sum(&self.upper, k + 1);
+        }
+        let mut out = vec![zero; nodes];
+        let mut below = zero;
+        for panel in 0..panels {
+            let q0 = panel * GAUSS_ORDER;
+            for r in 0..GAUSS_ORDER {
+                let q = q0 + r;
+                let own: C64 = (0..GAUSS_ORDER).map(|k| self.block[(q0 + k) * GAUSS_ORDER + r] * w[q0 + k]).sum();
+                out[q] = self.upper_source[q] * below + self.lower_source[q] * above[panel] + own;
+            }
+            below += panel_sum(&self.lower, panel);
+        }
+        out
+    }
+}
+
+/// iω_n G of one tether: semiseparable in the sinh form, dense (from
+/// [`green_matrix`]) in the exponential form.
+#[derive(Clone, Debug)]
+pub enum TetherGreen {
+    /// The O(N) running sums.
+    SemiSeparable(SemiSeparableGreen),
+    /// The N × N matrix.
+    Dense(DMatrix<C64>),
+}
+
+impl TetherGreen {
+    fn new(grid: &TetherGrid, kernel: &GreenKernel, iw: C64) -> Self {
+        match SemiSeparableGreen::new(grid, kernel, iw) {
+            Some(s) => TetherGreen::SemiSeparable(s),
+            None => TetherGreen::Dense(green_matrix(grid, kernel) * iw),
+        }
+    }
+
+    /// out += iω G p.
+    pub fn apply(&self, p: &[C64], out: &mut [C64]) {
+        match self {
+            TetherGreen::SemiSeparable(s) => s.apply(p, out),
+            TetherGreen::Dense(g) => {
+                for (q, pq) in p.iter().enumerate() {
+                    for (oi, gi) in out.iter_mut().zip(g.column(q).iter()) {
+                        *oi += gi * pq;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Σ_p w_p (iω G)_pq for every q.
+    fn weighted_columns(&self, w: &[f64]) -> Vec<C64> {
+        match self {
+            TetherGreen::SemiSeparable(s) => s.weighted_columns(w),
+            TetherGreen::Dense(g) => (0..w.len()).map(|q| g.column(q).iter().zip(w).map(|(x, wp)| x * wp).sum()).collect(),
         }
     }
 }
@@ -252,11 +381,8 @@ pub struct HarmonicOperator {
     pub surge_row: Vec<C64>,
     /// V_n at P = 0, tether 1 then 2 (m/s).
     pub velocity_free: Vec<C64>,
-    /// Per tether, iω_n G (N × N): the string's own part of ∂V_n/∂P.
-    pub green: [DMatrix<C64>; 2],
-    /// Per tether, `green` as a semiseparable operator (None in the
-    /// exponential form, where the dense product is used).
-    pub semiseparable: [Option<SemiSeparableGreen>; 2],
+    /// Per tether, iω_n G: the string's own part of ∂V_n/∂P.
+    pub green: [TetherGreen; 2],
     /// V per unit S_n at the nodes, tether 1 then 2: with `surge_row` the
     /// platform's rank-one part of ∂V_n/∂P.
     pub radiation_velocity: Vec<C64>,
@@ -272,65 +398,58 @@ impl HarmonicOperator {
         let nodes = grid.len();
         let zero = C64::new(0.0, 0.0);
         let one = C64::new(1.0, 0.0);
+        let iw = C64::new(0.0, omega);
         let mut parts = Vec::with_capacity(2);
         let mut greens = Vec::with_capacity(2);
         let (mut load_sc, mut load_rad) = (zero, zero);
         let mut coupling = vec![zero; 2 * nodes];
         for j in 0..2 {
+            // No incident wave above n = 1: the scattered flow, its
+            // deflection and its velocity are zero there.
             let sc: Vec<C64> = if n == 1 { flow.scatter[j].clone() } else { vec![zero; flow.scatter[j].len()] };
             let rad = flow.radiation[j].clone();
             let string = StringResponse::new(&setup.tether, omega, rd[j] / n as f64, rad.len())?;
             let d_sc = string.solve(&sc, zero);
             let d_rad = string.solve(&rad, one);
-            load_sc += string.load(&sc, &d_sc);
-            load_rad += string.load(&rad, &d_rad);
             let mut v_sc = vec![zero; nodes];
             let mut v_rad = vec![zero; nodes];
-            string.relative_velocity_nodes(grid, &sc, &d_sc, |q, v| v_sc[q] = v);
+            if n == 1 {
+                load_sc += string.load(&sc, &d_sc);
+                string.relative_velocity_nodes(grid, &sc, &d_sc, |q, v| v_sc[q] = v);
+            }
+            load_rad += string.load(&rad, &d_rad);
             string.relative_velocity_nodes(grid, &rad, &d_rad, |q, v| v_rad[q] = v);
             let kernel = GreenKernel::new(string.a, setup.tether.pretension, string.length());
-            let g = green_matrix(grid, &kernel);
+            let green = TetherGreen::new(grid, &kernel, iw);
             // ∂F_j/∂P_q = w_q + deflection_load Σ_p w_p G_pq.
             let dl = string.deflection_load;
-            for q in 0..nodes {
-                let col: C64 = (0..nodes).map(|p| g[(p, q)] * grid.weights[p]).sum();
-                coupling[j * nodes + q] = dl * col + grid.weights[q];
+            for (c, (col, w)) in coupling[j * nodes..(j + 1) * nodes].iter_mut().zip(green.weighted_columns(&grid.weights).iter().zip(&grid.weights)) {
+                *c = dl * col / iw + w;
             }
             let reference_drag = setup.dynamics.water_density * setup.dynamics.diameter * omega * string.rd;
             parts.push(TetherPart { string, kernel, flow: [sc, rad], deflections: [d_sc, d_rad], velocity: [v_sc, v_rad], reference_drag });
-            greens.push(g);
+            greens.push(green);
         }
         let rho = setup.dynamics.water_density;
         let denom = setup.surge_operator(fluid) - load_rad;
         let surge_free = if n == 1 { (fluid.excitation * rho + load_sc) * amp / denom } else { zero };
         let surge_row: Vec<C64> = coupling.iter().map(|c| c / denom).collect();
-        let iw = C64::new(0.0, omega);
         let velocity_free = parts.iter().flat_map(|part| part.velocity[0].iter().zip(&part.velocity[1]).map(|(a, r)| a * amp + r * surge_free)).collect();
         let radiation_velocity = parts.iter().flat_map(|part| part.velocity[1].iter().copied()).collect();
-        let green = [greens.remove(0) * iw, greens.remove(0) * iw];
+        let green = [greens.remove(0), greens.remove(0)];
         let tethers = [parts.remove(0), parts.remove(0)];
-        let semiseparable = [0, 1].map(|j| SemiSeparableGreen::new(grid, &tethers[j].kernel, iw, &green[j]));
-        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, semiseparable, radiation_velocity })
+        Ok(HarmonicOperator { n, omega, tethers, surge_free, surge_row, velocity_free, green, radiation_velocity })
     }
 
     /// ∂V_n/∂P · p into `out` (both tethers' nodes).
     pub fn transfer(&self, p: &[C64], out: &mut [C64]) {
-        let nodes = self.green[0].nrows();
+        let nodes = p.len() / 2;
         let ds: C64 = self.surge_row.iter().zip(p).map(|(r, v)| r * v).sum();
         for (o, v) in out.iter_mut().zip(&self.radiation_velocity) {
             *o = v * ds;
         }
         for (j, g) in self.green.iter().enumerate() {
-            let o = &mut out[j * nodes..(j + 1) * nodes];
-            if let Some(ss) = &self.semiseparable[j] {
-                ss.apply(&p[j * nodes..(j + 1) * nodes], o);
-                continue;
-            }
-            for (q, pq) in p[j * nodes..(j + 1) * nodes].iter().enumerate() {
-                for (oi, gi) in o.iter_mut().zip(g.column(q).iter()) {
-                    *oi += gi * pq;
-                }
-            }
+            g.apply(&p[j * nodes..(j + 1) * nodes], &mut out[j * nodes..(j + 1) * nodes]);
         }
     }
 
