@@ -9,7 +9,9 @@
 //! `δ(κ|V|V)_n = κ Σ_m (c_{n−m} δV_m + c_{n+m} conj δV_m)` with c_k the
 //! coefficients of 2|V| ([`super::harmonics`]); GMRES works on ℂ^N as ℝ^{2N}
 //! (inner product Re x^H y) with its matrix-free action. Inexact Newton
-//! (GMRES to 1e-3 of the residual, at most [`KRYLOV_MAX`] vectors) with a
+//! (GMRES to 1e-3 of the residual, or to a tenth of the tolerance over the
+//! relative residual where that is smaller, so that a step from a close
+//! start converges at once; at most [`KRYLOV_MAX`] vectors) with a
 //! backtracking line search; converged when ‖R‖ ≤ [`TOLERANCE`]·‖κ(|V|V)‖
 //! (2-norms over all nodes and harmonics).
 //!
@@ -209,7 +211,9 @@ impl BalanceProblem<'_> {
         let (mut iterations, mut krylov) = (0, 0);
         while rel(&s) > TOLERANCE && iterations < NEWTON_MAX {
             iterations += 1;
-            let (dx, used) = self.newton_step(&s, 1e-3);
+            // GMRES to 1e-3 of the residual, or further when that is what
+            // the step needs to bring the residual below the tolerance.
+            let (dx, used) = self.newton_step(&s, (0.1 * TOLERANCE / rel(&s)).clamp(1e-12, 1e-3));
             krylov += used;
             let mut alpha = 1.0;
             let mut accepted = None;

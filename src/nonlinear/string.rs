@@ -179,10 +179,7 @@ struct LevelRule {
 impl LevelRule {
     fn new(a: C64, len: f64, fractions: &[f64], bases: &[Vec<[f64; GAUSS_ORDER]>]) -> Self {
         let (x, w) = split_rule();
-        let ch_sh = |v: f64| {
-            let z = a * v;
-            (z.cosh(), z.sinh())
-        };
+        let ch_sh = |v: f64| cosh_sinh(a * v);
         let zero = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
         let mut rule = [vec![zero; GAUSS_ORDER * GAUSS_ORDER], vec![zero; GAUSS_ORDER * GAUSS_ORDER]];
         for (r, &f) in fractions.iter().enumerate() {
@@ -201,6 +198,14 @@ impl LevelRule {
         let nodes = [fractions.iter().map(|&f| ch_sh(len * f)).collect(), fractions.iter().map(|&f| ch_sh(len * (1.0 - f))).collect()];
         LevelRule { rule, nodes }
     }
+}
+
+/// (cosh z, sinh z), sharing the real parts' sinh, cosh and one sincos.
+#[inline]
+fn cosh_sinh(z: C64) -> (C64, C64) {
+    let (sy, cy) = z.im.sin_cos();
+    let (shx, chx) = (z.re.sinh(), z.re.cosh());
+    (C64::new(chx * cy, shx * sy), C64::new(shx * cy, chx * sy))
 }
 
 /// iω_n G of one tether in the sinh form as a semiseparable operator:
@@ -230,17 +235,21 @@ impl SemiSeparableGreen {
         }
         let (a, l) = (kernel.a, kernel.length);
         let bases = node_split_bases(&grid.fractions);
-        let levels: Vec<LevelRule> = grid.level_length.iter().map(|&len| LevelRule::new(a, len, &grid.fractions, &bases)).collect();
+        let mut levels: Vec<Option<LevelRule>> = grid.level_length.iter().map(|_| None).collect();
+        for &(_, level) in &grid.panels {
+            if levels[level].is_none() {
+                levels[level] = Some(LevelRule::new(a, grid.level_length[level], &grid.fractions, &bases));
+            }
+        }
         let nodes = grid.len();
         let zero = C64::new(0.0, 0.0);
         let (mut lower, mut upper) = (vec![zero; nodes], vec![zero; nodes]);
         let mut block = vec![zero; nodes * GAUSS_ORDER];
         let c = iw * kernel.scale;
         for (panel, &(start, level)) in grid.panels.iter().enumerate() {
-            let rule = &levels[level];
+            let Some(rule) = &levels[level] else { continue };
             let len = grid.level_length[level];
-            let (z0, z1) = (a * start, a * (l - start - len));
-            let (s0, c0, s1, c1) = (z0.sinh(), z0.cosh(), z1.sinh(), z1.cosh());
+            let ((c0, s0), (c1, s1)) = (cosh_sinh(a * start), cosh_sinh(a * (l - start - len)));
             let q0 = panel * GAUSS_ORDER;
             for r in 0..GAUSS_ORDER {
                 let i = q0 + r;
