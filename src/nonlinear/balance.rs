@@ -19,7 +19,7 @@
 //! that finds no decrease: reported (`converged: false` with the residual
 //! of the best iterate), never NaN.
 
-use super::harmonics::{drag_coefficients_on, SampleTable};
+use super::harmonics::{drag_coefficients_with, rdot, ClosedFormScratch, SampleTable};
 use super::string::HarmonicOperator;
 use num_complex::Complex64 as C64;
 
@@ -49,29 +49,41 @@ pub struct Balance {
     pub krylov: usize,
 }
 
-/// The residual and what its Jacobian needs, at one iterate.
+/// The residual and what its Jacobian needs, at one iterate; vectors flat,
+/// harmonic-major (`[h * size + q]`).
 struct State {
-    velocity: Vec<Vec<C64>>,
-    residual: Vec<Vec<C64>>,
-    /// Per node: c_k of 2|V|, k = 0, 2, …, 2K.
-    slopes: Vec<Vec<C64>>,
+    velocity: Vec<C64>,
+    residual: Vec<C64>,
+    /// Per node q, the real 2H × 2H matrix of δ(κ(|V|V) − b V)_n with
+    /// respect to (Re δV_m, Im δV_m), row-major at `[q * (2H)² ..]`: rows
+    /// (Re, Im) of n = 1, 3, …, columns (Re, Im) of m.
+    slopes: Vec<f64>,
     norm: f64,
     force_norm: f64,
 }
 
-fn norm(x: &[Vec<C64>]) -> f64 {
-    x.iter().flatten().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
+fn norm(x: &[C64]) -> f64 {
+    dot(x, x).sqrt()
 }
 
-fn dot(x: &[Vec<C64>], y: &[Vec<C64>]) -> f64 {
-    x.iter().flatten().zip(y.iter().flatten()).map(|(a, b)| a.re * b.re + a.im * b.im).sum()
-}
-
-fn axpy(alpha: f64, x: &[Vec<C64>], y: &mut [Vec<C64>]) {
-    for (xs, ys) in x.iter().zip(y.iter_mut()) {
-        for (a, b) in xs.iter().zip(ys.iter_mut()) {
-            *b += a * alpha;
+/// Re x^H y.
+fn dot(x: &[C64], y: &[C64]) -> f64 {
+    let zero = C64::new(0.0, 0.0);
+    let mut acc = [zero; 4];
+    let (cx, cy) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = cx.remainder().iter().zip(cy.remainder()).map(|(a, b)| a.re * b.re + a.im * b.im).sum();
+    for (a, b) in cx.zip(cy) {
+        for k in 0..4 {
+            acc[k].re += a[k].re * b[k].re;
+            acc[k].im += a[k].im * b[k].im;
         }
+    }
+    acc.iter().map(|c| c.re + c.im).sum::<f64>() + tail
+}
+
+fn axpy(alpha: f64, x: &[C64], y: &mut [C64]) {
+    for (a, b) in x.iter().zip(y.iter_mut()) {
+        *b += a * alpha;
     }
 }
 
@@ -88,83 +100,120 @@ impl BalanceProblem<'_> {
         self.harmonics[0].velocity_free.len()
     }
 
-    fn state(&self, p: &[Vec<C64>]) -> State {
-        let (hn, size) = (self.harmonics.len(), self.size());
-        let mut velocity = vec![vec![C64::new(0.0, 0.0); size]; hn];
+    /// δV = ∂V/∂P · δP, every harmonic (flat).
+    fn transfer_all(&self, p: &[C64], out: &mut [C64]) {
+        let size = self.size();
         for (h, op) in self.harmonics.iter().enumerate() {
-            op.transfer(&p[h], &mut velocity[h]);
-            for (v, f) in velocity[h].iter_mut().zip(&op.velocity_free) {
+            op.transfer(&p[h * size..(h + 1) * size], &mut out[h * size..(h + 1) * size]);
+        }
+    }
+
+    fn state(&self, p: &[C64]) -> State {
+        let (hn, size) = (self.harmonics.len(), self.size());
+        let mut velocity = vec![C64::new(0.0, 0.0); hn * size];
+        self.transfer_all(p, &mut velocity);
+        for (h, op) in self.harmonics.iter().enumerate() {
+            for (v, f) in velocity[h * size..(h + 1) * size].iter_mut().zip(&op.velocity_free) {
                 *v += f;
             }
         }
-        let mut residual = vec![vec![C64::new(0.0, 0.0); size]; hn];
-        let mut slopes = Vec::with_capacity(size);
+        let mut residual = vec![C64::new(0.0, 0.0); hn * size];
+        let dim = 2 * hn;
+        let mut slopes = vec![0.0; size * dim * dim];
         let (mut v, mut force, mut force_sq) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); hn], 0.0);
+        let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
         let half = size / 2;
         let table = SampleTable::new(hn);
+        let mut scratch = ClosedFormScratch::default();
         for q in 0..size {
             for h in 0..hn {
-                v[h] = velocity[h][q];
+                v[h] = velocity[h * size + q];
             }
-            let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
-            drag_coefficients_on(&table, &v, &mut force, &mut slope);
-            let b = self.harmonics.iter().map(|op| op.tethers[q / half].reference_drag);
-            for (h, bh) in b.enumerate() {
+            drag_coefficients_with(&table, &mut scratch, &v, &mut force, &mut slope);
+            let tether = q / half;
+            for h in 0..hn {
                 let f = force[h] * self.kappa;
                 force_sq += f.norm_sqr();
-                residual[h][q] = p[h][q] - (f - v[h] * bh);
+                let b = self.harmonics[h].tethers[tether].reference_drag;
+                residual[h * size + q] = p[h * size + q] - (f - v[h] * b);
             }
-            slopes.push(slope);
+            // δF_n = Σ_m c_{n−m} δV_m + c_{n+m} conj δV_m (c_{−k} = conj c_k):
+            // with A = c_{n−m}, B = c_{n+m}, the real and imaginary parts of δV_m
+            // enter through A + B and i(A − B).
+            let coef = |k: isize| if k >= 0 { slope[(k / 2) as usize] } else { slope[(-k / 2) as usize].conj() };
+            let m_q = &mut slopes[q * dim * dim..(q + 1) * dim * dim];
+            for h in 0..hn {
+                let n = (2 * h + 1) as isize;
+                let b = self.harmonics[h].tethers[tether].reference_drag;
+                for mh in 0..hn {
+                    let m = (2 * mh + 1) as isize;
+                    let (a, c) = (coef(n - m) * self.kappa, coef(n + m) * self.kappa);
+                    let (plus, minus) = (a + c, a - c);
+                    let diag = if mh == h { b } else { 0.0 };
+                    m_q[2 * h * dim + 2 * mh] = plus.re - diag;
+                    m_q[2 * h * dim + 2 * mh + 1] = -minus.im;
+                    m_q[(2 * h + 1) * dim + 2 * mh] = plus.im;
+                    m_q[(2 * h + 1) * dim + 2 * mh + 1] = minus.re - diag;
+                }
+            }
         }
         let norm = norm(&residual);
         State { velocity, residual, slopes, norm, force_norm: force_sq.sqrt() }
     }
 
-    /// J δP at the state `s`.
-    fn jacobian(&self, s: &State, dp: &[Vec<C64>]) -> Vec<Vec<C64>> {
+    /// J δP at the state `s` (J δP = δP − M_q δV at every node).
+    fn jacobian(&self, s: &State, dp: &[C64], out: &mut [C64]) {
         let (hn, size) = (self.harmonics.len(), self.size());
-        let mut dv = vec![vec![C64::new(0.0, 0.0); size]; hn];
-        for (h, op) in self.harmonics.iter().enumerate() {
-            op.transfer(&dp[h], &mut dv[h]);
-        }
-        let half = size / 2;
-        let mut out = dp.to_vec();
+        let mut dv = vec![C64::new(0.0, 0.0); hn * size];
+        self.transfer_all(dp, &mut dv);
+        let dim = 2 * hn;
+        let mut x = vec![0.0; dim];
+        out.copy_from_slice(dp);
         for q in 0..size {
-            let c = &s.slopes[q];
-            let coef = |k: isize| if k >= 0 { c[(k / 2) as usize] } else { c[(-k / 2) as usize].conj() };
             for h in 0..hn {
-                let n = (2 * h + 1) as isize;
-                let mut df = C64::new(0.0, 0.0);
-                for (m_h, dvm) in dv.iter().enumerate() {
-                    let m = (2 * m_h + 1) as isize;
-                    df += coef(n - m) * dvm[q] + coef(n + m) * dvm[q].conj();
-                }
-                let b = self.harmonics[h].tethers[q / half].reference_drag;
-                out[h][q] -= df * self.kappa - dv[h][q] * b;
+                let v = dv[h * size + q];
+                x[2 * h] = v.re;
+                x[2 * h + 1] = v.im;
+            }
+            let m_q = &s.slopes[q * dim * dim..(q + 1) * dim * dim];
+            for h in 0..hn {
+                let re = rdot(&m_q[2 * h * dim..(2 * h + 1) * dim], &x);
+                let im = rdot(&m_q[(2 * h + 1) * dim..(2 * h + 2) * dim], &x);
+                out[h * size + q] -= C64::new(re, im);
             }
         }
-        out
     }
 
     /// GMRES on J x = −R (real-linear, no preconditioner); returns x and the vectors used.
-    fn newton_step(&self, s: &State, tol: f64) -> (Vec<Vec<C64>>, usize) {
+    fn newton_step(&self, s: &State, tol: f64) -> (Vec<C64>, usize) {
         let beta = s.norm;
-        let mut basis: Vec<Vec<Vec<C64>>> = vec![s.residual.iter().map(|r| r.iter().map(|v| -v / beta).collect()).collect()];
+        let total = s.residual.len();
+        let mut basis: Vec<Vec<C64>> = vec![s.residual.iter().map(|v| -v / beta).collect()];
         let mut hess: Vec<Vec<f64>> = Vec::new();
         let (mut cs, mut sn): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
         let mut g = vec![beta];
         let mut used = 0;
         for k in 0..KRYLOV_MAX {
-            let mut w = self.jacobian(s, &basis[k]);
+            let mut w = vec![C64::new(0.0, 0.0); total];
+            self.jacobian(s, &basis[k], &mut w);
+            // Modified Gram–Schmidt, repeated once where it cancelled (the
+            // norm fell below 1/√2 of its value before: Daniel, Gragg,
+            // Kaufman and Stewart's criterion).
             let mut col = vec![0.0; k + 2];
+            let mut before = norm(&w);
+            let mut wn = before;
             for _ in 0..2 {
                 for (i, b) in basis.iter().enumerate() {
                     let hij = dot(b, &w);
                     col[i] += hij;
                     axpy(-hij, b, &mut w);
                 }
+                wn = norm(&w);
+                if wn > std::f64::consts::FRAC_1_SQRT_2 * before {
+                    break;
+                }
+                before = wn;
             }
-            let wn = norm(&w);
             col[k + 1] = wn;
             for i in 0..k {
                 let (a, b) = (col[i], col[i + 1]);
@@ -184,7 +233,8 @@ impl BalanceProblem<'_> {
             if g[k + 1].abs() <= tol * beta || wn == 0.0 {
                 break;
             }
-            basis.push(w.iter().map(|r| r.iter().map(|v| v / wn).collect()).collect());
+            w.iter_mut().for_each(|v| *v /= wn);
+            basis.push(w);
         }
         // Back substitution of the upper-triangular Hessenberg.
         let mut y = vec![0.0; used];
@@ -195,7 +245,7 @@ impl BalanceProblem<'_> {
             }
             y[i] = if hess[i][i] != 0.0 { acc / hess[i][i] } else { 0.0 };
         }
-        let mut x: Vec<Vec<C64>> = s.residual.iter().map(|r| vec![C64::new(0.0, 0.0); r.len()]).collect();
+        let mut x = vec![C64::new(0.0, 0.0); total];
         for (yi, b) in y.iter().zip(&basis) {
             axpy(*yi, b, &mut x);
         }
@@ -205,7 +255,10 @@ impl BalanceProblem<'_> {
     /// Solves from `start` (None: P = 0, the Lorentz solution).
     pub fn solve(&self, start: Option<Vec<Vec<C64>>>) -> Balance {
         let (hn, size) = (self.harmonics.len(), self.size());
-        let mut p = start.filter(|s| s.len() == hn && s.iter().all(|r| r.len() == size)).unwrap_or_else(|| vec![vec![C64::new(0.0, 0.0); size]; hn]);
+        let mut p: Vec<C64> = match start.filter(|s| s.len() == hn && s.iter().all(|r| r.len() == size)) {
+            Some(s) => s.concat(),
+            None => vec![C64::new(0.0, 0.0); hn * size],
+        };
         let mut s = self.state(&p);
         let rel = |s: &State| if s.force_norm > 0.0 { s.norm / s.force_norm } else if s.norm == 0.0 { 0.0 } else { f64::INFINITY };
         let (mut iterations, mut krylov) = (0, 0);
@@ -236,7 +289,8 @@ impl BalanceProblem<'_> {
             }
         }
         let residual = rel(&s);
-        let surge = self.harmonics.iter().zip(&p).map(|(op, ph)| op.surge(ph)).collect();
-        Balance { loads: p, velocity: s.velocity, surge, iterations, residual, converged: residual <= TOLERANCE, krylov }
+        let split = |x: &[C64]| -> Vec<Vec<C64>> { x.chunks(size).map(<[C64]>::to_vec).collect() };
+        let surge = self.harmonics.iter().zip(p.chunks(size)).map(|(op, ph)| op.surge(ph)).collect();
+        Balance { loads: split(&p), velocity: split(&s.velocity), surge, iterations, residual, converged: residual <= TOLERANCE, krylov }
     }
 }

@@ -43,6 +43,40 @@ fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
     RULE.get_or_init(|| crate::tether::gauss_legendre(GAUSS_POINTS))
 }
 
+/// Σ a_i b_i over two complex slices (the shorter's length), in four
+/// partial sums: independent add chains, so the products pipeline.
+#[inline]
+pub fn cdot(a: &[C64], b: &[C64]) -> C64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let zero = C64::new(0.0, 0.0);
+    let mut acc = [zero; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: C64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// Σ a_i b_i over two real slices (the shorter's length), in four partial sums.
+#[inline]
+pub fn rdot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
 fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
     let (mut f, mut df) = (0.0, 0.0);
@@ -58,11 +92,12 @@ fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
     (f, df)
 }
 
-/// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0): Newton steps
-/// kept inside the shrinking bracket, bisection when one leaves it.
-fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64) -> f64 {
+/// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0) from `start`:
+/// Newton steps kept inside the shrinking bracket, bisection when one
+/// leaves it.
+fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64) -> f64 {
     let f_lo = velocity(v, lo).0;
-    let mut x = 0.5 * (lo + hi);
+    let mut x = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
     for _ in 0..60 {
         let (f, df) = velocity(v, x);
         if f == 0.0 {
@@ -90,24 +125,25 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64) -> f64 {
 pub struct SampleTable {
     harmonics: usize,
     m: usize,
-    /// [i * harmonics + h] = (cos n_h θ_i, sin n_h θ_i).
-    trig: Vec<(f64, f64)>,
+    /// [2(i * harmonics + h)], [2(i * harmonics + h) + 1] = cos n_h θ_i, sin n_h θ_i.
+    trig: Vec<f64>,
 }
 
 impl SampleTable {
     /// The table for `harmonics` odd harmonics (n = 1, 3, …).
     pub fn new(harmonics: usize) -> Self {
         let m = SAMPLES_PER_HARMONIC * (2 * harmonics.max(1) - 1) + 16;
-        let trig = (0..=m).flat_map(|i| (0..harmonics).map(move |h| (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos()).map(|(s, c)| (c, s))).collect();
+        let trig = (0..=m).flat_map(|i| (0..harmonics).map(move |h| (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos()).flat_map(|(s, c)| [c, s])).collect();
         SampleTable { harmonics, m, trig }
     }
 
-    /// The points where V changes sign in (0, π), ascending (`v` has this
-    /// table's harmonic count).
-    pub fn sign_changes(&self, v: &[C64]) -> Vec<f64> {
+    /// The points where V changes sign in (0, π), ascending, into `zeros`
+    /// (`v` has this table's harmonic count).
+    pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>) {
         let (m, hn) = (self.m, self.harmonics);
-        let at = |i: usize| -> f64 { self.trig[i * hn..(i + 1) * hn].iter().zip(v).map(|((c, s), x)| x.re * c + x.im * s).sum() };
-        let mut zeros = Vec::new();
+        let flat: Vec<f64> = v.iter().flat_map(|x| [x.re, x.im]).collect();
+        let at = |i: usize| -> f64 { rdot(&self.trig[2 * i * hn..2 * (i + 1) * hn], &flat) };
+        zeros.clear();
         let mut prev = at(0);
         for i in 1..=m {
             let th = PI * i as f64 / m as f64;
@@ -115,12 +151,21 @@ impl SampleTable {
             if i < m && cur == 0.0 {
                 zeros.push(th);
             } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
-                zeros.push(refine_zero(v, PI * (i - 1) as f64 / m as f64, th));
+                let lo = PI * (i - 1) as f64 / m as f64;
+                // Newton from the secant of the bracketing samples.
+                let start = lo + (th - lo) * prev / (prev - cur);
+                zeros.push(refine_zero(v, lo, th, start));
             }
             if cur != 0.0 {
                 prev = cur;
             }
         }
+    }
+
+    /// [`SampleTable::sign_changes_into`] into a new vector.
+    pub fn sign_changes(&self, v: &[C64]) -> Vec<f64> {
+        let mut zeros = Vec::new();
+        self.sign_changes_into(v, &mut zeros);
         zeros
     }
 }
@@ -161,12 +206,30 @@ fn accumulate(v: &[C64], w1: C64, weight: f64, force: &mut [C64], slope: &mut [C
 /// between the zeros of V (module header). `v` holds at most 32
 /// harmonics, `force.len()` ≤ `v.len()`.
 pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
-    coefficients_closed(v, &sign_changes(v), force, slope);
+    drag_coefficients_with(&SampleTable::new(v.len()), &mut ClosedFormScratch::default(), v, force, slope);
 }
 
-/// [`drag_coefficients`] bracketing the zeros on a prepared `table`.
-pub fn drag_coefficients_on(table: &SampleTable, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
-    coefficients_closed(v, &table.sign_changes(v), force, slope);
+/// Reusable buffers of the closed form (one per balance state, shared by
+/// its nodes).
+#[derive(Clone, Debug, Default)]
+pub struct ClosedFormScratch {
+    zeros: Vec<f64>,
+    u_even: Vec<C64>,
+    d_even: Vec<C64>,
+    inv: Vec<f64>,
+    pw: Vec<C64>,
+    e: Vec<C64>,
+    ends: Vec<f64>,
+    sigma: Vec<f64>,
+}
+
+/// [`drag_coefficients`] bracketing the zeros on a prepared `table`, with
+/// reusable buffers.
+pub fn drag_coefficients_with(table: &SampleTable, scratch: &mut ClosedFormScratch, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
+    let mut zeros = std::mem::take(&mut scratch.zeros);
+    table.sign_changes_into(v, &mut zeros);
+    coefficients_closed(v, &zeros, force, slope, scratch);
+    scratch.zeros = zeros;
 }
 
 /// The coefficients in closed form: with V = Σ_j u_j e^{ijθ} (j odd, |j| ≤
@@ -175,38 +238,54 @@ pub fn drag_coefficients_on(table: &SampleTable, v: &[C64], force: &mut [C64], s
 /// Σ_j u_j E_{j+k} between its ends, E_p(θ) = e^{ipθ}/(ip) (p is odd in
 /// both, never 0); summed by breakpoint: −σ_0 at 0, σ_{i−1} − σ_i at the
 /// i-th zero, σ_last at π.
-fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut [C64]) {
+fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut [C64], scratch: &mut ClosedFormScratch) {
     force.iter_mut().chain(slope.iter_mut()).for_each(|c| *c = C64::new(0.0, 0.0));
     if v.is_empty() {
         return;
     }
     let zero = C64::new(0.0, 0.0);
     let k = 2 * v.len() - 1;
-    let mut u = vec![zero; 2 * k + 1];
+    // u at the even indices k − n and k + n (n odd), u_even[i] = u[2i].
+    let u_even = &mut scratch.u_even;
+    u_even.clear();
+    u_even.resize(k + 1, zero);
     for (h, c) in v.iter().enumerate() {
         let n = 2 * h + 1;
-        u[k - n] = c * 0.5;
-        u[k + n] = c.conj() * 0.5;
+        u_even[(k - n) / 2] = c * 0.5;
+        u_even[(k + n) / 2] = c.conj() * 0.5;
     }
-    let mut d = vec![zero; 4 * k + 1];
-    for j in (0..=2 * k).step_by(2) {
-        for l in (0..=2 * k).step_by(2) {
-            d[j + l] += u[j] * u[l];
+    // d_even[i] = d[2i], d = u * u.
+    let d_even = &mut scratch.d_even;
+    d_even.clear();
+    d_even.resize(2 * k + 1, zero);
+    for (j, uj) in u_even.iter().enumerate() {
+        for (l, ul) in u_even.iter().enumerate() {
+            d_even[j + l] += uj * ul;
         }
     }
     // Powers e^{ipθ}, p in [−2K, 2K + 2(slope.len() − 1)] (and 3K for the force).
     let top = (3 * k).max(k + 2 * slope.len()) + 1;
     let bottom = 2 * k;
-    let inv: Vec<f64> = (0..=top.max(bottom)).map(|p| if p == 0 { 0.0 } else { 1.0 / p as f64 }).collect();
-    let mut pw = vec![zero; bottom + top + 1];
-    let mut e = vec![zero; (bottom + top) / 2];
-    let u_even: Vec<C64> = u.iter().step_by(2).copied().collect();
-    let d_even: Vec<C64> = d.iter().step_by(2).copied().collect();
-    let mut ends = vec![0.0];
+    let inv = &mut scratch.inv;
+    if inv.len() != top.max(bottom) + 1 {
+        inv.clear();
+        inv.extend((0..=top.max(bottom)).map(|p| if p == 0 { 0.0 } else { 1.0 / p as f64 }));
+    }
+    let pw = &mut scratch.pw;
+    pw.clear();
+    pw.resize(bottom + top + 1, zero);
+    let e = &mut scratch.e;
+    e.clear();
+    e.resize((bottom + top) / 2, zero);
+    let ends = &mut scratch.ends;
+    ends.clear();
+    ends.push(0.0);
     ends.extend_from_slice(zeros);
     ends.push(PI);
     let sign = |a: f64, b: f64| velocity(v, 0.5 * (a + b)).0.signum();
-    let sigma: Vec<f64> = ends.windows(2).map(|w| if w[1] > w[0] { sign(w[0], w[1]) } else { 0.0 }).collect();
+    let sigma = &mut scratch.sigma;
+    sigma.clear();
+    sigma.extend(ends.windows(2).map(|w| if w[1] > w[0] { sign(w[0], w[1]) } else { 0.0 }));
     let jump_at = |i: usize| (if i == 0 { 0.0 } else { sigma[i - 1] }) - sigma.get(i).copied().unwrap_or(0.0);
     // E_p(π) = −E_p(0) for odd p: the ends 0 and π act as one breakpoint at 0.
     let last = ends.len() - 1;
@@ -232,11 +311,11 @@ fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut 
         }
         // Force: p = m + n, m = 2i − 2K (d_even[i] = d[2i]), so bottom + p = 2(h + i) + 1.
         for (h, f) in force.iter_mut().enumerate() {
-            *f += d_even.iter().zip(&e[h..]).map(|(a, b)| a * b).sum::<C64>();
+            *f += cdot(d_even, &e[h..]);
         }
         // Slope: p = j + 2h, j = 2i − K (u_even[i] = u[2i]), so bottom + p = 2((K − 1)/2 + h + i) + 1.
         for (h, c) in slope.iter_mut().enumerate() {
-            *c += u_even.iter().zip(&e[(k - 1) / 2 + h..]).map(|(a, b)| a * b).sum::<C64>();
+            *c += cdot(u_even, &e[(k - 1) / 2 + h..]);
         }
     }
     let scale = 2.0 / PI;

@@ -324,19 +324,18 @@ impl Solver {
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        // K = 1 from the Lorentz solution, K − 2 from K = 1, K from K − 2
-        // (each start padded with zero loads at the new harmonics).
-        let padded = |b: &Balance, count: usize| {
-            let mut p = b.loads.clone();
-            p.resize(count, vec![C64::new(0.0, 0.0); b.loads[0].len()]);
-            Some(p)
-        };
+        // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
+        // loads at the new harmonics), K − 2 from K truncated (a close start:
+        // one Newton step, whose residual is checked as any other).
         let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
-        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(padded(&first, count - 1)));
-        let full = match &lower {
-            None => first.clone(),
-            Some(l) => BalanceProblem { harmonics: &operators, kappa }.solve(padded(l, count)),
+        let full = if count > 1 {
+            let mut p = first.loads.clone();
+            p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+            BalanceProblem { harmonics: &operators, kappa }.solve(Some(p))
+        } else {
+            first.clone()
         };
+        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(Some(full.loads[..count - 1].to_vec())));
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 

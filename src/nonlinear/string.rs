@@ -21,6 +21,7 @@
 //! Failure modes: an undamped string resonance at ω_n
 //! ([`TetherError::StringResonance`]).
 
+use super::harmonics::cdot;
 use crate::fluid::FluidSolution;
 use crate::platform::{DynamicSetup, TetherFlow};
 use crate::tether::{gauss_legendre, Deflection, StringResponse, TetherError, TetherGrid, GAUSS_ORDER};
@@ -274,7 +275,7 @@ impl SemiSeparableGreen {
     fn apply(&self, p: &[C64], out: &mut [C64]) {
         let zero = C64::new(0.0, 0.0);
         let panels = p.len() / GAUSS_ORDER;
-        let panel_sum = |src: &[C64], k: usize| -> C64 { src[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER].iter().zip(&p[k * GAUSS_ORDER..]).map(|(u, v)| u * v).sum() };
+        let panel_sum = |src: &[C64], k: usize| -> C64 { cdot(&src[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER], &p[k * GAUSS_ORDER..(k + 1) * GAUSS_ORDER]) };
         // above[k]: the panels above panel k.
         let mut above = vec![zero; panels];
         for k in (0..panels.saturating_sub(1)).rev() {
@@ -285,7 +286,7 @@ impl SemiSeparableGreen {
             let q0 = panel * GAUSS_ORDER;
             for (r, o) in panel_out.iter_mut().enumerate() {
                 let i = q0 + r;
-                let own: C64 = self.block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER].iter().zip(panel_p).map(|(b, v)| b * v).sum();
+                let own = cdot(&self.block[i * GAUSS_ORDER..(i + 1) * GAUSS_ORDER], panel_p);
                 *o += self.upper[i] * below + self.lower[i] * above[panel] + own;
             }
             below += panel_sum(&self.lower_source, panel);
