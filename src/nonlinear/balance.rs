@@ -9,9 +9,9 @@
 //! `δ(κ|V|V)_n = κ Σ_m (c_{n−m} δV_m + c_{n+m} conj δV_m)` with c_k the
 //! coefficients of 2|V| ([`super::harmonics`]); GMRES works on ℂ^N as ℝ^{2N}
 //! (inner product Re x^H y) with its matrix-free action. Inexact Newton
-//! (GMRES to 1e-3 of the residual, or to a tenth of the tolerance over the
-//! relative residual where that is smaller, so that a step from a close
-//! start converges at once; at most [`KRYLOV_MAX`] vectors) with a
+//! (GMRES to a tenth of the relative residual r, within 1e-3, but not
+//! below 0.1·[`TOLERANCE`]/r, so that a step from a close start converges
+//! at once; at most [`KRYLOV_MAX`] vectors) with a
 //! backtracking line search; converged when ‖R‖ ≤ [`TOLERANCE`]·‖κ(|V|V)‖
 //! (2-norms over all nodes and harmonics).
 //!
@@ -162,10 +162,9 @@ impl BalanceProblem<'_> {
     }
 
     /// J δP at the state `s` (J δP = δP − M_q δV at every node).
-    fn jacobian(&self, s: &State, dp: &[C64], out: &mut [C64]) {
+    fn jacobian(&self, s: &State, dp: &[C64], out: &mut [C64], dv: &mut [C64]) {
         let (hn, size) = (self.harmonics.len(), self.size());
-        let mut dv = vec![C64::new(0.0, 0.0); hn * size];
-        self.transfer_all(dp, &mut dv);
+        self.transfer_all(dp, dv);
         let dim = 2 * hn;
         let mut x = vec![0.0; dim];
         out.copy_from_slice(dp);
@@ -193,9 +192,10 @@ impl BalanceProblem<'_> {
         let (mut cs, mut sn): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
         let mut g = vec![beta];
         let mut used = 0;
+        let mut dv = vec![C64::new(0.0, 0.0); total];
         for k in 0..KRYLOV_MAX {
             let mut w = vec![C64::new(0.0, 0.0); total];
-            self.jacobian(s, &basis[k], &mut w);
+            self.jacobian(s, &basis[k], &mut w, &mut dv);
             // Modified Gram–Schmidt, repeated once where it cancelled (the
             // norm fell below 1/√2 of its value before: Daniel, Gragg,
             // Kaufman and Stewart's criterion).
@@ -264,9 +264,12 @@ impl BalanceProblem<'_> {
         let (mut iterations, mut krylov) = (0, 0);
         while rel(&s) > TOLERANCE && iterations < NEWTON_MAX {
             iterations += 1;
-            // GMRES to 1e-3 of the residual, or further when that is what
-            // the step needs to bring the residual below the tolerance.
-            let (dx, used) = self.newton_step(&s, (0.1 * TOLERANCE / rel(&s)).clamp(1e-12, 1e-3));
+            // GMRES to a tenth of the relative residual (the step's own
+            // quadratic error is of its square), within 1e-3, and no further
+            // than a tenth of the tolerance: then a close start converges in
+            // one step.
+            let r = rel(&s);
+            let (dx, used) = self.newton_step(&s, (0.1 * TOLERANCE / r).max(0.1 * r).clamp(1e-12, 1e-3));
             krylov += used;
             let mut alpha = 1.0;
             let mut accepted = None;

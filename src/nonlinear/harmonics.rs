@@ -92,25 +92,26 @@ fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
     (f, df)
 }
 
-/// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0) from `start`:
-/// Newton steps kept inside the shrinking bracket, bisection when one
-/// leaves it.
-fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64) -> f64 {
-    let f_lo = velocity(v, lo).0;
+/// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0, `lo_negative`
+/// the sign at lo) from `start`: Newton steps kept inside the shrinking
+/// bracket, bisection when one leaves it; done after a Newton step shorter
+/// than 1e-10 (quadratic convergence: the zero is then exact to round-off).
+fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64, lo_negative: bool) -> f64 {
     let mut x = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
     for _ in 0..60 {
         let (f, df) = velocity(v, x);
         if f == 0.0 {
             return x;
         }
-        if (f < 0.0) == (f_lo < 0.0) {
+        if (f < 0.0) == lo_negative {
             lo = x;
         } else {
             hi = x;
         }
         let step = x - f / df;
-        let next = if df != 0.0 && step > lo && step < hi { step } else { 0.5 * (lo + hi) };
-        if (next - x).abs() <= 1e-15 * (1.0 + x.abs()) || hi - lo <= 1e-15 {
+        let newton = df != 0.0 && step > lo && step < hi;
+        let next = if newton { step } else { 0.5 * (lo + hi) };
+        if (newton && (next - x).abs() <= 1e-10 * (1.0 + x.abs())) || hi - lo <= 1e-15 {
             return next;
         }
         x = next;
@@ -154,7 +155,7 @@ impl SampleTable {
                 let lo = PI * (i - 1) as f64 / m as f64;
                 // Newton from the secant of the bracketing samples.
                 let start = lo + (th - lo) * prev / (prev - cur);
-                zeros.push(refine_zero(v, lo, th, start));
+                zeros.push(refine_zero(v, lo, th, start, prev < 0.0));
             }
             if cur != 0.0 {
                 prev = cur;

@@ -240,7 +240,16 @@ impl PeriodBalance {
 
 /// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
 pub fn synthesize(c: &[C64], theta: f64) -> f64 {
-    c.iter().enumerate().map(|(h, v)| (v * C64::from_polar(1.0, -((2 * h + 1) as f64) * theta)).re).sum()
+    // e^{-inθ} by powers of e^{-iθ} (one sincos per call).
+    let w1 = C64::from_polar(1.0, -theta);
+    let w2 = w1 * w1;
+    let mut p = w1;
+    let mut sum = 0.0;
+    for v in c {
+        sum += (v * p).re;
+        p *= w2;
+    }
+    sum
 }
 
 /// max over one period of |Σ Re(c_n e^{-inθ})|: the largest of

@@ -91,13 +91,18 @@ fn node_split_bases(fractions: &[f64]) -> Vec<Vec<[f64; GAUSS_ORDER]>> {
 
 /// Weights g_q with Z_P(s) = Σ_q g_q P_q on `grid` (module header).
 pub fn green_row(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64]) {
+    green_row_with(grid, kernel, s, out, |q| kernel.at(s, grid.s[q]));
+}
+
+/// [`green_row`] with the kernel K(s, s_q) off the target's panel from `off`.
+fn green_row_with(grid: &TetherGrid, kernel: &GreenKernel, s: f64, out: &mut [C64], off: impl Fn(usize) -> C64) {
     let (x, w) = split_rule();
     for (p, &(start, level)) in grid.panels.iter().enumerate() {
         let len = grid.level_length[level];
         let q0 = p * GAUSS_ORDER;
         if s <= start || s >= start + len {
-            for ((o, &sq), &wq) in out[q0..q0 + GAUSS_ORDER].iter_mut().zip(&grid.s[q0..]).zip(&grid.weights[q0..]) {
-                *o = kernel.at(s, sq) * wq;
+            for (q, o) in out[q0..q0 + GAUSS_ORDER].iter_mut().enumerate() {
+                *o = off(q0 + q) * grid.weights[q0 + q];
             }
             continue;
         }
@@ -484,7 +489,15 @@ impl HarmonicOperator {
         let l = part.string.length();
         let u: C64 = part.flow[0].iter().zip(&part.flow[1]).enumerate().map(|(m, (a, b))| (a * amplitude + b * surge) * (crate::waves::gap_wavenumber(m, l) * s).cos()).sum();
         let mut row = vec![C64::new(0.0, 0.0); nodes];
-        green_row(grid, &part.kernel, s, &mut row);
+        match &self.green[j] {
+            // Off the target's panel K(s, s_q) from the tabulated sinh(a s_q), sinh(a(ℓ − s_q)).
+            TetherGreen::SemiSeparable(ss) => {
+                let k = &part.kernel;
+                let (below, above) = ((k.a * (l - s)).sinh() * k.scale, (k.a * s).sinh() * k.scale);
+                green_row_with(grid, k, s, &mut row, |q| if grid.s[q] < s { ss.lower[q] * below } else { ss.upper[q] * above });
+            }
+            TetherGreen::Dense(_) => green_row(grid, &part.kernel, s, &mut row),
+        }
         let zp: C64 = row.iter().zip(&p[j * nodes..(j + 1) * nodes]).map(|(g, v)| g * v).sum();
         let z = part.string.deflection_at(&defl, s) + zp;
         (u + C64::new(0.0, self.omega) * z, z)
