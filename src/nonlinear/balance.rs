@@ -19,7 +19,7 @@
 //! that finds no decrease: reported (`converged: false` with the residual
 //! of the best iterate), never NaN.
 
-use super::harmonics::{drag_coefficients_with, rdot, ClosedFormScratch, SampleTable};
+use super::harmonics::{drag_coefficients_with, ClosedFormScratch, SampleTable};
 use super::string::HarmonicOperator;
 use num_complex::Complex64 as C64;
 
@@ -54,10 +54,9 @@ pub struct Balance {
 struct State {
     velocity: Vec<C64>,
     residual: Vec<C64>,
-    /// Per node q, the real 2H × 2H matrix of δ(κ(|V|V) − b V)_n with
-    /// respect to (Re δV_m, Im δV_m), row-major at `[q * (2H)² ..]`: rows
-    /// (Re, Im) of n = 1, 3, …, columns (Re, Im) of m.
-    slopes: Vec<f64>,
+    /// Per node q, κ c_k of 2|V| for k = −2(H − 1), …, 0, …, 2(2H − 1) (even k,
+    /// c_{−k} = conj c_k) at `[q * (3H − 1) + (k/2 + H − 1)]`, H harmonics.
+    slopes: Vec<C64>,
     norm: f64,
     force_norm: f64,
 }
@@ -118,8 +117,8 @@ impl BalanceProblem<'_> {
             }
         }
         let mut residual = vec![C64::new(0.0, 0.0); hn * size];
-        let dim = 2 * hn;
-        let mut slopes = vec![0.0; size * dim * dim];
+        let width = 3 * hn - 1;
+        let mut slopes = Vec::with_capacity(size * width);
         let (mut v, mut force, mut force_sq) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); hn], 0.0);
         let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
         let half = size / 2;
@@ -137,48 +136,35 @@ impl BalanceProblem<'_> {
                 let b = self.harmonics[h].tethers[tether].reference_drag;
                 residual[h * size + q] = p[h * size + q] - (f - v[h] * b);
             }
-            // δF_n = Σ_m c_{n−m} δV_m + c_{n+m} conj δV_m (c_{−k} = conj c_k):
-            // with A = c_{n−m}, B = c_{n+m}, the real and imaginary parts of δV_m
-            // enter through A + B and i(A − B).
-            let coef = |k: isize| if k >= 0 { slope[(k / 2) as usize] } else { slope[(-k / 2) as usize].conj() };
-            let m_q = &mut slopes[q * dim * dim..(q + 1) * dim * dim];
-            for h in 0..hn {
-                let n = (2 * h + 1) as isize;
-                let b = self.harmonics[h].tethers[tether].reference_drag;
-                for mh in 0..hn {
-                    let m = (2 * mh + 1) as isize;
-                    let (a, c) = (coef(n - m) * self.kappa, coef(n + m) * self.kappa);
-                    let (plus, minus) = (a + c, a - c);
-                    let diag = if mh == h { b } else { 0.0 };
-                    m_q[2 * h * dim + 2 * mh] = plus.re - diag;
-                    m_q[2 * h * dim + 2 * mh + 1] = -minus.im;
-                    m_q[(2 * h + 1) * dim + 2 * mh] = plus.im;
-                    m_q[(2 * h + 1) * dim + 2 * mh + 1] = minus.re - diag;
-                }
-            }
+            slopes.extend(slope[1..hn].iter().rev().map(|c| c.conj() * self.kappa));
+            slopes.extend(slope.iter().map(|c| c * self.kappa));
         }
         let norm = norm(&residual);
         State { velocity, residual, slopes, norm, force_norm: force_sq.sqrt() }
     }
 
-    /// J δP at the state `s` (J δP = δP − M_q δV at every node).
+    /// J δP at the state `s`: `δP_n − (κ Σ_m (c_{n−m} δV_m + c_{n+m} conj δV_m) − b_n δV_n)`
+    /// at every node, δV = ∂V/∂P δP.
     fn jacobian(&self, s: &State, dp: &[C64], out: &mut [C64], dv: &mut [C64]) {
         let (hn, size) = (self.harmonics.len(), self.size());
         self.transfer_all(dp, dv);
-        let dim = 2 * hn;
-        let mut x = vec![0.0; dim];
+        let width = 3 * hn - 1;
+        let half = size / 2;
+        let mut x = vec![C64::new(0.0, 0.0); hn];
         out.copy_from_slice(dp);
         for q in 0..size {
-            for h in 0..hn {
-                let v = dv[h * size + q];
-                x[2 * h] = v.re;
-                x[2 * h + 1] = v.im;
+            for (h, xh) in x.iter_mut().enumerate() {
+                *xh = dv[h * size + q];
             }
-            let m_q = &s.slopes[q * dim * dim..(q + 1) * dim * dim];
+            // c at index (k/2 + H − 1): c_{n−m} at h − m_h + H − 1, c_{n+m} at h + m_h + H.
+            let c = &s.slopes[q * width..(q + 1) * width];
             for h in 0..hn {
-                let re = rdot(&m_q[2 * h * dim..(2 * h + 1) * dim], &x);
-                let im = rdot(&m_q[(2 * h + 1) * dim..(2 * h + 2) * dim], &x);
-                out[h * size + q] -= C64::new(re, im);
+                let mut df = C64::new(0.0, 0.0);
+                for (mh, xm) in x.iter().enumerate() {
+                    df += c[h + hn - 1 - mh] * xm + c[h + mh + hn] * xm.conj();
+                }
+                let b = self.harmonics[h].tethers[q / half].reference_drag;
+                out[h * size + q] -= df - x[h] * b;
             }
         }
     }

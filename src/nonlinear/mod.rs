@@ -59,6 +59,10 @@ pub const DEFAULT_HARMONICS: usize = 15;
 const PANELS_AT_LEAST: usize = 16;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
+/// Sampled local maxima within this fraction of the largest sample are
+/// refined for the peak (the refinement moves a sample by at most
+/// (π/720)² of the curvature: 2e-5 relative for the 15th harmonic).
+const PEAK_CANDIDATES: f64 = 1e-3;
 
 /// Checks the highest harmonic K: odd, 1..=[`MAX_HARMONICS`].
 pub fn check_harmonics(k: usize) -> Result<(), ParamError> {
@@ -252,24 +256,34 @@ pub fn synthesize(c: &[C64], theta: f64) -> f64 {
     sum
 }
 
-/// max over one period of |Σ Re(c_n e^{-inθ})|: the largest of
-/// [`PEAK_SAMPLES`] samples, refined by golden-section search between its
-/// neighbours.
+/// max over one period of |Σ Re(c_n e^{-inθ})|: every local maximum of
+/// [`PEAK_SAMPLES`] samples within [`PEAK_CANDIDATES`] of the largest,
+/// refined by golden-section search between its neighbours, and the largest
+/// of those (refining the largest sample alone would pick between two
+/// nearly equal maxima by the last bits of the samples).
 fn peak(c: &[C64]) -> f64 {
     let step = 2.0 * PI / PEAK_SAMPLES as f64;
     let f = |th: f64| synthesize(c, th).abs();
-    let best = (0..PEAK_SAMPLES).map(|i| i as f64 * step).fold(0.0, |b: f64, th| if f(th) > f(b) { th } else { b });
-    let (mut lo, mut hi) = (best - step, best + step);
+    let samples: Vec<f64> = (0..PEAK_SAMPLES).map(|i| f(i as f64 * step)).collect();
+    let largest = samples.iter().copied().fold(0.0, f64::max);
     let r = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-        if f(x1) < f(x2) {
-            lo = x1;
-        } else {
-            hi = x2;
+    let refine = |best: f64| {
+        let (mut lo, mut hi) = (best - step, best + step);
+        for _ in 0..60 {
+            let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+            if f(x1) < f(x2) {
+                lo = x1;
+            } else {
+                hi = x2;
+            }
         }
-    }
-    f(0.5 * (lo + hi)).max(f(best))
+        f(0.5 * (lo + hi))
+    };
+    let n = PEAK_SAMPLES;
+    (0..n)
+        .filter(|&i| samples[i] >= (1.0 - PEAK_CANDIDATES) * largest && samples[i] >= samples[(i + n - 1) % n] && samples[i] >= samples[(i + 1) % n])
+        .map(|i| refine(i as f64 * step))
+        .fold(largest, f64::max)
 }
 
 /// max over one period of κ V(t)² (the drag force's magnitude).
