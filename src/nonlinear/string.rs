@@ -169,8 +169,8 @@ pub fn green_matrix(grid: &TetherGrid, kernel: &GreenKernel) -> DMatrix<C64> {
 
 /// The own-panel rule of one panel level in the sinh form, by the addition
 /// theorem: on a panel [s_0, s_0 + h] the split-panel points t = s_0 + hφ
-/// below a target node r (side 0) need sinh(a t) = sinh(a s_0) cosh(a hφ)
-/// + cosh(a s_0) sinh(a hφ), those above it (side 1) sinh(a(ℓ − t)) with
+/// below a target node r (side 0) need sinh(a t) = sinh(a s_0) cosh(a hφ) +
+/// cosh(a s_0) sinh(a hφ), those above it (side 1) sinh(a(ℓ − t)) with
 /// ℓ − t = e + h(1 − φ), e = ℓ − s_0 − h; so the panel's 8 × 8 block is
 /// `upper_r (sinh(a s_0) C0 + cosh(a s_0) S0) + lower_r (sinh(a e) C1 +
 /// cosh(a e) S1)` with the level's C, S (the rule's weights times the
@@ -310,12 +310,12 @@ impl SemiSeparableGreen {
         }
         let mut out = vec![zero; nodes];
         let mut below = zero;
-        for panel in 0..panels {
+        for (panel, above_panel) in above.iter().enumerate() {
             let q0 = panel * GAUSS_ORDER;
             for r in 0..GAUSS_ORDER {
                 let q = q0 + r;
                 let own: C64 = (0..GAUSS_ORDER).map(|k| self.block[(q0 + k) * GAUSS_ORDER + r] * w[q0 + k]).sum();
-                out[q] = self.upper_source[q] * below + self.lower_source[q] * above[panel] + own;
+                out[q] = self.upper_source[q] * below + self.lower_source[q] * above_panel + own;
             }
             below += panel_sum(&self.lower, panel);
         }
