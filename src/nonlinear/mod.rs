@@ -324,21 +324,18 @@ impl Solver {
             let omega = (2 * h + 1) as f64 * fluids[0].omega;
             fluids.push(self.harmonic_fluid(geometry, omega, modes));
         }
-        let mut grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
-        let longest = C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap());
-        if !grid.resolves(longest) {
-            grid = grid.refined(longest);
-        }
+        // The panel length, then every harmonic's string wavenumber and its
+        // end layers, in one refinement of the curve's grid.
+        let grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        let mut wavenumbers = vec![C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap())];
         for (h, f) in fluids.iter().enumerate() {
             for r in lorentz.rd {
                 let Ok(s) = crate::tether::StringResponse::new(&setup.tether, f.omega, r / (2 * h + 1) as f64, 0) else { return Ok(None) };
-                for a in [s.a, C64::new(0.0, 0.5 * s.a.norm())] {
-                    if !grid.resolves(a) {
-                        grid = grid.refined(a);
-                    }
-                }
+                wavenumbers.extend([s.a, C64::new(0.0, 0.5 * s.a.norm())]);
             }
         }
+        wavenumbers.retain(|&a| !grid.resolves(a));
+        let grid = if wavenumbers.is_empty() { grid } else { grid.refined_for(&wavenumbers) };
         let mut operators = Vec::with_capacity(count);
         for (h, f) in fluids.iter().enumerate() {
             match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid) {

@@ -413,6 +413,12 @@ impl TetherGrid {
     /// of wavenumber `a` ([`TetherGrid::resolves`]), at most
     /// [`MAX_TABLE_ENTRIES`] node × mode entries.
     pub fn refined(&self, a: num_complex::Complex64) -> TetherGrid {
+        self.refined_for(&[a])
+    }
+
+    /// [`TetherGrid::refined`] for several wavenumbers at once (a panel is
+    /// bisected while it fails any of them; one build of the grid).
+    pub fn refined_for(&self, wavenumbers: &[num_complex::Complex64]) -> TetherGrid {
         let mut level_length = self.level_length.clone();
         let mut panels = Vec::new();
         let budget = panel_budget(self.modes).max(self.panels.len());
@@ -420,7 +426,7 @@ impl TetherGrid {
         while let Some((start, lev)) = stack.pop() {
             let len = level_length[lev];
             let dist = start.min(self.length - start - len).max(0.0);
-            if len > Self::layer_allowed(a, dist) && lev < 60 && panels.len() + stack.len() + 2 <= budget {
+            if wavenumbers.iter().any(|&a| len > Self::layer_allowed(a, dist)) && lev < 60 && panels.len() + stack.len() + 2 <= budget {
                 if level_length.len() <= lev + 1 {
                     level_length.push(level_length[lev] * 0.5);
                 }
