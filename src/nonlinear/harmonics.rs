@@ -29,6 +29,9 @@
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
+/// Most harmonics of V ([`crate::nonlinear::MAX_HARMONICS`] = 63: 32 odd ones).
+pub const MAX_VELOCITY_HARMONICS: usize = 32;
+
 /// Samples per harmonic of the zero bracketing (see the module header).
 pub const SAMPLES_PER_HARMONIC: usize = 4;
 
@@ -142,8 +145,13 @@ impl SampleTable {
     /// (`v` has this table's harmonic count).
     pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>) {
         let (m, hn) = (self.m, self.harmonics);
-        let flat: Vec<f64> = v.iter().flat_map(|x| [x.re, x.im]).collect();
-        let at = |i: usize| -> f64 { rdot(&self.trig[2 * i * hn..2 * (i + 1) * hn], &flat) };
+        let mut flat = [0.0; 2 * MAX_VELOCITY_HARMONICS];
+        for (f, x) in flat.chunks_exact_mut(2).zip(v) {
+            f[0] = x.re;
+            f[1] = x.im;
+        }
+        let flat = &flat[..2 * hn.min(MAX_VELOCITY_HARMONICS)];
+        let at = |i: usize| -> f64 { rdot(&self.trig[2 * i * hn..2 * (i + 1) * hn], flat) };
         zeros.clear();
         let mut prev = at(0);
         for i in 1..=m {
@@ -256,13 +264,16 @@ fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut 
         u_even[(k + n) / 2] = c.conj() * 0.5;
     }
     // d_even[i] = d[2i], d = u * u.
+    // (symmetric in j, l: the pairs j < l twice, then the squares).
     let d_even = &mut scratch.d_even;
     d_even.clear();
     d_even.resize(2 * k + 1, zero);
     for (j, uj) in u_even.iter().enumerate() {
-        for (l, ul) in u_even.iter().enumerate() {
-            d_even[j + l] += uj * ul;
+        let twice = uj * 2.0;
+        for (l, ul) in u_even.iter().enumerate().skip(j + 1) {
+            d_even[j + l] += twice * ul;
         }
+        d_even[2 * j] += uj * uj;
     }
     // Powers e^{ipθ}, p in [−2K, 2K + 2(slope.len() − 1)] (and 3K for the force).
     let top = (3 * k).max(k + 2 * slope.len()) + 1;
