@@ -10,7 +10,7 @@
 //! coefficients of 2|V| ([`super::harmonics`]); GMRES works on ℂ^N as ℝ^{2N}
 //! (inner product Re x^H y) with its matrix-free action. Inexact Newton
 //! (GMRES to a tenth of the relative residual r, within 1e-3, but not
-//! below 0.1·[`TOLERANCE`]/r, so that a step from a close start converges
+//! below 0.01·[`TOLERANCE`]/r, so that a step from a close start converges
 //! at once; at most [`KRYLOV_MAX`] vectors) with a
 //! backtracking line search; converged when ‖R‖ ≤ [`TOLERANCE`]·‖κ(|V|V)‖
 //! (2-norms over all nodes and harmonics).
@@ -252,10 +252,10 @@ impl BalanceProblem<'_> {
             iterations += 1;
             // GMRES to a tenth of the relative residual (the step's own
             // quadratic error is of its square), within 1e-3, and no further
-            // than a tenth of the tolerance: then a close start converges in
-            // one step.
+            // than a hundredth of the tolerance: then a close start converges
+            // in one step, well inside the tolerance.
             let r = rel(&s);
-            let (dx, used) = self.newton_step(&s, (0.1 * TOLERANCE / r).max(0.1 * r).clamp(1e-12, 1e-3));
+            let (dx, used) = self.newton_step(&s, (0.01 * TOLERANCE / r).max(0.1 * r).clamp(1e-12, 1e-3));
             krylov += used;
             let mut alpha = 1.0;
             let mut accepted = None;
