@@ -64,22 +64,6 @@ pub fn cdot(a: &[C64], b: &[C64]) -> C64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-/// Σ a_i b_i over two real slices (the shorter's length), in four partial sums.
-#[inline]
-pub fn rdot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
 /// V(θ) and V'(θ) for harmonics `v` (n = 1, 3, …).
 fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
     let (mut f, mut df) = (0.0, 0.0);
@@ -127,36 +111,47 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64, lo_negative: boo
 /// shared by every node).
 #[derive(Clone, Debug)]
 pub struct SampleTable {
-    harmonics: usize,
     m: usize,
-    /// [2(i * harmonics + h)], [2(i * harmonics + h) + 1] = cos n_h θ_i, sin n_h θ_i.
+    /// Component-major: [(2h) * (m + 1) + i] = cos n_h θ_i, [(2h + 1) * (m + 1) + i]
+    /// = sin n_h θ_i (V at all samples is a sum of scaled rows: the loop
+    /// over the samples vectorises).
     trig: Vec<f64>,
 }
+
+/// Most samples of a [`SampleTable`] (K = 63).
+const MAX_SAMPLES: usize = SAMPLES_PER_HARMONIC * (2 * MAX_VELOCITY_HARMONICS - 1) + 17;
 
 impl SampleTable {
     /// The table for `harmonics` odd harmonics (n = 1, 3, …).
     pub fn new(harmonics: usize) -> Self {
         let m = SAMPLES_PER_HARMONIC * (2 * harmonics.max(1) - 1) + 16;
-        let trig = (0..=m).flat_map(|i| (0..harmonics).map(move |h| (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos()).flat_map(|(s, c)| [c, s])).collect();
-        SampleTable { harmonics, m, trig }
+        let mut trig = vec![0.0; 2 * harmonics * (m + 1)];
+        for h in 0..harmonics {
+            for i in 0..=m {
+                let (s, c) = (((2 * h + 1) as f64) * PI * i as f64 / m as f64).sin_cos();
+                trig[2 * h * (m + 1) + i] = c;
+                trig[(2 * h + 1) * (m + 1) + i] = s;
+            }
+        }
+        SampleTable { m, trig }
     }
 
     /// The points where V changes sign in (0, π), ascending, into `zeros`
     /// (`v` has this table's harmonic count).
     pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>) {
-        let (m, hn) = (self.m, self.harmonics);
-        let mut flat = [0.0; 2 * MAX_VELOCITY_HARMONICS];
-        for (f, x) in flat.chunks_exact_mut(2).zip(v) {
-            f[0] = x.re;
-            f[1] = x.im;
+        let m = self.m;
+        let mut samples = [0.0; MAX_SAMPLES];
+        let values = &mut samples[..m + 1];
+        for (row, x) in self.trig.chunks_exact(2 * (m + 1)).zip(v) {
+            let (cos, sin) = row.split_at(m + 1);
+            for ((o, c), s) in values.iter_mut().zip(cos).zip(sin) {
+                *o += x.re * c + x.im * s;
+            }
         }
-        let flat = &flat[..2 * hn.min(MAX_VELOCITY_HARMONICS)];
-        let at = |i: usize| -> f64 { rdot(&self.trig[2 * i * hn..2 * (i + 1) * hn], flat) };
         zeros.clear();
-        let mut prev = at(0);
-        for i in 1..=m {
+        let mut prev = values[0];
+        for (i, &cur) in values.iter().enumerate().skip(1) {
             let th = PI * i as f64 / m as f64;
-            let cur = at(i);
             if i < m && cur == 0.0 {
                 zeros.push(th);
             } else if (prev < 0.0 && cur > 0.0) || (prev > 0.0 && cur < 0.0) {
