@@ -278,9 +278,11 @@ fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut 
         inv.clear();
         inv.extend((0..=top.max(bottom)).map(|p| if p == 0 { 0.0 } else { 1.0 / p as f64 }));
     }
+    // Odd powers only (the exponents p of E_p are odd): pw[j] = e^{i(2j+1)θ}.
+    let odd_powers = top.max(bottom).div_ceil(2) + 1;
     let pw = &mut scratch.pw;
     pw.clear();
-    pw.resize(bottom + top + 1, zero);
+    pw.resize(odd_powers, zero);
     let e = &mut scratch.e;
     e.clear();
     e.resize((bottom + top) / 2, zero);
@@ -302,19 +304,17 @@ fn coefficients_closed(v: &[C64], zeros: &[f64], force: &mut [C64], slope: &mut 
             continue;
         }
         let w = C64::from_polar(1.0, t);
-        pw[bottom] = C64::new(1.0, 0.0);
-        for p in 1..=top {
-            pw[bottom + p] = pw[bottom + p - 1] * w;
-        }
-        for p in 1..=bottom {
-            pw[bottom - p] = pw[bottom + p].conj();
+        let w2 = w * w;
+        pw[0] = w;
+        for j in 1..odd_powers {
+            pw[j] = pw[j - 1] * w2;
         }
         // jump · E_p = −i jump e^{ipθ}/p for the odd p only (index bottom + p
-        // odd): e[t] at bottom + p = 2t + 1.
+        // odd): e[t] at bottom + p = 2t + 1; e^{ipθ} = conj e^{i|p|θ} for p < 0.
         for (t, z) in e.iter_mut().enumerate() {
             let idx = 2 * t + 1;
-            let r = jump * if idx >= bottom { inv[idx - bottom] } else { -inv[bottom - idx] };
-            *z = C64::new(pw[idx].im * r, -pw[idx].re * r);
+            let (power, r) = if idx >= bottom { (pw[(idx - bottom) / 2], jump * inv[idx - bottom]) } else { (pw[(bottom - idx) / 2].conj(), -jump * inv[bottom - idx]) };
+            *z = C64::new(power.im * r, -power.re * r);
         }
         // Force: p = m + n, m = 2i − 2K (d_even[i] = d[2i]), so bottom + p = 2(h + i) + 1.
         for (h, f) in force.iter_mut().enumerate() {
