@@ -59,6 +59,10 @@ pub const DEFAULT_HARMONICS: usize = 15;
 const PANELS_AT_LEAST: usize = 16;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
+/// Sampled local maxima within this fraction of the largest sample are
+/// refined for the peak (the refinement moves a sample by at most
+/// (π/720)² of the curvature: 2e-5 relative for the 15th harmonic).
+const PEAK_CANDIDATES: f64 = 1e-3;
 
 /// Checks the highest harmonic K: odd, 1..=[`MAX_HARMONICS`].
 pub fn check_harmonics(k: usize) -> Result<(), ParamError> {
@@ -240,27 +244,46 @@ impl PeriodBalance {
 
 /// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
 pub fn synthesize(c: &[C64], theta: f64) -> f64 {
-    c.iter().enumerate().map(|(h, v)| (v * C64::from_polar(1.0, -((2 * h + 1) as f64) * theta)).re).sum()
+    // e^{-inθ} by powers of e^{-iθ} (one sincos per call).
+    let w1 = C64::from_polar(1.0, -theta);
+    let w2 = w1 * w1;
+    let mut p = w1;
+    let mut sum = 0.0;
+    for v in c {
+        sum += (v * p).re;
+        p *= w2;
+    }
+    sum
 }
 
-/// max over one period of |Σ Re(c_n e^{-inθ})|: the largest of
-/// [`PEAK_SAMPLES`] samples, refined by golden-section search between its
-/// neighbours.
+/// max over one period of |Σ Re(c_n e^{-inθ})|: every local maximum of
+/// [`PEAK_SAMPLES`] samples within [`PEAK_CANDIDATES`] of the largest,
+/// refined by golden-section search between its neighbours, and the largest
+/// of those (refining the largest sample alone would pick between two
+/// nearly equal maxima by the last bits of the samples).
 fn peak(c: &[C64]) -> f64 {
     let step = 2.0 * PI / PEAK_SAMPLES as f64;
     let f = |th: f64| synthesize(c, th).abs();
-    let best = (0..PEAK_SAMPLES).map(|i| i as f64 * step).fold(0.0, |b: f64, th| if f(th) > f(b) { th } else { b });
-    let (mut lo, mut hi) = (best - step, best + step);
+    let samples: Vec<f64> = (0..PEAK_SAMPLES).map(|i| f(i as f64 * step)).collect();
+    let largest = samples.iter().copied().fold(0.0, f64::max);
     let r = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-        if f(x1) < f(x2) {
-            lo = x1;
-        } else {
-            hi = x2;
+    let refine = |best: f64| {
+        let (mut lo, mut hi) = (best - step, best + step);
+        for _ in 0..60 {
+            let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+            if f(x1) < f(x2) {
+                lo = x1;
+            } else {
+                hi = x2;
+            }
         }
-    }
-    f(0.5 * (lo + hi)).max(f(best))
+        f(0.5 * (lo + hi))
+    };
+    let n = PEAK_SAMPLES;
+    (0..n)
+        .filter(|&i| samples[i] >= (1.0 - PEAK_CANDIDATES) * largest && samples[i] >= samples[(i + n - 1) % n] && samples[i] >= samples[(i + 1) % n])
+        .map(|i| refine(i as f64 * step))
+        .fold(largest, f64::max)
 }
 
 /// max over one period of κ V(t)² (the drag force's magnitude).
@@ -301,21 +324,18 @@ impl Solver {
             let omega = (2 * h + 1) as f64 * fluids[0].omega;
             fluids.push(self.harmonic_fluid(geometry, omega, modes));
         }
-        let mut grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
-        let longest = C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap());
-        if !grid.resolves(longest) {
-            grid = grid.refined(longest);
-        }
+        // The panel length, then every harmonic's string wavenumber and its
+        // end layers, in one refinement of the curve's grid.
+        let grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        let mut wavenumbers = vec![C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap())];
         for (h, f) in fluids.iter().enumerate() {
             for r in lorentz.rd {
                 let Ok(s) = crate::tether::StringResponse::new(&setup.tether, f.omega, r / (2 * h + 1) as f64, 0) else { return Ok(None) };
-                for a in [s.a, C64::new(0.0, 0.5 * s.a.norm())] {
-                    if !grid.resolves(a) {
-                        grid = grid.refined(a);
-                    }
-                }
+                wavenumbers.extend([s.a, C64::new(0.0, 0.5 * s.a.norm())]);
             }
         }
+        wavenumbers.retain(|&a| !grid.resolves(a));
+        let grid = if wavenumbers.is_empty() { grid } else { grid.refined_for(&wavenumbers) };
         let mut operators = Vec::with_capacity(count);
         for (h, f) in fluids.iter().enumerate() {
             match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid) {
@@ -324,19 +344,18 @@ impl Solver {
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        // K = 1 from the Lorentz solution, K − 2 from K = 1, K from K − 2
-        // (each start padded with zero loads at the new harmonics).
-        let padded = |b: &Balance, count: usize| {
-            let mut p = b.loads.clone();
-            p.resize(count, vec![C64::new(0.0, 0.0); b.loads[0].len()]);
-            Some(p)
-        };
+        // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
+        // loads at the new harmonics), K − 2 from K truncated (a close start:
+        // one Newton step, whose residual is checked as any other).
         let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
-        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(padded(&first, count - 1)));
-        let full = match &lower {
-            None => first.clone(),
-            Some(l) => BalanceProblem { harmonics: &operators, kappa }.solve(padded(l, count)),
+        let full = if count > 1 {
+            let mut p = first.loads.clone();
+            p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+            BalanceProblem { harmonics: &operators, kappa }.solve(Some(p))
+        } else {
+            first.clone()
         };
+        let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(Some(full.loads[..count - 1].to_vec())));
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 
