@@ -37,9 +37,9 @@ pub use crate::fixed_point::Stages;
 use crate::fluid::FluidSolution;
 mod coupled;
 pub use coupled::{coupled_at, surge_without_drag, tether_profile, Coupled, DynamicSetup, TetherFlow};
-use crate::tether::prepared::{FastString, LOW_MODES, TAIL_RATIO};
+use crate::tether::prepared::{relative_velocity_of, FastString, TetherState, LOW_MODES, TAIL_RATIO};
 pub use crate::tether::tables::PreparedTethers;
-use crate::tether::{StringResponse, TetherError, TetherGrid};
+use crate::tether::{LorentzSums, StringResponse, TetherError, TetherGrid};
 use num_complex::Complex64 as C64;
 
 pub use crate::fixed_point::{MAX_ITERATIONS, RAY_EVALUATIONS, STALL_TOLERANCE as RD_STALL_TOLERANCE, TOLERANCE as RD_TOLERANCE};
@@ -179,13 +179,12 @@ fn prepared_map(fluid: &FluidSolution, setup: &DynamicSetup, tables: &PreparedTe
     }
     let lhs = setup.surge_operator(fluid) - load_rad[0] - load_rad[1];
     let surge = (fluid.excitation * rho * a + (load_sc[0] + load_sc[1]) * a) / lhs;
-    let cd = setup.dynamics.cd;
-    let mut next = [0.0; 2];
-    for j in 0..2 {
-        let [sc, rad] = &tables.flows[j];
-        let (es, er) = &ends[j];
-        next[j] = strings[j].lorentz_rd(cd, grid, sc, es, a, rad, er, surge, surge);
-    }
+    // Both tethers' V in one pass over the mode rows, each summed into its
+    // Lorentz integrals.
+    let state = |j: usize| TetherState { string: &strings[j], sc: &tables.flows[j][0], ends_sc: &ends[j].0, rad: &tables.flows[j][1], ends_rad: &ends[j].1 };
+    let mut sums = [LorentzSums::default(), LorentzSums::default()];
+    relative_velocity_of([state(0), state(1)], grid, a, surge, surge, |j, q, v| sums[j].add(grid.weights[q], v));
+    let next = [0, 1].map(|j| sums[j].rd(setup.dynamics.cd, omega));
     let loads = [load_sc[0] * a + load_rad[0] * surge, load_sc[1] * a + load_rad[1] * surge];
     Ok(Some((next, Eval { surge, loads })))
 }

@@ -15,7 +15,7 @@
 use super::frequencies::{SeaPoint, SeaTables};
 use crate::platform::{coupled_at, DynamicSetup, TetherFlow};
 use crate::platform::PreparedTethers;
-use crate::tether::prepared::{FastString, LOW_MODES, TAIL_RATIO};
+use crate::tether::prepared::{relative_velocity_of, FastString, TetherState, LOW_MODES, TAIL_RATIO};
 use crate::tether::{StringResponse, TetherError, TetherGrid};
 use num_complex::Complex64 as C64;
 use std::sync::Arc;
@@ -77,10 +77,8 @@ pub fn respond_node(point: &SeaPoint, setup: &DynamicSetup, source: &SeaTables, 
         }
     };
     if let Some(f) = f {
-        for j in 0..2 {
-            let [sc, rad] = &tables.flows[j];
-            strings[j].relative_velocity_nodes(grid, sc, &ends[j].0, one, rad, &ends[j].1, surge, surge, |q, v| f(j, q, v));
-        }
+        let state = |j: usize| TetherState { string: &strings[j], sc: &tables.flows[j][0], ends_sc: &ends[j].0, rad: &tables.flows[j][1], ends_rad: &ends[j].1 };
+        relative_velocity_of([state(0), state(1)], grid, one, surge, surge, f);
     }
     Ok(surge)
 }

@@ -282,9 +282,8 @@ impl StringResponse {
         let nm = u.len().min(grid.modes);
         let n = grid.len();
         let iw = C64::new(0.0, self.omega);
-        // Σ_m (u_m + iσα_m) cos λ_m s at all nodes, mode by mode over the
-        // mode-major table (the loop over nodes vectorises; per node the
-        // modes are summed in ascending order as before).
+        // Σ_m (u_m + iσα_m) cos λ_m s at all nodes, over the mode-major
+        // table ([`TetherGrid::add_mode_sums`]; the loop over nodes vectorises).
         let mut stack_re = [0.0f64; 256];
         let mut stack_im = [0.0f64; 256];
         let mut heap_re = Vec::new();
@@ -296,15 +295,8 @@ impl StringResponse {
             heap_im.resize(n, 0.0);
             (&mut heap_re, &mut heap_im)
         };
-        let mut rows = grid.mode_rows();
-        for (um, am) in u.iter().zip(&defl.alpha).take(nm) {
-            let vm = um + iw * am;
-            let row = rows.next_row();
-            for ((r, i), c) in vre.iter_mut().zip(vim.iter_mut()).zip(row) {
-                *r += vm.re * c;
-                *i += vm.im * c;
-            }
-        }
+        let nm = nm.min(u.len()).min(defl.alpha.len());
+        grid.add_mode_sums(&mut [(&mut *vre, &mut *vim)], 0, [nm], |_, m| u[m] + iw * defl.alpha[m]);
         let inv_d = 1.0 / self.denom;
         let top = iw * (defl.top - defl.zp_top) * inv_d;
         let bottom = iw * defl.zp_bottom * inv_d;

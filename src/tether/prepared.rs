@@ -8,7 +8,9 @@
 //! with the mode sums `E_p(s) = Σ_{m ≥ L} u_m cos(λ_m s)/λ_m^{2p+2}` tabulated
 //! once per (period, tether) at the quadrature nodes, with the flow itself
 //! U(s) and the end values. A drag iteration then costs
-//! nodes × (L + TAIL_TERMS), independent of the number of gap modes.
+//! nodes × (L + TAIL_TERMS), independent of the number of gap modes; the
+//! platform's two tethers share one pass over the L mode rows
+//! ([`relative_velocity_of`]).
 //!
 //! Validity: the expansion is used only while `|a²| / λ_L² ≤` [`TAIL_RATIO`]
 //! (truncation ≤ ratio^TAIL_TERMS = 1e-16 relative); otherwise
@@ -52,15 +54,6 @@ pub struct PreparedFlow {
     pub first_tail_lambda2: f64,
 }
 
-/// `acc[q] += c * row[q]` for re/im arrays (a loop that vectorises).
-#[inline]
-fn axpy(re: &mut [f64], im: &mut [f64], c: C64, row: &[f64]) {
-    for ((r, i), x) in re.iter_mut().zip(im.iter_mut()).zip(row) {
-        *r += c.re * x;
-        *i += c.im * x;
-    }
-}
-
 impl PreparedFlow {
     /// Tabulates `u` (all its modes, at most `grid.modes`) on `grid`, the
     /// first [`LOW_MODES`] exact.
@@ -89,19 +82,13 @@ impl PreparedFlow {
         // tail's size Σ|u_m|/λ_m² (the end values keep every term).
         let lam_l2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { 1.0 };
         let scale: f64 = (low_n..nm).map(|m| u[m].norm() / waves::gap_wavenumber(m, grid.length).powi(2)).sum();
-        // Mode by mode, all nodes at once: no dependency between nodes.
-        let mut rows = grid.mode_rows();
-        for m in 0..nm {
-            let row = rows.next_row();
-            let [nr, ni] = &mut nodes;
-            axpy(nr, ni, u[m], row);
-            if m < low_n {
-                continue;
-            }
+        // The end values and the tail coefficients u_m/λ_m^{2p+2} mode by
+        // mode, then the node sums over the mode rows (all nodes at once).
+        let mut coef = vec![[zero; TAIL_TERMS]; nm.saturating_sub(low_n)];
+        for (m, c) in (low_n..nm).zip(coef.iter_mut()) {
             let inv = 1.0 / waves::gap_wavenumber(m, grid.length).powi(2);
             let mut w = u[m] * inv;
             let mut bound = u[m].norm() * inv;
-            let [tr, ti] = &mut tail_nodes;
             for p in 0..TAIL_TERMS {
                 tail_bottom[p] += w;
                 if m % 2 == 0 {
@@ -110,11 +97,19 @@ impl PreparedFlow {
                     tail_top[p] -= w;
                 }
                 if p == 0 || bound > 1e-17 * scale {
-                    axpy(&mut tr[p * n..(p + 1) * n], &mut ti[p * n..(p + 1) * n], w, row);
+                    c[p] = w;
                 }
                 w *= inv;
                 bound *= inv * TAIL_RATIO * lam_l2;
             }
+        }
+        let [nr, ni] = &mut nodes;
+        grid.add_mode_sums(&mut [(nr.as_mut_slice(), ni.as_mut_slice())], 0, [low_n], |_, m| u[m]);
+        if has_tail {
+            let [tr, ti] = &mut tail_nodes;
+            let mut sums = std::iter::once((nr.as_mut_slice(), ni.as_mut_slice())).chain(tr.chunks_exact_mut(n.max(1)).zip(ti.chunks_exact_mut(n.max(1))));
+            let mut v: [(&mut [f64], &mut [f64]); 1 + TAIL_TERMS] = std::array::from_fn(|_| sums.next().expect("U and TAIL_TERMS tables"));
+            grid.add_mode_sums(&mut v, low_n, [nm; 1 + TAIL_TERMS], |k, m| if k == 0 { u[m] } else { coef[m - low_n][k - 1] });
         }
         let first_tail_lambda2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { f64::INFINITY };
         PreparedFlow { low: u[..low_n].to_vec(), nodes, tail_nodes, tail_bottom, tail_top, first_tail_lambda2 }
@@ -202,42 +197,47 @@ impl FastString {
     /// to `f(q, V)` in node order (what [`FastString::lorentz_rd`] sums).
     #[allow(clippy::too_many_arguments)]
     pub fn relative_velocity_nodes(&self, grid: &TetherGrid, sc: &PreparedFlow, ends_sc: &Ends, ks: C64, rad: &PreparedFlow, ends_rad: &Ends, kr: C64, top: C64, mut f: impl FnMut(usize, C64)) {
-        let s = &self.exact;
+        relative_velocity_of([TetherState { string: self, sc, ends_sc, rad, ends_rad }], grid, ks, kr, top, |_, q, v| f(q, v));
+    }
+}
+
+/// One tether's part of [`relative_velocity_of`]: its string and its two
+/// prepared flows with their [`FastString::ends`].
+#[derive(Clone, Copy)]
+pub struct TetherState<'a> {
+    pub string: &'a FastString,
+    pub sc: &'a PreparedFlow,
+    pub ends_sc: &'a Ends,
+    pub rad: &'a PreparedFlow,
+    pub ends_rad: &'a Ends,
+}
+
+/// [`FastString::relative_velocity_nodes`] of `K` tethers on one grid
+/// (the platform's two), passed to `f(j, q, V)`: tether by tether, each in
+/// node order. The low modes' rows are read once for all of them: on a
+/// long table (thousands of nodes by hundreds of modes) the drag
+/// iteration is bound by reading the rows from memory.
+pub fn relative_velocity_of<const K: usize>(tethers: [TetherState; K], grid: &TetherGrid, ks: C64, kr: C64, top: C64, mut f: impl FnMut(usize, usize, C64)) {
+    let n = grid.len();
+    // V without the homogeneous part, as separate re/im arrays per tether:
+    // the flow tables and tails per node, then the low modes mode by mode
+    // (the inner loop over nodes carries no dependency and vectorises).
+    // On the stack up to 256 nodes (the usual grids), else on the heap.
+    let mut stack = [([0.0f64; 256], [0.0f64; 256]); K];
+    let mut heap: Vec<(Vec<f64>, Vec<f64>)>;
+    let mut v: [(&mut [f64], &mut [f64]); K] = if n <= 256 {
+        stack.each_mut().map(|(a, b)| (&mut a[..n], &mut b[..n]))
+    } else {
+        heap = (0..K).map(|_| (vec![0.0; n], vec![0.0; n])).collect();
+        let mut it = heap.iter_mut();
+        std::array::from_fn(|_| it.next().map(|(a, b)| (a.as_mut_slice(), b.as_mut_slice())).expect("K arrays"))
+    };
+    for (t, (vre, vim)) in tethers.iter().zip(v.iter_mut()) {
+        let s = &t.string.exact;
         let iw = C64::new(0.0, s.omega);
-        let nl = sc.low.len().min(rad.low.len());
-        let has_tail = !sc.tail_nodes[0].is_empty() && !rad.tail_nodes[0].is_empty();
-        let mut cs = [C64::new(0.0, 0.0); TAIL_TERMS];
-        let mut cr = [C64::new(0.0, 0.0); TAIL_TERMS];
-        for p in 0..TAIL_TERMS {
-            cs[p] = iw * self.tail_coef[p] * ks;
-            cr[p] = iw * self.tail_coef[p] * kr;
-        }
-        let zb = ends_sc.bottom * ks + ends_rad.bottom * kr;
-        let zt = ends_sc.top * ks + ends_rad.top * kr;
-        let inv_d = 1.0 / s.denom;
-        let top_c = iw * (top - zt) * inv_d;
-        let bottom_c = iw * zb * inv_d;
-        let e_l = (-s.a * grid.length).exp();
-        let n = grid.len();
-        // V without the homogeneous part, as separate re/im arrays: the flow
-        // tables and tails per node, then the low modes mode by mode (the
-        // inner loop over nodes carries no dependency and vectorises).
-        let mut stack_re = [0.0f64; 256];
-        let mut stack_im = [0.0f64; 256];
-        let mut heap_re = Vec::new();
-        let mut heap_im = Vec::new();
-        let (vre, vim): (&mut [f64], &mut [f64]) = if n <= 256 {
-            (&mut stack_re[..n], &mut stack_im[..n])
-        } else {
-            heap_re.resize(n, 0.0);
-            heap_im.resize(n, 0.0);
-            (&mut heap_re, &mut heap_im)
-        };
-        vre.fill(0.0);
-        vim.fill(0.0);
-        let has_tail = has_tail && sc.tail_nodes[0].len() == n * TAIL_TERMS && rad.tail_nodes[0].len() == n * TAIL_TERMS;
+        let has_tail = [t.sc, t.rad].iter().all(|fl| !fl.tail_nodes[0].is_empty() && fl.tail_nodes[0].len() == n * TAIL_TERMS);
         // U = ks U_sc + kr U_rad, then the tails Σ_p (cs_p E_sc,p + cr_p E_rad,p).
-        for (flow, k, c) in [(sc, ks, &cs), (rad, kr, &cr)] {
+        for (flow, k) in [(t.sc, ks), (t.rad, kr)] {
             let (fr, fi) = (&flow.nodes[0], &flow.nodes[1]);
             for q in 0..n {
                 vre[q] += k.re * fr[q] - k.im * fi[q];
@@ -246,7 +246,7 @@ impl FastString {
             if has_tail {
                 for p in 0..TAIL_TERMS {
                     let (er, ei) = (&flow.tail_nodes[0][p * n..(p + 1) * n], &flow.tail_nodes[1][p * n..(p + 1) * n]);
-                    let cp = c[p];
+                    let cp = iw * t.string.tail_coef[p] * k;
                     for q in 0..n {
                         vre[q] += cp.re * er[q] - cp.im * ei[q];
                         vim[q] += cp.re * ei[q] + cp.im * er[q];
@@ -254,15 +254,27 @@ impl FastString {
                 }
             }
         }
-        // The exact low modes: α_m = iσ f g_m (u_sc,m ks + u_rad,m kr).
-        let mut rows = grid.mode_rows();
-        for m in 0..nl {
-            let am = iw * s.forcing * s.modal_gain[m] * (sc.low[m] * ks + rad.low[m] * kr);
-            axpy(vre, vim, am, rows.next_row()); // tabulated for m < LOW_ROWS at least
-        }
+    }
+    // The exact low modes: α_m = iσ f g_m (u_sc,m ks + u_rad,m kr), each
+    // row added to every tether that holds mode m.
+    // The exact low modes: α_m = iσ f g_m (u_sc,m ks + u_rad,m kr).
+    let nl: [usize; K] = std::array::from_fn(|j| tethers[j].sc.low.len().min(tethers[j].rad.low.len()));
+    grid.add_mode_sums(&mut v, 0, nl, |j, m| {
+        let (t, s) = (&tethers[j], &tethers[j].string.exact);
+        C64::new(0.0, s.omega) * s.forcing * s.modal_gain[m] * (t.sc.low[m] * ks + t.rad.low[m] * kr)
+    });
+    for (j, (t, (vre, vim))) in tethers.iter().zip(&v).enumerate() {
+        let s = &t.string.exact;
+        let iw = C64::new(0.0, s.omega);
+        let zb = t.ends_sc.bottom * ks + t.ends_rad.bottom * kr;
+        let zt = t.ends_sc.top * ks + t.ends_rad.top * kr;
+        let inv_d = 1.0 / s.denom;
+        let top_c = iw * (top - zt) * inv_d;
+        let bottom_c = iw * zb * inv_d;
+        let e_l = (-s.a * grid.length).exp();
         // top_c (y - x e^{-aℓ}) - bottom_c (x - y e^{-aℓ}) = y P - x Q.
         let hp = top_c + bottom_c * e_l;
         let hq = top_c * e_l + bottom_c;
-        grid.for_each_node(s.a, |q, xq, yq| f(q, C64::new(vre[q], vim[q]) + yq * hp - xq * hq));
+        grid.for_each_node(s.a, |q, xq, yq| f(j, q, C64::new(vre[q], vim[q]) + yq * hp - xq * hq));
     }
 }
