@@ -50,17 +50,45 @@ pub struct GapFlow {
     pub right: Vec<C64>,
 }
 
+/// The decay factors e^{-λ_m (x + b)} and e^{λ_m (x − b)} of the gap modes
+/// at one horizontal position x: shared by every gap flow and frequency of
+/// a geometry ([`GapFlow::dpsi_dx_at`]).
+#[derive(Clone, Debug)]
+pub struct GapDecay {
+    x: f64,
+    half_width: f64,
+    gap_length: f64,
+    left: Vec<f64>,
+    right: Vec<f64>,
+}
+
+impl GapDecay {
+    /// The factors of modes 0..`modes` at x (|x| ≤ b, m).
+    pub fn new(x: f64, half_width: f64, gap_length: f64, modes: usize) -> Self {
+        let lam = |m: usize| waves::gap_wavenumber(m, gap_length);
+        let left = (0..modes).map(|m| (-lam(m) * (x + half_width)).exp()).collect();
+        let right = (0..modes).map(|m| (lam(m) * (x - half_width)).exp()).collect();
+        GapDecay { x, half_width, gap_length, left, right }
+    }
+}
+
 impl GapFlow {
     /// `∂ψ/∂x` modal amplitudes at horizontal position x (|x| ≤ b).
     pub fn dpsi_dx(&self, x: f64, half_width: f64, gap_length: f64) -> Vec<C64> {
+        self.dpsi_dx_at(&GapDecay::new(x, half_width, gap_length, self.left.len()))
+    }
+
+    /// [`GapFlow::dpsi_dx`] at the position of `decay` (its factors
+    /// recomputed when it holds fewer modes than this flow).
+    pub fn dpsi_dx_at(&self, decay: &GapDecay) -> Vec<C64> {
         let n = self.left.len();
+        if decay.left.len() < n {
+            return self.dpsi_dx_at(&GapDecay::new(decay.x, decay.half_width, decay.gap_length, n));
+        }
         let mut out = Vec::with_capacity(n);
         out.push(self.uniform);
         for m in 1..n {
-            let lam = waves::gap_wavenumber(m, gap_length);
-            let el = (-lam * (x + half_width)).exp();
-            let er = (lam * (x - half_width)).exp();
-            out.push(self.left[m] * el + self.right[m] * er);
+            out.push(self.left[m] * decay.left[m] + self.right[m] * decay.right[m]);
         }
         out
     }
@@ -322,6 +350,13 @@ impl FluidSolution {
         let s = self.gap_scatter.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
         let r = self.gap_radiation.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
         (s, r)
+    }
+
+    /// The radiation part of [`FluidSolution::gap_velocity`] at the
+    /// position of `decay` (per unit S, m/s per m).
+    pub fn gap_radiation_velocity(&self, decay: &GapDecay) -> Vec<C64> {
+        let scale = -self.geometry.gravity / self.omega;
+        self.gap_radiation.dpsi_dx_at(decay).into_iter().map(|v| v * scale).collect()
     }
 }
 

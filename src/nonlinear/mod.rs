@@ -235,6 +235,22 @@ impl PeriodBalance {
         0.5 * self.setup.dynamics.water_density * self.setup.dynamics.diameter * self.setup.dynamics.cd
     }
 
+    /// The extra loads on `operators` (another period's, same grid) whose
+    /// total drag force P_n + b_n V_n equals that of `b` on this period's
+    /// operators at `b`'s velocity: a start for the nearby period.
+    fn loads_for(&self, b: &Balance, operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
+        let half = self.grid.len();
+        b.loads
+            .iter()
+            .zip(&b.velocity)
+            .enumerate()
+            .map(|(h, (p, v))| {
+                let (old, new) = (&self.operators[h].tethers, &operators[h].tethers);
+                p.iter().zip(v).enumerate().map(|(q, (p, v))| p + v * (old[q / half].reference_drag - new[q / half].reference_drag)).collect()
+            })
+            .collect()
+    }
+
     /// V_n at height s of tether j for the balance `b` (per harmonic, m/s).
     pub fn velocity_at(&self, b: &Balance, j: usize, s: f64) -> Vec<C64> {
         let amp = self.setup.dynamics.amplitude;
@@ -311,6 +327,13 @@ impl Solver {
     /// on the same inputs, on the curve's Lorentz point there). `Ok(None)`
     /// at a tether resonance (of the Lorentz point or of a harmonic).
     pub fn balance_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize) -> Result<Option<PeriodBalance>, ParamError> {
+        self.balance_from(geometry, dynamics, periods, period, harmonics, None)
+    }
+
+    /// [`Solver::balance_at`] with the balances started from a nearby
+    /// period's converged drag forces `warm` (on the same grid and K;
+    /// otherwise from the Lorentz solution as there).
+    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: Option<&PeriodBalance>) -> Result<Option<PeriodBalance>, ParamError> {
         check_harmonics(harmonics)?;
         let (fluid, lorentz) = self.solution_at(geometry, dynamics, periods, period)?;
         if !lorentz.rd.iter().all(|r| r.is_finite()) {
@@ -337,8 +360,9 @@ impl Solver {
         wavenumbers.retain(|&a| !grid.resolves(a));
         let grid = if wavenumbers.is_empty() { grid } else { grid.refined_for(&wavenumbers) };
         let mut operators = Vec::with_capacity(count);
+        let decay = setup.tether_positions().map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes));
         for (h, f) in fluids.iter().enumerate() {
-            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid) {
+            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay) {
                 Ok(op) => operators.push(op),
                 Err(_) => return Ok(None),
             }
@@ -347,10 +371,14 @@ impl Solver {
         // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
         // loads at the new harmonics), K − 2 from K truncated (a close start:
         // one Newton step, whose residual is checked as any other).
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
+        let warm = warm.filter(|w| w.grid.s == grid.s && w.operators.len() == count);
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(warm.map(|w| w.loads_for(&w.first, &operators)));
         let full = if count > 1 {
-            let mut p = first.loads.clone();
-            p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+            let p = warm.map(|w| w.loads_for(&w.full, &operators)).unwrap_or_else(|| {
+                let mut p = first.loads.clone();
+                p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+                p
+            });
             BalanceProblem { harmonics: &operators, kappa }.solve(Some(p))
         } else {
             first.clone()
@@ -365,9 +393,11 @@ impl Solver {
         let curve = self.curve(geometry, dynamics, periods)?;
         let amp = dynamics.amplitude;
         let mut points = Vec::with_capacity(periods.len());
+        let mut previous: Option<PeriodBalance> = None;
         for (i, &t) in periods.iter().enumerate() {
             let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
-            let Some(pb) = self.balance_at(geometry, dynamics, periods, t, harmonics)? else {
+            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, previous.as_ref().filter(|w| w.full.converged && w.first.converged))? else {
+                previous = None;
                 points.push(NonlinearPoint {
                     period: t,
                     status: "tether_resonance",
@@ -398,6 +428,7 @@ impl Solver {
                     truncation_estimate: pb.lower.as_ref().map(|l| (b.surge[0].norm() - l.surge[0].norm()) / amp),
                 },
             });
+            previous = Some(pb);
         }
         Ok(NonlinearCurve { method: geometry.method.name(), harmonics, points })
     }

@@ -22,7 +22,7 @@
 //! ([`TetherError::StringResonance`]).
 
 use super::harmonics::cdot;
-use crate::fluid::FluidSolution;
+use crate::fluid::{FluidSolution, GapDecay};
 use crate::platform::{DynamicSetup, TetherFlow};
 use crate::tether::{gauss_legendre, Deflection, StringResponse, TetherError, TetherGrid, GAUSS_ORDER};
 use nalgebra::DMatrix;
@@ -405,11 +405,14 @@ pub struct HarmonicOperator {
 
 impl HarmonicOperator {
     /// Builds harmonic `n` from its fluid solution (all the gap modes the
-    /// grid holds), the Lorentz Rd of the fundamental and the grid.
-    pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid) -> Result<Self, TetherError> {
+    /// grid holds), the Lorentz Rd of the fundamental and the grid;
+    /// `decay`: the gap modes' factors at the two tethers
+    /// ([`DynamicSetup::tether_positions`]), shared by the harmonics.
+    pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid, decay: &[GapDecay; 2]) -> Result<Self, TetherError> {
         let omega = fluid.omega;
         let amp = setup.dynamics.amplitude;
-        let flow = TetherFlow::new(fluid, setup);
+        // The scattered flow only at n = 1 (no incident wave above).
+        let flow = if n == 1 { TetherFlow::new(fluid, setup) } else { TetherFlow { scatter: [vec![], vec![]], radiation: decay.each_ref().map(|d| fluid.gap_radiation_velocity(d)) } };
         let nodes = grid.len();
         let zero = C64::new(0.0, 0.0);
         let one = C64::new(1.0, 0.0);
@@ -421,8 +424,8 @@ impl HarmonicOperator {
         for j in 0..2 {
             // No incident wave above n = 1: the scattered flow, its
             // deflection and its velocity are zero there.
-            let sc: Vec<C64> = if n == 1 { flow.scatter[j].clone() } else { vec![zero; flow.scatter[j].len()] };
             let rad = flow.radiation[j].clone();
+            let sc: Vec<C64> = if n == 1 { flow.scatter[j].clone() } else { vec![zero; rad.len()] };
             let string = StringResponse::new(&setup.tether, omega, rd[j] / n as f64, rad.len())?;
             let d_sc = string.solve(&sc, zero);
             let d_rad = string.solve(&rad, one);
