@@ -235,27 +235,31 @@ impl PeriodBalance {
         0.5 * self.setup.dynamics.water_density * self.setup.dynamics.diameter * self.setup.dynamics.cd
     }
 
-    /// The extra loads on `operators` (another period's, same grid) whose
-    /// total drag force P_n + b_n V_n equals that of `b` on this period's
-    /// operators at `b`'s velocity: a start for the nearby period.
-    fn loads_for(&self, b: &Balance, operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
-        let half = self.grid.len();
-        b.loads
-            .iter()
-            .zip(&b.velocity)
-            .enumerate()
-            .map(|(h, (p, v))| {
-                let (old, new) = (&self.operators[h].tethers, &operators[h].tethers);
-                p.iter().zip(v).enumerate().map(|(q, (p, v))| p + v * (old[q / half].reference_drag - new[q / half].reference_drag)).collect()
-            })
-            .collect()
-    }
-
     /// V_n at height s of tether j for the balance `b` (per harmonic, m/s).
     pub fn velocity_at(&self, b: &Balance, j: usize, s: f64) -> Vec<C64> {
         let amp = self.setup.dynamics.amplitude;
         self.operators.iter().zip(&b.loads).map(|(op, p)| op.state_at(&self.grid, j, s, p, amp).0).collect()
     }
+}
+
+/// The extra loads on `operators` (this period's) whose total drag force
+/// P_n + b_n V_n and velocity are the weighted sums of those of nearby
+/// periods' balances (`pick` of each; the same grid): the start of this
+/// period's balance (one period: its forces; two: their linear
+/// extrapolation in the period).
+fn warm_loads(warm: &[(&PeriodBalance, f64)], pick: fn(&PeriodBalance) -> &Balance, operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
+    let half = warm[0].0.grid.len();
+    let mut out: Vec<Vec<C64>> = pick(warm[0].0).loads.iter().map(|p| vec![C64::new(0.0, 0.0); p.len()]).collect();
+    for (h, row) in out.iter_mut().enumerate() {
+        let new = &operators[h].tethers;
+        for &(pb, w) in warm {
+            let (b, old) = (pick(pb), &pb.operators[h].tethers);
+            for (q, (o, (p, v))) in row.iter_mut().zip(b.loads[h].iter().zip(&b.velocity[h])).enumerate() {
+                *o += (p + v * (old[q / half].reference_drag - new[q / half].reference_drag)) * w;
+            }
+        }
+    }
+    out
 }
 
 /// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
@@ -327,13 +331,15 @@ impl Solver {
     /// on the same inputs, on the curve's Lorentz point there). `Ok(None)`
     /// at a tether resonance (of the Lorentz point or of a harmonic).
     pub fn balance_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize) -> Result<Option<PeriodBalance>, ParamError> {
-        self.balance_from(geometry, dynamics, periods, period, harmonics, None)
+        self.balance_from(geometry, dynamics, periods, period, harmonics, &[])
     }
 
-    /// [`Solver::balance_at`] with the balances started from a nearby
-    /// period's converged drag forces `warm` (on the same grid and K;
-    /// otherwise from the Lorentz solution as there).
-    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: Option<&PeriodBalance>) -> Result<Option<PeriodBalance>, ParamError> {
+    /// [`Solver::balance_at`] with the balances started from nearby
+    /// periods' converged drag forces and velocities, weighted (`warm`:
+    /// one period with weight 1, or two with the weights of the linear
+    /// extrapolation), when they are on the same grid and K; otherwise from
+    /// the Lorentz solution as there.
+    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: &[(&PeriodBalance, f64)]) -> Result<Option<PeriodBalance>, ParamError> {
         check_harmonics(harmonics)?;
         let (fluid, lorentz) = self.solution_at(geometry, dynamics, periods, period)?;
         if !lorentz.rd.iter().all(|r| r.is_finite()) {
@@ -371,10 +377,10 @@ impl Solver {
         // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
         // loads at the new harmonics), K − 2 from K truncated (a close start:
         // one Newton step, whose residual is checked as any other).
-        let warm = warm.filter(|w| w.grid.s == grid.s && w.operators.len() == count);
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(warm.map(|w| w.loads_for(&w.first, &operators)));
+        let warm = (!warm.is_empty() && warm.iter().all(|(w, _)| w.grid.s == grid.s && w.operators.len() == count)).then_some(warm);
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(warm.map(|w| warm_loads(w, |b| &b.first, &operators)));
         let full = if count > 1 {
-            let p = warm.map(|w| w.loads_for(&w.full, &operators)).unwrap_or_else(|| {
+            let p = warm.map(|w| warm_loads(w, |b| &b.full, &operators)).unwrap_or_else(|| {
                 let mut p = first.loads.clone();
                 p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
                 p
@@ -393,11 +399,20 @@ impl Solver {
         let curve = self.curve(geometry, dynamics, periods)?;
         let amp = dynamics.amplitude;
         let mut points = Vec::with_capacity(periods.len());
-        let mut previous: Option<PeriodBalance> = None;
+        // The last two converged periods (the later last), for the start.
+        let mut previous: Vec<PeriodBalance> = Vec::new();
         for (i, &t) in periods.iter().enumerate() {
             let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
-            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, previous.as_ref().filter(|w| w.full.converged && w.first.converged))? else {
-                previous = None;
+            let warm: Vec<(&PeriodBalance, f64)> = match previous.as_slice() {
+                [a, b] if a.lorentz.period != b.lorentz.period => {
+                    let x = (t - b.lorentz.period) / (b.lorentz.period - a.lorentz.period);
+                    vec![(a, -x), (b, 1.0 + x)]
+                }
+                [.., b] => vec![(b, 1.0)],
+                [] => vec![],
+            };
+            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, &warm)? else {
+                previous.clear();
                 points.push(NonlinearPoint {
                     period: t,
                     status: "tether_resonance",
@@ -428,7 +443,14 @@ impl Solver {
                     truncation_estimate: pb.lower.as_ref().map(|l| (b.surge[0].norm() - l.surge[0].norm()) / amp),
                 },
             });
-            previous = Some(pb);
+            if pb.full.converged && pb.first.converged {
+                if previous.len() == 2 {
+                    previous.remove(0);
+                }
+                previous.push(pb);
+            } else {
+                previous.clear();
+            }
         }
         Ok(NonlinearCurve { method: geometry.method.name(), harmonics, points })
     }
