@@ -422,3 +422,26 @@ fn the_semiseparable_green_products_equal_the_dense_ones() {
     assert!(worst < 2e-14, "{worst:e}");
     assert!(coupling < 2e-14, "{coupling:e}");
 }
+
+#[test]
+fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() {
+    // `Solver::nonlinear` starts each period from the last two converged
+    // ones (extrapolated); every period solved alone from its Lorentz
+    // solution must give the same answers to the balance's tolerance.
+    let (g, d, periods) = case(&[("periods", "9,9.3,9.6,9.9,10.2,10.5"), ("cd", "3"), ("amplitude", "3")]);
+    let curve = Solver::new().nonlinear(&g, &d, &periods, 15).unwrap();
+    let (mut worst, mut steps_range, mut steps_alone) = (0.0f64, 0, 0);
+    for (p, &t) in curve.points.iter().zip(&periods) {
+        let pb = Solver::new().balance_at(&g, &d, &periods, t, 15).unwrap().unwrap();
+        let (hb, fh) = (&p.harmonic_balance, &p.first_harmonic);
+        assert!(hb.converged && fh.converged && pb.full.converged && pb.first.converged, "T = {t}: not converged");
+        let alone: Vec<C64> = pb.full.surge.clone();
+        let range: Vec<C64> = hb.harmonics.iter().map(|s| C64::new(s.re, s.im)).collect();
+        worst = worst.max(max_rel(&alone, &range));
+        worst = worst.max((fh.surge_over_a.unwrap() * d.amplitude / pb.first.surge[0].norm() - 1.0).abs());
+        steps_range += hb.iterations + fh.iterations;
+        steps_alone += pb.full.iterations + pb.first.iterations;
+    }
+    eprintln!("range against each period alone: {worst:.1e} relative (S_n of K = 15 and |S_1| of K = 1); Newton steps {steps_range} against {steps_alone}");
+    assert!(worst < 1e-10);
+}
