@@ -174,7 +174,7 @@ fn first_harmonic_balance_equals_an_independent_integration_with_a_pointwise_dra
     eprintln!("K = 1 against RK4 with 1500, 3000 steps: {e_c:.2e}, {e_f:.2e} (Lorentz differs by {lorentz:.2e}); Newton steps {}, residual {:.1e}", pb.first.iterations, pb.first.residual);
     assert!(pb.first.converged);
     assert!(lorentz > 1e-3, "the case does not separate K = 1 from Lorentz");
-    assert!(e_f < 1e-10, "K = 1 differs from the independent path");
+    assert!(e_f < 3e-12, "K = 1 differs from the independent path");
     assert!(e_f < e_c || e_c < 1e-12, "the independent path is not converging");
 }
 
@@ -443,5 +443,5 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         steps_alone += pb.full.iterations + pb.first.iterations;
     }
     eprintln!("range against each period alone: {worst:.1e} relative (S_n of K = 15 and |S_1| of K = 1); Newton steps {steps_range} against {steps_alone}");
-    assert!(worst < 1e-10);
+    assert!(worst < 1.5e-12);
 }

@@ -240,6 +240,12 @@ impl BalanceProblem<'_> {
 
     /// Solves from `start` (None: P = 0, the Lorentz solution).
     pub fn solve(&self, start: Option<Vec<Vec<C64>>>) -> Balance {
+        self.solve_past(start, 0)
+    }
+
+    /// [`BalanceProblem::solve`] with `extra` Newton steps past the
+    /// tolerance (each kept only where it lowers the residual).
+    pub fn solve_past(&self, start: Option<Vec<Vec<C64>>>, extra: usize) -> Balance {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut p: Vec<C64> = match start.filter(|s| s.len() == hn && s.iter().all(|r| r.len() == size)) {
             Some(s) => s.concat(),
@@ -247,8 +253,11 @@ impl BalanceProblem<'_> {
         };
         let mut s = self.state(&p);
         let rel = |s: &State| if s.force_norm > 0.0 { s.norm / s.force_norm } else if s.norm == 0.0 { 0.0 } else { f64::INFINITY };
-        let (mut iterations, mut krylov) = (0, 0);
-        while rel(&s) > TOLERANCE && iterations < NEWTON_MAX {
+        let (mut iterations, mut krylov, mut extra) = (0, 0, extra);
+        while (rel(&s) > TOLERANCE || extra > 0) && iterations < NEWTON_MAX && s.norm > 0.0 {
+            if rel(&s) <= TOLERANCE {
+                extra -= 1;
+            }
             iterations += 1;
             // GMRES to a tenth of the relative residual (the step's own
             // quadratic error is of its square), within 1e-3, and no further

@@ -57,6 +57,10 @@ pub const DEFAULT_HARMONICS: usize = 15;
 /// independent integration of tests/nonlinear.rs: the curve's 2 coarse
 /// panels leave 2e-8 of |S_1|, 8 panels 1e-11, 16 panels 1.3e-12).
 const PANELS_AT_LEAST: usize = 16;
+/// Newton steps of the K = 1 balance past the tolerance: cheap (one
+/// harmonic), they take its residual from ≤ 1e-10 to about 1e-12
+/// (tests/nonlinear.rs, against the independent integration).
+const FIRST_HARMONIC_EXTRA_STEPS: usize = 1;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
 /// Sampled local maxima within this fraction of the largest sample are
@@ -374,11 +378,12 @@ impl Solver {
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
-        // loads at the new harmonics), K − 2 from K truncated (a close start:
-        // one Newton step, whose residual is checked as any other).
+        // K = 1 from the Lorentz solution (one step past the tolerance), K
+        // from K = 1 (padded with zero loads at the new harmonics), or both
+        // from `warm`; K − 2 from K truncated (a close start: one Newton
+        // step, whose residual is checked as any other).
         let warm = (!warm.is_empty() && warm.iter().all(|(w, _)| w.grid.s == grid.s && w.operators.len() == count)).then_some(warm);
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(warm.map(|w| warm_loads(w, |b| &b.first, &operators)));
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve_past(warm.map(|w| warm_loads(w, |b| &b.first, &operators)), FIRST_HARMONIC_EXTRA_STEPS);
         let full = if count > 1 {
             let p = warm.map(|w| warm_loads(w, |b| &b.full, &operators)).unwrap_or_else(|| {
                 let mut p = first.loads.clone();
