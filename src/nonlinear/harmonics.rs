@@ -118,9 +118,6 @@ pub struct SampleTable {
     trig: Vec<f64>,
 }
 
-/// Most samples of a [`SampleTable`] (K = 63).
-const MAX_SAMPLES: usize = SAMPLES_PER_HARMONIC * (2 * MAX_VELOCITY_HARMONICS - 1) + 17;
-
 impl SampleTable {
     /// The table for `harmonics` odd harmonics (n = 1, 3, …).
     pub fn new(harmonics: usize) -> Self {
@@ -137,11 +134,12 @@ impl SampleTable {
     }
 
     /// The points where V changes sign in (0, π), ascending, into `zeros`
-    /// (`v` has this table's harmonic count).
-    pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>) {
+    /// (`v` has this table's harmonic count; `values`: a buffer for V at
+    /// the samples).
+    pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>, values: &mut Vec<f64>) {
         let m = self.m;
-        let mut samples = [0.0; MAX_SAMPLES];
-        let values = &mut samples[..m + 1];
+        values.clear();
+        values.resize(m + 1, 0.0);
         for (row, x) in self.trig.chunks_exact(2 * (m + 1)).zip(v) {
             let (cos, sin) = row.split_at(m + 1);
             for ((o, c), s) in values.iter_mut().zip(cos).zip(sin) {
@@ -169,7 +167,7 @@ impl SampleTable {
     /// [`SampleTable::sign_changes_into`] into a new vector.
     pub fn sign_changes(&self, v: &[C64]) -> Vec<f64> {
         let mut zeros = Vec::new();
-        self.sign_changes_into(v, &mut zeros);
+        self.sign_changes_into(v, &mut zeros, &mut Vec::new());
         zeros
     }
 }
@@ -218,6 +216,7 @@ pub fn drag_coefficients(v: &[C64], force: &mut [C64], slope: &mut [C64]) {
 #[derive(Clone, Debug, Default)]
 pub struct ClosedFormScratch {
     zeros: Vec<f64>,
+    samples: Vec<f64>,
     u_even: Vec<C64>,
     d_even: Vec<C64>,
     inv: Vec<f64>,
@@ -231,7 +230,7 @@ pub struct ClosedFormScratch {
 /// reusable buffers.
 pub fn drag_coefficients_with(table: &SampleTable, scratch: &mut ClosedFormScratch, v: &[C64], force: &mut [C64], slope: &mut [C64]) {
     let mut zeros = std::mem::take(&mut scratch.zeros);
-    table.sign_changes_into(v, &mut zeros);
+    table.sign_changes_into(v, &mut zeros, &mut scratch.samples);
     coefficients_closed(v, &zeros, force, slope, scratch);
     scratch.zeros = zeros;
 }
