@@ -107,7 +107,7 @@ impl BalanceProblem<'_> {
         }
     }
 
-    fn state(&self, p: &[C64]) -> State {
+    fn state(&self, table: &SampleTable, p: &[C64]) -> State {
         let (hn, size) = (self.harmonics.len(), self.size());
         let mut velocity = vec![C64::new(0.0, 0.0); hn * size];
         self.transfer_all(p, &mut velocity);
@@ -122,13 +122,12 @@ impl BalanceProblem<'_> {
         let (mut v, mut force, mut force_sq) = (vec![C64::new(0.0, 0.0); hn], vec![C64::new(0.0, 0.0); hn], 0.0);
         let mut slope = vec![C64::new(0.0, 0.0); 2 * hn];
         let half = size / 2;
-        let table = SampleTable::new(hn);
         let mut scratch = ClosedFormScratch::default();
         for q in 0..size {
             for h in 0..hn {
                 v[h] = velocity[h * size + q];
             }
-            drag_coefficients_with(&table, &mut scratch, &v, &mut force, &mut slope);
+            drag_coefficients_with(table, &mut scratch, &v, &mut force, &mut slope);
             let tether = q / half;
             for h in 0..hn {
                 let f = force[h] * self.kappa;
@@ -251,7 +250,8 @@ impl BalanceProblem<'_> {
             Some(s) => s.concat(),
             None => vec![C64::new(0.0, 0.0); hn * size],
         };
-        let mut s = self.state(&p);
+        let table = SampleTable::new(hn);
+        let mut s = self.state(&table, &p);
         let rel = |s: &State| if s.force_norm > 0.0 { s.norm / s.force_norm } else if s.norm == 0.0 { 0.0 } else { f64::INFINITY };
         let (mut iterations, mut krylov, mut extra) = (0, 0, extra);
         while (rel(&s) > TOLERANCE || extra > 0) && iterations < NEWTON_MAX && s.norm > 0.0 {
@@ -271,7 +271,7 @@ impl BalanceProblem<'_> {
             for _ in 0..12 {
                 let mut trial = p.clone();
                 axpy(alpha, &dx, &mut trial);
-                let ts = self.state(&trial);
+                let ts = self.state(&table, &trial);
                 if ts.norm.is_finite() && ts.norm <= (1.0 - 1e-4 * alpha) * s.norm {
                     accepted = Some((trial, ts));
                     break;
