@@ -398,7 +398,10 @@ impl Solver {
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 
-    /// `tlp nonlinear`: the three answers at every period.
+    /// `tlp nonlinear`: the three answers at every period, in order, each
+    /// period's balances started from the last two converged periods
+    /// ([`Solver::balance_from`]; the answers agree with each period alone
+    /// to the tolerance).
     pub fn nonlinear(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize) -> Result<NonlinearCurve, ParamError> {
         check_harmonics(harmonics)?;
         let curve = self.curve(geometry, dynamics, periods)?;
