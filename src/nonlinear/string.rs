@@ -84,9 +84,20 @@ fn lagrange(fractions: &[f64], t: f64) -> [f64; GAUSS_ORDER] {
 /// The split-panel rule's Lagrange bases for a target at a panel's own
 /// node r: [r][side * 12 + g] for the points t = x_g f_r (side 0) and
 /// f_r + x_g (1 − f_r) (side 1), as fractions of the panel.
-fn node_split_bases(fractions: &[f64]) -> Vec<Vec<[f64; GAUSS_ORDER]>> {
-    let (x, _) = split_rule();
-    fractions.iter().map(|&f| [(0.0, f), (f, 1.0)].iter().flat_map(|&(lo, hi)| x.iter().map(move |xg| lagrange(fractions, lo + (hi - lo) * xg))).collect()).collect()
+fn node_split_bases(fractions: &[f64]) -> std::sync::Arc<Vec<Vec<[f64; GAUSS_ORDER]>>> {
+    type Bases = std::sync::Arc<Vec<Vec<[f64; GAUSS_ORDER]>>>;
+    // Every grid has the same Gauss fractions: the bases of the first are kept.
+    static KEPT: std::sync::OnceLock<(Vec<f64>, Bases)> = std::sync::OnceLock::new();
+    let build = || -> Bases {
+        let (x, _) = split_rule();
+        std::sync::Arc::new(fractions.iter().map(|&f| [(0.0, f), (f, 1.0)].iter().flat_map(|&(lo, hi)| x.iter().map(move |xg| lagrange(fractions, lo + (hi - lo) * xg))).collect()).collect())
+    };
+    let (kept_fractions, kept) = KEPT.get_or_init(|| (fractions.to_vec(), build()));
+    if kept_fractions == fractions {
+        kept.clone()
+    } else {
+        build()
+    }
 }
 
 /// Weights g_q with Z_P(s) = Σ_q g_q P_q on `grid` (module header).
