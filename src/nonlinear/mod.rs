@@ -57,6 +57,10 @@ pub const DEFAULT_HARMONICS: usize = 15;
 /// independent integration of tests/nonlinear.rs: the curve's 2 coarse
 /// panels leave 2e-8 of |S_1|, 8 panels 1e-11, 16 panels 1.3e-12).
 const PANELS_AT_LEAST: usize = 16;
+/// Newton steps of the K = 1 balance past the tolerance: cheap (one
+/// harmonic), they take its residual from ≤ 1e-10 to about 1e-12
+/// (tests/nonlinear.rs, against the independent integration).
+const FIRST_HARMONIC_EXTRA_STEPS: usize = 1;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
 /// Sampled local maxima within this fraction of the largest sample are
@@ -242,6 +246,26 @@ impl PeriodBalance {
     }
 }
 
+/// The extra loads on `operators` (this period's) whose total drag force
+/// P_n + b_n V_n and velocity are the weighted sums of those of nearby
+/// periods' balances (`pick` of each; the same grid): the start of this
+/// period's balance (one period: its forces; two: their linear
+/// extrapolation in the period).
+fn warm_loads(warm: &[(&PeriodBalance, f64)], pick: fn(&PeriodBalance) -> &Balance, operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
+    let half = warm[0].0.grid.len();
+    let mut out: Vec<Vec<C64>> = pick(warm[0].0).loads.iter().map(|p| vec![C64::new(0.0, 0.0); p.len()]).collect();
+    for (h, row) in out.iter_mut().enumerate() {
+        let new = &operators[h].tethers;
+        for &(pb, w) in warm {
+            let (b, old) = (pick(pb), &pb.operators[h].tethers);
+            for (q, (o, (p, v))) in row.iter_mut().zip(b.loads[h].iter().zip(&b.velocity[h])).enumerate() {
+                *o += (p + v * (old[q / half].reference_drag - new[q / half].reference_drag)) * w;
+            }
+        }
+    }
+    out
+}
+
 /// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
 pub fn synthesize(c: &[C64], theta: f64) -> f64 {
     // e^{-inθ} by powers of e^{-iθ} (one sincos per call).
@@ -311,6 +335,15 @@ impl Solver {
     /// on the same inputs, on the curve's Lorentz point there). `Ok(None)`
     /// at a tether resonance (of the Lorentz point or of a harmonic).
     pub fn balance_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize) -> Result<Option<PeriodBalance>, ParamError> {
+        self.balance_from(geometry, dynamics, periods, period, harmonics, &[])
+    }
+
+    /// [`Solver::balance_at`] with the balances started from nearby
+    /// periods' converged drag forces and velocities, weighted (`warm`:
+    /// one period with weight 1, or two with the weights of the linear
+    /// extrapolation), when they are on the same grid and K; otherwise from
+    /// the Lorentz solution as there.
+    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: &[(&PeriodBalance, f64)]) -> Result<Option<PeriodBalance>, ParamError> {
         check_harmonics(harmonics)?;
         let (fluid, lorentz) = self.solution_at(geometry, dynamics, periods, period)?;
         if !lorentz.rd.iter().all(|r| r.is_finite()) {
@@ -337,20 +370,26 @@ impl Solver {
         wavenumbers.retain(|&a| !grid.resolves(a));
         let grid = if wavenumbers.is_empty() { grid } else { grid.refined_for(&wavenumbers) };
         let mut operators = Vec::with_capacity(count);
+        let decay = setup.tether_positions().map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes));
         for (h, f) in fluids.iter().enumerate() {
-            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid) {
+            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay) {
                 Ok(op) => operators.push(op),
                 Err(_) => return Ok(None),
             }
         }
         let kappa = 0.5 * dynamics.water_density * dynamics.diameter * dynamics.cd;
-        // K = 1 from the Lorentz solution, K from K = 1 (padded with zero
-        // loads at the new harmonics), K − 2 from K truncated (a close start:
-        // one Newton step, whose residual is checked as any other).
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve(None);
+        // K = 1 from the Lorentz solution (one step past the tolerance), K
+        // from K = 1 (padded with zero loads at the new harmonics), or both
+        // from `warm`; K − 2 from K truncated (a close start: one Newton
+        // step, whose residual is checked as any other).
+        let warm = (!warm.is_empty() && warm.iter().all(|(w, _)| w.grid.s == grid.s && w.operators.len() == count)).then_some(warm);
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve_past(warm.map(|w| warm_loads(w, |b| &b.first, &operators)), FIRST_HARMONIC_EXTRA_STEPS);
         let full = if count > 1 {
-            let mut p = first.loads.clone();
-            p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+            let p = warm.map(|w| warm_loads(w, |b| &b.full, &operators)).unwrap_or_else(|| {
+                let mut p = first.loads.clone();
+                p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
+                p
+            });
             BalanceProblem { harmonics: &operators, kappa }.solve(Some(p))
         } else {
             first.clone()
@@ -359,15 +398,29 @@ impl Solver {
         Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
     }
 
-    /// `tlp nonlinear`: the three answers at every period.
+    /// `tlp nonlinear`: the three answers at every period, in order, each
+    /// period's balances started from the last two converged periods
+    /// ([`Solver::balance_from`]; the answers agree with each period alone
+    /// to the tolerance).
     pub fn nonlinear(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize) -> Result<NonlinearCurve, ParamError> {
         check_harmonics(harmonics)?;
         let curve = self.curve(geometry, dynamics, periods)?;
         let amp = dynamics.amplitude;
         let mut points = Vec::with_capacity(periods.len());
+        // The last two converged periods (the later last), for the start.
+        let mut previous: Vec<PeriodBalance> = Vec::new();
         for (i, &t) in periods.iter().enumerate() {
             let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
-            let Some(pb) = self.balance_at(geometry, dynamics, periods, t, harmonics)? else {
+            let warm: Vec<(&PeriodBalance, f64)> = match previous.as_slice() {
+                [a, b] if a.lorentz.period != b.lorentz.period => {
+                    let x = (t - b.lorentz.period) / (b.lorentz.period - a.lorentz.period);
+                    vec![(a, -x), (b, 1.0 + x)]
+                }
+                [.., b] => vec![(b, 1.0)],
+                [] => vec![],
+            };
+            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, &warm)? else {
+                previous.clear();
                 points.push(NonlinearPoint {
                     period: t,
                     status: "tether_resonance",
@@ -398,6 +451,14 @@ impl Solver {
                     truncation_estimate: pb.lower.as_ref().map(|l| (b.surge[0].norm() - l.surge[0].norm()) / amp),
                 },
             });
+            if pb.full.converged && pb.first.converged {
+                if previous.len() == 2 {
+                    previous.remove(0);
+                }
+                previous.push(pb);
+            } else {
+                previous.clear();
+            }
         }
         Ok(NonlinearCurve { method: geometry.method.name(), harmonics, points })
     }
