@@ -62,9 +62,11 @@
 mod grid;
 mod lorentz;
 pub mod prepared;
+mod rows;
 pub mod tables;
 
 pub use grid::{gauss_legendre, TetherGrid, FEW_MODES_STEP, GAUSS_ORDER, GRADED_ABOVE, LAYER_STEP, MAX_PANELS, MAX_TABLE_ENTRIES, MAX_WORK_ENTRIES, MIN_PANELS, RIPPLE_ACCEPT_STEP, RIPPLE_STEP, RIPPLE_TOLERANCE, SMOOTH_COARSE, SMOOTH_TAIL_PHASE};
+pub use rows::{ModeRows, COS_RESYNC};
 pub use lorentz::{LorentzSums, KINK_DEPTH, KINK_TOLERANCE, SKIP_VARIATION};
 
 use crate::params::{Dynamics, Geometry, Mooring};
