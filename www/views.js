@@ -11,6 +11,7 @@
 // ctx = { onResult(cb), selectedPeriod(), onPeriod(cb), request(req), projector(), convergence }
 // (convergence false: the convergence view stays idle, main.js ?idle).
 import { on, XAXES } from './state.js';
+import { VIEWS_REST_MS } from './client.js';
 import { CAPTIONS, VIEW_NAMES, SYMBOLS, ENERGY_SIGN_NOTE, hydroCaption } from './views-text.js';
 import { V, el, fmt, lineSeries, plotBox, sizeOf, draw, table, xAxis, busy } from './views-plot.js';
 import { conv, scheduleConvergence, drawConvergence } from './views-convergence.js';
@@ -65,6 +66,24 @@ function drawEnergy() {
   document.getElementById('energy-live').textContent = neg
     ? ` Here P_abs/P_inc is negative at ${neg} of ${points.length} periods.`
     : '';
+}
+
+// The energy view follows the curves once they have rested (VIEWS_REST_MS,
+// as the views' requests do): while a slider is dragged its plot is not
+// redrawn at every curve, so its drawing does not take a core from the
+// solver's workers. Counted by tlpViews.settled() while it waits.
+let energyTimer = 0;
+function drawEnergySoon() {
+  if (energyTimer) clearTimeout(energyTimer);
+  else busy(+1);
+  energyTimer = setTimeout(() => {
+    energyTimer = 0;
+    try {
+      if (V.last) drawEnergy();
+    } finally {
+      busy(-1);
+    }
+  }, VIEWS_REST_MS);
 }
 
 // ------------------------------------------------------------------ hydrodynamic coefficients
@@ -221,7 +240,7 @@ export function mountViews(ctx) {
   buildViews(root);
   ctx.onResult((res) => {
     V.last = res;
-    drawEnergy();
+    drawEnergySoon();
     refreshHydro();
     if (ctx.convergence) scheduleConvergence(res);
   });
