@@ -57,7 +57,6 @@ const scene = {
   source: null, // {field(t), exaggeration(f, L), caption(f, E, L, t)} while another source draws
   listeners: [], // called after each frame with (scene.drawn)
   curvesAt: -Infinity, // performance.now() of the last frame a curve was in flight
-  held: 0, // frames not drawn while the curves were busy or resting
   recording: false, // set by the recorder: every frame drawn
 };
 
@@ -461,7 +460,6 @@ function frame(now) {
   scene.lastNow = now;
   if (app.client && app.client.curvesBusy) scene.curvesAt = now;
   if (scene.recording || now - scene.curvesAt >= VIEWS_REST_MS) draw(now);
-  else scene.held += 1;
   scene.raf = requestAnimationFrame(frame);
 }
 
@@ -535,7 +533,7 @@ export function mountScene() {
   let rt = 0;
   window.addEventListener('resize', () => { clearTimeout(rt); rt = setTimeout(requestDraw, 100); });
   debug.scene = {
-    state: () => ({ held: scene.held, playing: scene.playing, speed: scene.speed, show: scene.show, exaggeration: scene.exaggeration, frames: scene.frames, t: scene.t, drawMs: scene.drawMs }),
+    state: () => ({ playing: scene.playing, speed: scene.speed, show: scene.show, exaggeration: scene.exaggeration, frames: scene.frames, t: scene.t, drawMs: scene.drawMs }),
     field: () => scene.field,
     request: () => scene.request && { inputs: scene.request.inputs, period: scene.request.period, ...scene.request.request },
     drawn: () => scene.drawn,

@@ -344,12 +344,11 @@ impl FluidSolution {
     /// Tether-flow modal amplitudes at x: `U(z) = -∂φ/∂x = Σ u_m Y_m(z)`
     /// (m/s), as (scattering per unit A, radiation per unit S).
     pub fn gap_velocity(&self, x: f64) -> (Vec<C64>, Vec<C64>) {
-        let b = self.geometry.half_width;
-        let l = self.geometry.gap();
+        let modes = self.gap_scatter.left.len().max(self.gap_radiation.left.len());
+        let decay = GapDecay::new(x, self.geometry.half_width, self.geometry.gap(), modes);
         let scale = -self.geometry.gravity / self.omega;
-        let s = self.gap_scatter.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
-        let r = self.gap_radiation.dpsi_dx(x, b, l).into_iter().map(|v| v * scale).collect();
-        (s, r)
+        let s = self.gap_scatter.dpsi_dx_at(&decay).into_iter().map(|v| v * scale).collect();
+        (s, self.gap_radiation_velocity(&decay))
     }
 
     /// The radiation part of [`FluidSolution::gap_velocity`] at the

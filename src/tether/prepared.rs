@@ -77,18 +77,12 @@ impl PreparedFlow {
         let mut tail_nodes = [vec![0.0; tail_len], vec![0.0; tail_len]];
         let mut tail_bottom = [zero; TAIL_TERMS];
         let mut tail_top = [zero; TAIL_TERMS];
-        // Terms p ≥ 1 of a mode enter multiplied by (-a²)^p with
-        // |a²| ≤ TAIL_RATIO λ_L²; node tables skip those below 1e-17 of the
-        // tail's size Σ|u_m|/λ_m² (the end values keep every term).
-        let lam_l2 = if has_tail { waves::gap_wavenumber(low_n, grid.length).powi(2) } else { 1.0 };
-        let scale: f64 = (low_n..nm).map(|m| u[m].norm() / waves::gap_wavenumber(m, grid.length).powi(2)).sum();
         // The end values and the tail coefficients u_m/λ_m^{2p+2} mode by
         // mode, then the node sums over the mode rows (all nodes at once).
         let mut coef = vec![[zero; TAIL_TERMS]; nm.saturating_sub(low_n)];
         for (m, c) in (low_n..nm).zip(coef.iter_mut()) {
             let inv = 1.0 / waves::gap_wavenumber(m, grid.length).powi(2);
             let mut w = u[m] * inv;
-            let mut bound = u[m].norm() * inv;
             for p in 0..TAIL_TERMS {
                 tail_bottom[p] += w;
                 if m % 2 == 0 {
@@ -96,11 +90,8 @@ impl PreparedFlow {
                 } else {
                     tail_top[p] -= w;
                 }
-                if p == 0 || bound > 1e-17 * scale {
-                    c[p] = w;
-                }
+                c[p] = w;
                 w *= inv;
-                bound *= inv * TAIL_RATIO * lam_l2;
             }
         }
         let [nr, ni] = &mut nodes;
