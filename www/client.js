@@ -7,7 +7,9 @@
 // part costs the same; contiguous for Galerkin, whose parts interpolate in
 // frequency over their own range and move the numbers within the fit's
 // 1e-8) and answers with its points and their indices in the whole list;
-// the parts are merged here, so the page sees one curve. A field or profile
+// the parts are merged here, so the page sees one curve. A `nonlinear`
+// request (the exact-drag view's lane) is shared the same way, interleaved,
+// each part solving the Lorentz curve over the whole list. A field or profile
 // request goes to the worker whose part holds its period (its cached
 // solution, the curve's own Rd).
 // No check, no period list and no cache key in JS: a refused request comes
@@ -24,7 +26,7 @@ import { RequestQueue } from './queue.js';
 import { MAX_PERIODS } from './state.js';
 
 const DIST = globalThis.__TLP_DIST || null;
-const SPLIT = new Set(['curve', 'hydro']);
+const SPLIT = new Set(['curve', 'hydro', 'nonlinear']);
 // The views' requests wait until no curve has been asked for this long
 // (queue.js `background`): the curves come first.
 export const VIEWS_REST_MS = 150;

@@ -18,8 +18,10 @@
 // dimensionless; forces in N/m; amplitudes over the wave amplitude A.
 //
 // Work: computed only while the view is open (a closed <details>; `nl=1` in
-// the URL opens it), in a Web Worker of its own (a SolverClient with one
-// worker, like the sea's lane), so it never waits in the curves' queue. A
+// the URL opens it), in Web Workers of its own (a SolverClient with the
+// page's worker count: the curve's periods are shared between them, each
+// solving the Lorentz curve over all of them), so it never waits in the
+// curves' queue. A
 // job starts only after the last final curve has rested NL_DELAY_MS and no
 // curve is asked for. The selected period goes first (its series, then its
 // one-period balance), then the curve, then the pins asked for (a pin of
@@ -69,7 +71,7 @@ const pct = (a, b) => (a == null || b == null || !(b > 0) ? null : 100 * (a / b 
 
 // ------------------------------------------------------------------ the lane
 function lane() {
-  nl.lane ??= SolverClient.create('worker', { workers: 1 }).catch(() => SolverClient.create('direct'));
+  nl.lane ??= SolverClient.create('worker').catch(() => SolverClient.create('direct'));
   return nl.lane;
 }
 

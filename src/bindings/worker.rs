@@ -389,9 +389,12 @@ impl TlpWorker {
 }
 
 impl TlpWorker {
-    /// 'nonlinear': {inputs, harmonics?} → the JSON of `tlp nonlinear`;
-    /// 'nonlinear_series': {inputs, period, harmonics?} → the JSON of `tlp
-    /// nonlinear --period T --series`; both on the nonlinear lane, with `cache`.
+    /// 'nonlinear': {inputs, harmonics?, part?, parts?} → the JSON of `tlp
+    /// nonlinear` at this part's periods (interleaved: the short periods,
+    /// whose harmonics are costlier, are shared evenly), with their
+    /// `indices` in the whole list; 'nonlinear_series': {inputs, period,
+    /// harmonics?} → the JSON of `tlp nonlinear --period T --series`; both
+    /// on the nonlinear lane, with `cache`.
     fn nonlinear(&mut self, req: &JsValue, series: bool) -> Result<JsValue, JsValue> {
         let max = whole(req, "max_periods", crate::params::MAX_POINTS, 1, crate::params::MAX_POINTS)?;
         let i = inputs_capped(get(req, "inputs"), Some(max))?;
@@ -406,7 +409,12 @@ impl TlpWorker {
             let period = get(req, "period").as_f64().ok_or_else(|| js_error("period", "period: missing or not a number; valid range (0, 1e4] s"))?;
             to_js(&lane.solver.nonlinear_series(&g, &d, &periods, period, k)?)?
         } else {
-            to_js(&lane.solver.nonlinear(&g, &d, &periods, k)?)?
+            let parts = whole(req, "parts", 1, 1, MAX_PARTS)?;
+            let part = whole(req, "part", 0, 0, parts - 1)?;
+            let indices = share(periods.len(), part, parts, true);
+            let out = to_js(&lane.solver.nonlinear_at(&g, &d, &periods, k, &indices)?)?;
+            js_sys::Reflect::set(&out, &"indices".into(), &to_js(&indices)?)?;
+            out
         };
         js_sys::Reflect::set(&out, &"cache".into(), &to_js(&Cache::since(before, lane.solver.fluid_solves))?)?;
         Ok(out)

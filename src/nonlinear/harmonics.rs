@@ -13,9 +13,11 @@
 //! Quadrature ([`drag_coefficients`]): |V|V has a kink at every zero of V,
 //! so its harmonics fall only like n⁻³ and equally spaced samples alias
 //! them with an error of order M⁻³ ([`drag_coefficients_sampled`], the
-//! tests' reference). Here the zeros of V in [0, π) are bracketed on
-//! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples and refined by safeguarded
-//! Newton; between two zeros the integrands ±V² e^{inθ} and ±V e^{ikθ} are
+//! tests' reference). Here the zeros of V in [0, π) are found by
+//! safeguarded Newton: where the fundamental dominates, in the one window
+//! about V_1's zero that can hold a zero and holds exactly one
+//! (`dominant_zero`, bounds there), otherwise bracketed on
+//! [`SAMPLES_PER_HARMONIC`]·K + 16 equal samples; between two zeros the integrands ±V² e^{inθ} and ±V e^{ikθ} are
 //! trig polynomials, integrated in closed form from V's exponential
 //! coefficients (`coefficients_closed`). The independent reference
 //! ([`drag_coefficients_refined`]) is 24-point Gauss–Legendre on
@@ -34,6 +36,9 @@ pub const MAX_VELOCITY_HARMONICS: usize = 32;
 
 /// Samples per harmonic of the zero bracketing (see the module header).
 pub const SAMPLES_PER_HARMONIC: usize = 4;
+
+/// A Newton step of the zero search shorter than this (rad) ends it ([`refine_zero`]).
+const ZERO_STEP: f64 = 1e-8;
 
 /// Gauss–Legendre points per sub-interval of the drag quadrature.
 const GAUSS_POINTS: usize = 24;
@@ -82,7 +87,10 @@ fn velocity(v: &[C64], theta: f64) -> (f64, f64) {
 /// The zero of V in the bracket [lo, hi] (V(lo) V(hi) < 0, `lo_negative`
 /// the sign at lo) from `start`: Newton steps kept inside the shrinking
 /// bracket, bisection when one leaves it; done after a Newton step shorter
-/// than 1e-10 (quadratic convergence: the zero is then exact to round-off).
+/// than [`ZERO_STEP`] (quadratic convergence: the zero is then within
+/// about |V''/2V'| · 1e-16 of exact, and the coefficients are stationary in
+/// the zeros' positions: at a zero V = 0, so an error δ there moves
+/// (|V|V)_n by O(|V'|² δ³) and c_k by O(|V'| δ²)).
 fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64, lo_negative: bool) -> f64 {
     let mut x = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
     for _ in 0..60 {
@@ -98,12 +106,50 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64, lo_negative: boo
         let step = x - f / df;
         let newton = df != 0.0 && step > lo && step < hi;
         let next = if newton { step } else { 0.5 * (lo + hi) };
-        if (newton && (next - x).abs() <= 1e-10 * (1.0 + x.abs())) || hi - lo <= 1e-15 {
+        if (newton && (next - x).abs() <= ZERO_STEP * (1.0 + x.abs())) || hi - lo <= 1e-15 {
             return next;
         }
         x = next;
     }
     x
+}
+
+/// The one zero of V in [0, π) when the fundamental dominates, without
+/// sampling: with V_1(θ) = A cos(θ − φ) (A = |v_1|), the rest bounded by
+/// ρ = Σ_{n>1} |v_n| and its slope by ρ' = Σ_{n>1} n |v_n|, V can vanish
+/// only where |cos(θ − φ)| ≤ ρ/A, a window of half-width w = asin(ρ/A)
+/// about the zero θ_0 of V_1; on it |V'| ≥ A cos w − ρ' > 0, so when that
+/// holds (and ρ ≤ A/2) V has exactly one zero per half period, found by
+/// the safeguarded Newton of [`refine_zero`] in the window and taken mod π.
+/// `None` when the bounds do not hold (then the samples decide).
+fn dominant_zero(v: &[C64]) -> Option<f64> {
+    // |v| as √(re² + im²): no overflow at velocities, and cheaper than hypot.
+    let a = v.first()?.norm_sqr().sqrt();
+    let (mut rho, mut slope) = (0.0, 0.0);
+    for (h, c) in v.iter().enumerate().skip(1) {
+        let r = c.norm_sqr().sqrt();
+        rho += r;
+        slope += (2 * h + 1) as f64 * r;
+    }
+    // Half-width of the window (a hair wider than the bound, so that the
+    // window's ends are strictly signed).
+    let sin_w = rho / a * (1.0 + 1e-9);
+    if !(a > 0.0 && sin_w <= 0.5) {
+        return None;
+    }
+    // V_1 falls through its zero at φ + π/2 and rises through φ + 3π/2.
+    let first = (v[0].arg() + 0.5 * PI).rem_euclid(2.0 * PI);
+    let (theta0, rising) = if first < PI { (first, false) } else { (first - PI, true) };
+    if rho == 0.0 {
+        return Some(theta0);
+    }
+    let cos_w = (1.0 - sin_w * sin_w).sqrt();
+    if slope >= a * cos_w * (1.0 - 1e-9) {
+        return None;
+    }
+    // At the window's ends |V_1| = A sin w > ρ ≥ |V − V_1|: V has V_1's sign.
+    let w = sin_w.asin();
+    Some(refine_zero(v, theta0 - w, theta0 + w, theta0, rising).rem_euclid(PI))
 }
 
 /// The bracketing samples of V for a given harmonic count: cos and sin of
@@ -137,6 +183,11 @@ impl SampleTable {
     /// (`v` has this table's harmonic count; `values`: a buffer for V at
     /// the samples).
     pub fn sign_changes_into(&self, v: &[C64], zeros: &mut Vec<f64>, values: &mut Vec<f64>) {
+        zeros.clear();
+        if let Some(z) = dominant_zero(v) {
+            zeros.push(z);
+            return;
+        }
         let m = self.m;
         values.clear();
         values.resize(m + 1, 0.0);

@@ -242,7 +242,9 @@ impl PeriodBalance {
     /// V_n at height s of tether j for the balance `b` (per harmonic, m/s).
     pub fn velocity_at(&self, b: &Balance, j: usize, s: f64) -> Vec<C64> {
         let amp = self.setup.dynamics.amplitude;
-        self.operators.iter().zip(&b.loads).map(|(op, p)| op.state_at(&self.grid, j, s, p, amp).0).collect()
+        let modes = self.operators.iter().map(HarmonicOperator::modes).max().unwrap_or(0);
+        let cos_modes = crate::tether::mode_cosines(self.operators[0].tethers[j].string.length(), s, modes);
+        self.operators.iter().zip(&b.loads).map(|(op, p)| op.state_with(&self.grid, j, s, &cos_modes, p, amp).0).collect()
     }
 }
 
@@ -403,13 +405,23 @@ impl Solver {
     /// ([`Solver::balance_from`]; the answers agree with each period alone
     /// to the tolerance).
     pub fn nonlinear(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize) -> Result<NonlinearCurve, ParamError> {
+        let all: Vec<usize> = (0..periods.len()).collect();
+        self.nonlinear_at(geometry, dynamics, periods, harmonics, &all)
+    }
+
+    /// [`Solver::nonlinear`] at the periods `periods[i]` for i in `indices`
+    /// only (ascending), in that order: the Lorentz curve is solved over all
+    /// `periods`, so each point equals the whole curve's to the balance's
+    /// tolerance (the page's workers each take a share of the periods).
+    pub fn nonlinear_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize, indices: &[usize]) -> Result<NonlinearCurve, ParamError> {
         check_harmonics(harmonics)?;
         let curve = self.curve(geometry, dynamics, periods)?;
         let amp = dynamics.amplitude;
-        let mut points = Vec::with_capacity(periods.len());
+        let mut points = Vec::with_capacity(indices.len());
         // The last two converged periods (the later last), for the start.
         let mut previous: Vec<PeriodBalance> = Vec::new();
-        for (i, &t) in periods.iter().enumerate() {
+        for &i in indices.iter().filter(|&&i| i < periods.len()) {
+            let t = periods[i];
             let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
             let warm: Vec<(&PeriodBalance, f64)> = match previous.as_slice() {
                 [a, b] if a.lorentz.period != b.lorentz.period => {

@@ -490,6 +490,19 @@ impl HarmonicOperator {
     /// V_n (m/s) and Z_n (m) at height `s` of tether `j` for the extra loads
     /// `p` on `grid` (any s in [0, ℓ], not only nodes).
     pub fn state_at(&self, grid: &TetherGrid, j: usize, s: f64, p: &[C64], amplitude: f64) -> (C64, C64) {
+        self.state_with(grid, j, s, &crate::tether::mode_cosines(self.tethers[j].string.length(), s, self.modes()), p, amplitude)
+    }
+
+    /// Gap modes of this harmonic's flows and deflections (the length of
+    /// the cos row [`HarmonicOperator::state_with`] needs).
+    pub fn modes(&self) -> usize {
+        self.tethers.iter().flat_map(|t| t.flow.iter().map(Vec::len).chain(t.deflections.iter().map(|d| d.alpha.len()))).max().unwrap_or(0)
+    }
+
+    /// [`HarmonicOperator::state_at`] with the modes' cos(λ_m s) given
+    /// ([`crate::tether::mode_cosines`], at least [`HarmonicOperator::modes`]
+    /// long; shared by the harmonics at one height).
+    pub fn state_with(&self, grid: &TetherGrid, j: usize, s: f64, cos_modes: &[f64], p: &[C64], amplitude: f64) -> (C64, C64) {
         let part = &self.tethers[j];
         let surge = self.surge(p);
         let nodes = grid.len();
@@ -501,7 +514,7 @@ impl HarmonicOperator {
             zp_top: d_sc.zp_top * amplitude + d_rad.zp_top * surge,
         };
         let l = part.string.length();
-        let u: C64 = part.flow[0].iter().zip(&part.flow[1]).enumerate().map(|(m, (a, b))| (a * amplitude + b * surge) * (crate::waves::gap_wavenumber(m, l) * s).cos()).sum();
+        let u: C64 = part.flow[0].iter().zip(&part.flow[1]).zip(cos_modes).map(|((a, b), c)| (a * amplitude + b * surge) * c).sum();
         let mut row = vec![C64::new(0.0, 0.0); nodes];
         match &self.green[j] {
             // Off the target's panel K(s, s_q) from the tabulated sinh(a s_q), sinh(a(ℓ − s_q)).
@@ -513,7 +526,7 @@ impl HarmonicOperator {
             TetherGreen::Dense(_) => green_row(grid, &part.kernel, s, &mut row),
         }
         let zp: C64 = row.iter().zip(&p[j * nodes..(j + 1) * nodes]).map(|(g, v)| g * v).sum();
-        let z = part.string.deflection_at(&defl, s) + zp;
+        let z = part.string.deflection_with(&defl, s, cos_modes) + zp;
         (u + C64::new(0.0, self.omega) * z, z)
     }
 }

@@ -257,10 +257,14 @@ impl StringResponse {
 
     /// Deflection Z at height s above the seabed (m).
     pub fn deflection_at(&self, defl: &Deflection, s: f64) -> C64 {
-        let mut z = C64::new(0.0, 0.0);
-        for (m, am) in defl.alpha.iter().enumerate() {
-            z += am * (waves::gap_wavenumber(m, self.length) * s).cos();
-        }
+        self.deflection_with(defl, s, &mode_cosines(self.length, s, defl.alpha.len()))
+    }
+
+    /// [`StringResponse::deflection_at`] with the modes' cos(λ_m s) given
+    /// ([`mode_cosines`], at least as many as `defl` has modes).
+    pub fn deflection_with(&self, defl: &Deflection, s: f64, cos_modes: &[f64]) -> C64 {
+        debug_assert!(cos_modes.len() >= defl.alpha.len());
+        let z: C64 = defl.alpha.iter().zip(cos_modes).map(|(am, c)| am * c).sum();
         z + (defl.top - defl.zp_top) * self.sinh_ratio(s) - defl.zp_bottom * self.sinh_ratio(self.length - s)
     }
 
@@ -329,4 +333,11 @@ impl StringResponse {
         }
         sums.rd(cd, self.omega)
     }
+}
+
+/// cos(λ_m s) for the first `modes` gap modes of a tether of length ℓ
+/// (λ_m = mπ/ℓ), at one height s (m): the row that point evaluations of
+/// several flows at s share.
+pub fn mode_cosines(length: f64, s: f64, modes: usize) -> Vec<f64> {
+    (0..modes).map(|m| (waves::gap_wavenumber(m, length) * s).cos()).collect()
 }
