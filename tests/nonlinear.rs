@@ -55,6 +55,56 @@ fn drag_harmonics_of_a_cosine_are_the_closed_form_and_the_quadrature_is_converge
     assert!(sampled[0] / sampled[1] > 5.0 && sampled[1] / sampled[2] > 5.0, "aliasing is not M⁻³");
 }
 
+/// The sign changes of V = Σ Re(v_h e^{-i(2h+1)θ}) in (0, π) by a dense
+/// scan (2^16 samples) and bisection to 1e-15: the independent reference of
+/// the zero search.
+fn zeros_by_scan(v: &[C64]) -> Vec<f64> {
+    let f = |t: f64| -> f64 { v.iter().enumerate().map(|(h, c)| (c * C64::from_polar(1.0, -((2 * h + 1) as f64) * t)).re).sum() };
+    let n = 1 << 16;
+    let mut out = Vec::new();
+    for i in 0..n {
+        let (mut a, mut b) = (PI * i as f64 / n as f64, PI * (i + 1) as f64 / n as f64);
+        let (fa, fb) = (f(a), f(b));
+        if fa == 0.0 || fa * fb > 0.0 {
+            continue;
+        }
+        while b - a > 1e-15 {
+            let m = 0.5 * (a + b);
+            if (f(m) < 0.0) == (fa < 0.0) {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        out.push(0.5 * (a + b));
+    }
+    out
+}
+
+#[test]
+fn the_zeros_of_the_velocity_are_those_of_a_dense_scan_with_and_without_a_dominant_fundamental() {
+    // Fundamentals at every phase (the window about V_1's zero crosses 0
+    // and π), higher harmonics from 1e-6 of it (the dominant window) to
+    // comparable (two or more zeros: the sampled brackets).
+    let mut worst: f64 = 0.0;
+    let mut counts = [0usize; 4];
+    for scale in [1e-6, 1e-2, 0.08, 0.3, 0.9] {
+        for k in 0..24 {
+            let phase = 2.0 * PI * k as f64 / 24.0 + 0.01;
+            let v: Vec<C64> = (0..8).map(|h| if h == 0 { C64::from_polar(1.0, phase) } else { C64::from_polar(scale * 0.7f64.powi(h as i32), 1.3 * h as f64 + 0.2 * k as f64) }).collect();
+            let (got, want) = (tlp_surge::nonlinear::harmonics::sign_changes(&v), zeros_by_scan(&v));
+            assert_eq!(got.len(), want.len(), "scale {scale}, phase {phase}: zeros {got:?} against {want:?}");
+            counts[got.len().min(3)] += 1;
+            for (a, b) in got.iter().zip(&want) {
+                worst = worst.max((a - b).abs());
+            }
+        }
+    }
+    eprintln!("zeros against a dense scan: worst {worst:.1e} rad; cases with 0, 1, 2, 3+ zeros: {counts:?}");
+    assert!(counts[1] > 0 && counts[2] + counts[3] > 0, "the cases do not cover one and several zeros");
+    assert!(worst < 1e-12);
+}
+
 #[test]
 fn without_drag_all_three_answers_are_the_response_at_rd_zero_and_converge_linearly_in_cd() {
     let mut solver = Solver::new();
