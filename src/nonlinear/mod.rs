@@ -46,6 +46,7 @@ use balance::{Balance, BalanceProblem};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 use std::f64::consts::PI;
+use std::sync::Arc;
 use string::HarmonicOperator;
 
 /// Highest harmonic accepted.
@@ -219,8 +220,10 @@ impl From<&NonlinearPoint> for NonlinearRow {
 pub struct PeriodBalance {
     /// The Lorentz curve point.
     pub lorentz: PointResponse,
-    /// The drag grid.
-    pub grid: TetherGrid,
+    /// The drag grid (shared with the neighbouring periods that have the same).
+    pub grid: Arc<TetherGrid>,
+    /// The curve's grid it refines ([`TetherGrid::for_inset`]).
+    pub base_grid: Arc<TetherGrid>,
     /// One operator per odd harmonic up to K.
     pub operators: Vec<HarmonicOperator>,
     /// K = 1.
@@ -360,8 +363,14 @@ impl Solver {
             fluids.push(self.harmonic_fluid(geometry, omega, modes));
         }
         // The panel length, then every harmonic's string wavenumber and its
-        // end layers, in one refinement of the curve's grid.
-        let grid = TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset);
+        // end layers, in one refinement of the curve's grid; the grids of
+        // the latest warm period where they are the same (no new table).
+        let previous = warm.last().map(|&(p, _)| p).filter(|p| p.setup.dynamics.inset == dynamics.inset);
+        let base = match previous {
+            Some(p) if p.base_grid.fits(geometry.gap(), modes, dynamics.inset) => p.base_grid.clone(),
+            _ => Arc::new(TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset)),
+        };
+        let grid = &base;
         let mut wavenumbers = vec![C64::new(0.0, LAYER_STEP * PANELS_AT_LEAST as f64 / geometry.gap())];
         for (h, f) in fluids.iter().enumerate() {
             for r in lorentz.rd {
@@ -370,7 +379,15 @@ impl Solver {
             }
         }
         wavenumbers.retain(|&a| !grid.resolves(a));
-        let grid = if wavenumbers.is_empty() { grid } else { grid.refined_for(&wavenumbers) };
+        let grid = if wavenumbers.is_empty() {
+            base.clone()
+        } else {
+            let (panels, levels) = base.refined_panels(&wavenumbers);
+            match previous {
+                Some(p) if p.grid.has_layout(&base, &panels, &levels) => p.grid.clone(),
+                _ => Arc::new(base.with_layout(panels, levels)),
+            }
+        };
         let mut operators = Vec::with_capacity(count);
         let decay = setup.tether_positions().map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes));
         for (h, f) in fluids.iter().enumerate() {
@@ -397,7 +414,7 @@ impl Solver {
             first.clone()
         };
         let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(Some(full.loads[..count - 1].to_vec())));
-        Ok(Some(PeriodBalance { lorentz, grid, operators, first, lower, full, setup }))
+        Ok(Some(PeriodBalance { lorentz, grid, base_grid: base, operators, first, lower, full, setup }))
     }
 
     /// `tlp nonlinear`: the three answers at every period, in order, each

@@ -398,6 +398,14 @@ impl TetherGrid {
     /// [`TetherGrid::refined`] for several wavenumbers at once (a panel is
     /// bisected while it fails any of them; one build of the grid).
     pub fn refined_for(&self, wavenumbers: &[num_complex::Complex64]) -> TetherGrid {
+        let (panels, level_length) = self.refined_panels(wavenumbers);
+        self.with_layout(panels, level_length)
+    }
+
+    /// The panels and level lengths of [`TetherGrid::refined_for`], without
+    /// building its nodes and table (to tell whether a grid built before
+    /// is the same, [`TetherGrid::has_layout`]).
+    pub fn refined_panels(&self, wavenumbers: &[num_complex::Complex64]) -> (Vec<(f64, usize)>, Vec<f64>) {
         let mut level_length = self.level_length.clone();
         let mut panels = Vec::new();
         let budget = panel_budget(self.modes).max(self.panels.len());
@@ -415,9 +423,20 @@ impl TetherGrid {
                 panels.push((start, lev));
             }
         }
+        (panels, level_length)
+    }
+
+    /// This grid's length, modes and inset on the given panels.
+    pub fn with_layout(&self, panels: Vec<(f64, usize)>, level_length: Vec<f64>) -> TetherGrid {
         let mut g = Self::build(self.length, self.modes, panels, level_length);
         g.smooth_inset = self.smooth_inset;
         g
+    }
+
+    /// Whether `self` is what [`TetherGrid::with_layout`] of `base` on these
+    /// panels builds (the same nodes, weights and table).
+    pub fn has_layout(&self, base: &TetherGrid, panels: &[(f64, usize)], level_length: &[f64]) -> bool {
+        self.length == base.length && self.modes == base.modes && self.smooth_inset == base.smooth_inset && self.panels == panels && self.level_length == level_length
     }
 
     /// Number of nodes.
