@@ -117,8 +117,8 @@ fn refine_zero(v: &[C64], mut lo: f64, mut hi: f64, start: f64, lo_negative: boo
 /// The one zero of V in [0, π) when the fundamental dominates, without
 /// sampling: with V_1(θ) = A cos(θ − φ) (A = |v_1|), the rest bounded by
 /// ρ = Σ_{n>1} |v_n| and its slope by ρ' = Σ_{n>1} n |v_n|, V can vanish
-/// only where |cos(θ − φ)| ≤ ρ/A, a window of half-width w = asin(ρ/A)
-/// about the zero θ_0 of V_1; on it |V'| ≥ A cos w − ρ' > 0, so when that
+/// only where |cos(θ − φ)| ≤ ρ/A, within a half-width w ≥ asin(ρ/A)
+/// of the zero θ_0 of V_1; there |V'| ≥ A cos w − ρ' > 0, so when that
 /// holds (and ρ ≤ A/2) V has exactly one zero per half period, found by
 /// the safeguarded Newton of [`refine_zero`] in the window and taken mod π.
 /// `None` when the bounds do not hold (then the samples decide).
@@ -143,12 +143,13 @@ fn dominant_zero(v: &[C64]) -> Option<f64> {
     if rho == 0.0 {
         return Some(theta0);
     }
-    let cos_w = (1.0 - sin_w * sin_w).sqrt();
-    if slope >= a * cos_w * (1.0 - 1e-9) {
+    // A half-width w ≥ asin(sin_w) (asin x − x ≤ 0.19 x³ for x ≤ 1/2), so
+    // that the window holds the zero; on it cos θ' ≥ 1 − w²/2.
+    let w = sin_w * (1.0 + 0.25 * sin_w * sin_w);
+    if slope >= a * (1.0 - 0.5 * w * w) * (1.0 - 1e-9) {
         return None;
     }
     // At the window's ends |V_1| = A sin w > ρ ≥ |V − V_1|: V has V_1's sign.
-    let w = sin_w.asin();
     Some(refine_zero(v, theta0 - w, theta0 + w, theta0, rising).rem_euclid(PI))
 }
 

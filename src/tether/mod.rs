@@ -193,10 +193,12 @@ impl StringResponse {
             return Err(TetherError::StringResonance { omega });
         }
         let mut modal_gain = Vec::with_capacity(modes);
+        let a2_norm = a2.norm();
         for m in 0..modes {
             let lam = waves::gap_wavenumber(m, l);
             let d = (a2 + lam * lam) * t;
-            if d.norm() < 1e-11 * t * (lam * lam + a2.norm()) {
+            // |d| < 1e-11 T* (λ² + |a²|), squared (no hypot per mode).
+            if d.norm_sqr() < (1e-11 * t * (lam * lam + a2_norm)).powi(2) {
                 return Err(TetherError::StringResonance { omega });
             }
             modal_gain.push(1.0 / d);
