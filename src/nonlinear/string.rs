@@ -438,7 +438,8 @@ impl HarmonicOperator {
             let rad = flow.radiation[j].clone();
             let sc: Vec<C64> = if n == 1 { flow.scatter[j].clone() } else { vec![zero; rad.len()] };
             let string = StringResponse::new(&setup.tether, omega, rd[j] / n as f64, rad.len())?;
-            let d_sc = string.solve(&sc, zero);
+            // (Above n = 1 the zero flow's deflection is zero: no solve.)
+            let d_sc = if n == 1 { string.solve(&sc, zero) } else { Deflection { alpha: vec![zero; sc.len()], top: zero, zp_bottom: zero, zp_top: zero } };
             let d_rad = string.solve(&rad, one);
             let mut v_sc = vec![zero; nodes];
             let mut v_rad = vec![zero; nodes];
