@@ -296,9 +296,10 @@ fn bad_input_is_named_as_by_the_curve() {
 }
 
 #[test]
-fn harmonics_past_the_fit_are_exact_solves_and_inside_it_within_the_fit_tolerance() {
-    // T = 2 s: ω_b of the fit is 10.85 rad/s (T_b = 0.579 s), so n = 3 is
-    // interpolated and n ≥ 5 is solved exactly at ω_n.
+fn the_harmonics_fluid_is_the_exact_solution_at_n_sigma_solved_once() {
+    // T = 2 s: n = 3 lies below ω_b (k_b d = 24, 10.85 rad/s), n = 5 and 15
+    // past it; each is the fluid solver's own solution at ω_n, and asking
+    // again solves nothing.
     let (g, d, _) = case(&[("periods", "2")]);
     let mut solver = Solver::new();
     let omega_b = tlp_surge::sea::fluid_cutoff(&g);
@@ -307,6 +308,8 @@ fn harmonics_past_the_fit_are_exact_solves_and_inside_it_within_the_fit_toleranc
     for n in [3usize, 5, 15] {
         let w = n as f64 * sigma;
         let f = solver.harmonic_fluid(&g, w, modes);
+        let solves = solver.fluid_solves;
+        let again = solver.harmonic_fluid(&g, w, modes);
         let mut exact = tlp_surge::fluid::solve(&g, 2.0 * PI / w);
         exact.ensure_gap_modes(modes);
         let x = -g.half_width + d.inset;
@@ -314,12 +317,10 @@ fn harmonics_past_the_fit_are_exact_solves_and_inside_it_within_the_fit_toleranc
         let (_, re) = exact.gap_velocity(x);
         let e_flow = max_rel(&re, &r);
         let e_force = (f.radiation - exact.radiation).norm() / exact.radiation.norm();
-        eprintln!("n = {n}: ω_n = {w:.2} rad/s ({}), radiation force {e_force:.1e}, gap flow {e_flow:.1e}", if w > omega_b { "past ω_b: exact" } else { "fitted" });
-        if w > omega_b {
-            assert!(e_force == 0.0 && e_flow == 0.0);
-        } else {
-            assert!(e_force < 1e-7 && e_flow < 1e-6);
-        }
+        eprintln!("n = {n}: ω_n = {w:.2} rad/s ({} ω_b), radiation force {e_force:.1e}, gap flow {e_flow:.1e} against fluid::solve", if w > omega_b { "past" } else { "below" });
+        assert!(e_force < 1e-13 && e_flow < 1e-13);
+        assert_eq!(solver.fluid_solves, solves, "n = {n}: the second call solved again");
+        assert_eq!(again.radiation, f.radiation);
     }
     // The balance at T = 2 s uses them and converges.
     let c = solver.nonlinear(&g, &d, &[2.0], 15).unwrap();

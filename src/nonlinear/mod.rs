@@ -12,15 +12,16 @@
 //! |S_1|(K) − |S_1|(K − 2) as its truncation estimate.
 //!
 //! The fluid at ω_n: n = 1 is the curve's own solution
-//! ([`Solver::solution_at`]); n ≥ 3 comes from the fluid planner's
-//! wide-range fit (the sea's, [`crate::fluid::FluidPlanner::spectral_fit`]
-//! over [ω_floor, ω_b], ω_b with k_b d = 24, [`crate::sea::fluid_cutoff`]),
-//! and where ω_n is past ω_b, or the fit does not hold there, from an exact
-//! solve at ω_n kept by the planner. The fluid solver itself has no upper
-//! frequency bound: past ω_b the waves no longer reach under the platform
-//! (e^{-k d} ≤ e^{-24}), but the surge radiation's gap flow and added mass
-//! still change with ω (measured: 4 % from ω_b to 8ω_b), so no
-//! high-frequency limit is substituted.
+//! ([`Solver::solution_at`]); n ≥ 3 is the exact solution at ω_n, kept by
+//! the Solver per geometry and frequency ([`Solver::harmonic_fluid`]): a
+//! 60-period curve needs 7 × 60 of them, fewer solves than a frequency fit
+//! over their range (the sea's holds 227 nodes in the base case, and the
+//! harmonics past its top ω_b would be solved anyway), and a single period
+//! needs 7. The fluid solver has no upper frequency bound: past ω_b (k_b d
+//! = 24) the waves no longer reach under the platform (e^{-k d} ≤ e^{-24}),
+//! but the surge radiation's gap flow and added mass still change with ω
+//! (measured: 4 % from ω_b to 8ω_b), so no high-frequency limit is
+//! substituted.
 //!
 //! The tether grid is the curve's ([`TetherGrid::for_inset`]) refined so
 //! that every harmonic's string wavenumber is resolved on every panel
@@ -322,16 +323,10 @@ fn drag_peak(kappa: f64, v: &[C64]) -> f64 {
 
 impl Solver {
     /// The fluid solution at ω (rad/s) for a harmonic above the
-    /// fundamental (module header), with `modes` gap modes.
+    /// fundamental (module header): the exact solution, kept per geometry
+    /// and frequency ([`Solver::exact_lean_at`]), with `modes` gap modes.
     pub fn harmonic_fluid(&mut self, geometry: &Geometry, omega: f64, modes: usize) -> FluidSolution {
-        let range = (crate::sea::fluid_floor(geometry.gravity), crate::sea::fluid_cutoff(geometry));
-        let (entry, fit_solves) = self.planner_mut().spectral_fit(geometry, range.0, range.1, &crate::sea::frequencies::fit_options(geometry));
-        let mut solves = fit_solves;
-        let mut f = match crate::sea::frequencies::interpolation(entry, omega) {
-            Some((p, w)) => crate::fluid::interp::combine(entry.fit.nodes(p), &w, 2.0 * PI / omega, omega),
-            None => entry.exact_at(omega, &mut solves).clone(),
-        };
-        self.fluid_solves += solves;
+        let mut f = self.exact_lean_at(geometry, omega);
         f.ensure_gap_modes(modes);
         f
     }
