@@ -495,4 +495,26 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
     }
     eprintln!("range against each period alone: {worst:.1e} relative (S_n of K = 15 and |S_1| of K = 1); Newton steps {steps_range} against {steps_alone}");
     assert!(worst < 1.5e-12);
+    // The page's workers each solve an interleaved share of the periods
+    // (`Solver::nonlinear_at`): together they are the whole curve, each point
+    // at its own period, with the same Lorentz answer, to the same tolerance.
+    let mut share_worst = 0.0f64;
+    let mut seen = vec![0; periods.len()];
+    for part in 0..2 {
+        let indices: Vec<usize> = (part..periods.len()).step_by(2).collect();
+        let share = Solver::new().nonlinear_at(&g, &d, &periods, 15, &indices).unwrap();
+        assert_eq!(share.points.len(), indices.len());
+        for (p, &i) in share.points.iter().zip(&indices) {
+            seen[i] += 1;
+            let whole = &curve.points[i];
+            assert_eq!(p.period, whole.period);
+            assert_eq!(p.lorentz, whole.lorentz, "T = {}: the Lorentz answer differs", p.period);
+            let a: Vec<C64> = p.harmonic_balance.harmonics.iter().map(|s| C64::new(s.re, s.im)).collect();
+            let b: Vec<C64> = whole.harmonic_balance.harmonics.iter().map(|s| C64::new(s.re, s.im)).collect();
+            share_worst = share_worst.max(max_rel(&b, &a));
+        }
+    }
+    eprintln!("interleaved shares against the whole curve: {share_worst:.1e} relative (S_n of K = 15)");
+    assert!(seen.iter().all(|&k| k == 1), "every period in exactly one share");
+    assert!(share_worst < 1.5e-12);
 }
