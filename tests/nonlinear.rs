@@ -91,7 +91,7 @@ fn the_zeros_of_the_velocity_are_those_of_a_dense_scan_with_and_without_a_domina
     for scale in [1e-6, 1e-2, 0.08, 0.3, 0.9] {
         for k in 0..24 {
             let phase = 2.0 * PI * k as f64 / 24.0 + 0.01;
-            let v: Vec<C64> = (0..8).map(|h| if h == 0 { C64::from_polar(1.0, phase) } else { C64::from_polar(scale * 0.7f64.powi(h as i32), 1.3 * h as f64 + 0.2 * k as f64) }).collect();
+            let v: Vec<C64> = (0..8).map(|h| if h == 0 { C64::from_polar(1.0, phase) } else { C64::from_polar(scale * 0.7f64.powi(h), 1.3 * h as f64 + 0.2 * k as f64) }).collect();
             let (got, want) = (tlp_surge::nonlinear::harmonics::sign_changes(&v), zeros_by_scan(&v));
             assert_eq!(got.len(), want.len(), "scale {scale}, phase {phase}: zeros {got:?} against {want:?}");
             counts[got.len().min(3)] += 1;
