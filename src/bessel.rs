@@ -48,7 +48,7 @@ const LANCZOS: [f64; 9] = [
 /// Γ(x) for real x (Lanczos, g = 7; about 1e-15 relative). Poles give ±inf.
 pub fn gamma(x: f64) -> f64 {
     if x < 0.5 {
-        let s = (PI * x).sin();
+        let s = libm::sin(PI * x);
         if s == 0.0 {
             return f64::INFINITY;
         }
@@ -70,7 +70,7 @@ pub fn gamma(x: f64) -> f64 {
     for (i, c) in LANCZOS.iter().enumerate().skip(1) {
         a += c / (x + i as f64);
     }
-    (2.0 * PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+    (2.0 * PI).sqrt() * libm::pow(t, x + 0.5) * libm::exp(-t) * a
 }
 
 /// Hankel coefficient `a_k(μ) = Π_{l=1}^{k} (4μ² - (2l-1)²) / (k! 8^k)`.
@@ -131,7 +131,7 @@ fn check_order(nu: f64, x: f64) {
 
 /// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
-    bessel_j_orders_with(nu, x, x.sin_cos(), out)
+    bessel_j_orders_with(nu, x, libm::sincos(x), out)
 }
 
 /// As [`bessel_j_orders`], with `sin_cos = (sin x, cos x)` supplied by a
@@ -152,7 +152,7 @@ pub fn bessel_j_orders_with(nu: f64, x: f64, sin_cos: (f64, f64), out: &mut [f64
     let top = nu + (count - 1) as f64;
     if x >= HANKEL_MIN_X && top + 1.0 < x {
         // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
-        let (sp, cp) = ((0.5 * nu + 0.25) * PI).sin_cos();
+        let (sp, cp) = libm::sincos((0.5 * nu + 0.25) * PI);
         out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
         if count > 1 {
             out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
@@ -215,7 +215,7 @@ fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
             }
         }
     }
-    let norm = (0.5 * x).powf(nu) / sum;
+    let norm = libm::pow(0.5 * x, nu) / sum;
     out.iter_mut().for_each(|v| *v *= norm);
 }
 
@@ -278,7 +278,7 @@ pub fn bessel_i_scaled_orders(nu: f64, x: f64, out: &mut [f64]) {
             }
         }
     }
-    let rhs = if nu > 0.0 { gamma(2.0 * nu) / gamma(nu) * (0.5 * x).powf(nu) } else { 1.0 };
+    let rhs = if nu > 0.0 { gamma(2.0 * nu) / gamma(nu) * libm::pow(0.5 * x, nu) } else { 1.0 };
     let norm = rhs / sum;
     out.iter_mut().for_each(|v| *v *= norm);
 }

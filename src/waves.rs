@@ -22,10 +22,12 @@
 //!
 //! Failure modes: none for finite positive σ, h, g; callers validate inputs.
 
+use num_complex::Complex64;
+
 /// σ (rad/s) of the propagating wavenumber k (1/m): `σ = √(g k tanh kh)`,
 /// the inverse of [`propagating_wavenumber`].
 pub fn omega_of_k(k: f64, depth: f64, gravity: f64) -> f64 {
-    (gravity * k * (k * depth).tanh()).sqrt()
+    (gravity * k * libm::tanh(k * depth)).sqrt()
 }
 
 /// Chebyshev–Lobatto points of degree `n` (≥ 1) on [lo, hi],
@@ -37,7 +39,7 @@ pub fn chebyshev_lobatto(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .map(|j| match j {
             0 => hi,
             _ if j == n => lo,
-            _ => mid + half * (std::f64::consts::PI * j as f64 / n as f64).cos(),
+            _ => mid + half * libm::cos(std::f64::consts::PI * j as f64 / n as f64),
         })
         .collect()
 }
@@ -52,10 +54,10 @@ pub fn propagating_wavenumber(omega: f64, depth: f64, gravity: f64) -> f64 {
     if hi <= lo {
         hi = lo * (1.0 + 1e-15) + 1e-300;
     }
-    let f = |x: f64| x * x.tanh() - c;
+    let f = |x: f64| x * libm::tanh(x) - c;
     let mut x = 0.5 * (lo + hi);
     for _ in 0..200 {
-        let t = x.tanh();
+        let t = libm::tanh(x);
         let fx = x * t - c;
         if fx == 0.0 {
             break;
@@ -77,7 +79,7 @@ pub fn propagating_wavenumber(omega: f64, depth: f64, gravity: f64) -> f64 {
         x = xn;
     }
     // One polishing step, kept only if it reduces the residual.
-    let t = x.tanh();
+    let t = libm::tanh(x);
     let xp = x - f(x) / (t + x * (1.0 - t * t));
     if f(xp).abs() < f(x).abs() {
         x = xp;
@@ -132,13 +134,13 @@ pub fn evanescent_root_offsets(c: f64, m0: usize, out: &mut [f64]) {
             let beta = 2.0 * c * alpha - c2 * alpha + c2 * c2 / 3.0 - 2.0 * c2 * c2 * c / 15.0;
             inv * (c + inv2 * (alpha + inv2 * beta))
         } else {
-            (c / big).atan()
+            libm::atan(c / big)
         };
         if c < 0.1 * big && big > 100.0 {
             // Start error ≲ (c/M)^7 ≤ 1e-7: after one step (c/x³)·1e-14, far
             // below round-off, so no convergence test is needed.
             let x = big - eps;
-            let f = (c / x).atan() - eps;
+            let f = libm::atan(c / x) - eps;
             *o = eps + f / (1.0 - c / (x * x + c * c));
             continue;
         }
@@ -147,7 +149,7 @@ pub fn evanescent_root_offsets(c: f64, m0: usize, out: &mut [f64]) {
         for _ in 0..100 {
             let x = big - eps;
             let r2 = x * x + c * c;
-            let f = (c / x).atan() - eps; // decreasing in ε
+            let f = libm::atan(c / x) - eps; // decreasing in ε
             if f > 0.0 {
                 lo = lo.max(eps);
             } else if f < 0.0 {
@@ -178,20 +180,33 @@ pub fn group_velocity(omega: f64, k: f64, depth: f64) -> f64 {
     let ratio = if x < 1e-4 {
         1.0 - x * x / 6.0
     } else {
-        2.0 * x * (-x).exp() / (-(-2.0 * x).exp_m1())
+        2.0 * x * libm::exp(-x) / (-libm::expm1(-2.0 * x))
     };
     omega / (2.0 * k) * (1.0 + ratio)
+}
+
+/// `r e^{iθ}` from libm's cos and sin, the same bits on every target
+/// (`Complex64::from_polar` would use the platform's).
+pub fn polar(r: f64, theta: f64) -> Complex64 {
+    let (s, c) = libm::sincos(theta);
+    Complex64::new(r * c, r * s)
+}
+
+/// |z| by libm's hypot, the same bits on every target (`Complex64::norm`
+/// would use the platform's).
+pub fn modulus(z: Complex64) -> f64 {
+    libm::hypot(z.re, z.im)
 }
 
 /// `sinh(k a) / cosh(k h)` for 0 ≤ a ≤ h, without overflow.
 pub fn sinh_over_cosh(k: f64, a: f64, h: f64) -> f64 {
     // e^{k(a-h)} (1 - e^{-2ka}) / (1 + e^{-2kh})
-    (k * (a - h)).exp() * (-(-2.0 * k * a).exp_m1()) / (1.0 + (-2.0 * k * h).exp())
+    libm::exp(k * (a - h)) * (-libm::expm1(-2.0 * k * a)) / (1.0 + libm::exp(-2.0 * k * h))
 }
 
 /// `cosh(k a) / cosh(k h)` for 0 ≤ a ≤ h, without overflow.
 pub fn cosh_over_cosh(k: f64, a: f64, h: f64) -> f64 {
-    (k * (a - h)).exp() * (1.0 + (-2.0 * k * a).exp()) / (1.0 + (-2.0 * k * h).exp())
+    libm::exp(k * (a - h)) * (1.0 + libm::exp(-2.0 * k * a)) / (1.0 + libm::exp(-2.0 * k * h))
 }
 
 /// sin(x)/x with the limit 1 at x = 0.
@@ -199,7 +214,7 @@ pub fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-4 {
         1.0 - x * x / 6.0 * (1.0 - x * x / 20.0)
     } else {
-        x.sin() / x
+        libm::sin(x) / x
     }
 }
 
@@ -242,9 +257,9 @@ impl VerticalModes {
         for (n, &kn) in kx.iter().enumerate() {
             if n == 0 {
                 // (h/2)/cosh²kh + tanh(kh)/(2k)
-                let e = (-2.0 * kn * h).exp();
+                let e = libm::exp(-2.0 * kn * h);
                 let sech2 = 4.0 * e / ((1.0 + e) * (1.0 + e));
-                let tanh = (-(-2.0 * kn * h).exp_m1()) / (1.0 + e);
+                let tanh = (-libm::expm1(-2.0 * kn * h)) / (1.0 + e);
                 norm.push(0.5 * h * sech2 + tanh / (2.0 * kn));
                 wall.push((tanh - sinh_over_cosh(kn, l, h)) / kn);
                 let s = sinh_over_cosh(kn, l, h);
@@ -254,8 +269,8 @@ impl VerticalModes {
                     gap_inner[n * gap_count + m] = sign * kn * s / (kn * kn + lam * lam);
                 }
             } else {
-                norm.push(0.5 * h + (2.0 * kn * h).sin() / (4.0 * kn));
-                wall.push(((kn * h).sin() - (kn * l).sin()) / kn);
+                norm.push(0.5 * h + libm::sin(2.0 * kn * h) / (4.0 * kn));
+                wall.push((libm::sin(kn * h) - libm::sin(kn * l)) / kn);
                 for m in 0..gap_count {
                     let lam = m as f64 * pi / l;
                     // ∫_0^ℓ cos K s cos λ s ds = K ℓ sinc((K-λ)ℓ)/(K+λ), exact
@@ -327,7 +342,7 @@ mod tests {
         assert_eq!((x[0], x[n]), (6.0, 2.0));
         for (j, v) in x.iter().enumerate() {
             let t = (v - 4.0) / 2.0;
-            let tn = (n as f64 * t.clamp(-1.0, 1.0).acos()).cos();
+            let tn = libm::cos(n as f64 * libm::acos(t.clamp(-1.0, 1.0)));
             let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
             assert!((tn - sign).abs() < 1e-13, "j = {j}: T_n = {tn}");
         }

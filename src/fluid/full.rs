@@ -48,7 +48,7 @@ pub(crate) fn assemble(setup: &PeriodSetup, geometry: &Geometry, mat: &mut DMatr
     let b = geometry.half_width;
     let l = geometry.gap();
     let k = modes.k;
-    let inc = C64::from_polar(1.0, -k * b); // A e^{-ikb}, A = 1
+    let inc = waves::polar(1.0, -k * b); // A e^{-ikb}, A = 1
     let mut rhs_inc = vec![C64::new(0.0, 0.0); 4 * n];
     let mut rhs_surge = vec![C64::new(0.0, 0.0); 4 * n];
     let one = C64::new(1.0, 0.0);
@@ -59,7 +59,7 @@ pub(crate) fn assemble(setup: &PeriodSetup, geometry: &Geometry, mat: &mut DMatr
     for m in 0..n {
         let lm = waves::gap_norm(m, l);
         let lam = waves::gap_wavenumber(m, l);
-        let e2 = (-2.0 * lam * b).exp();
+        let e2 = libm::exp(-2.0 * lam * b);
         let r1 = m;
         let r3 = 2 * n + m;
         for nn in 0..n {
@@ -92,7 +92,7 @@ pub(crate) fn assemble(setup: &PeriodSetup, geometry: &Geometry, mat: &mut DMatr
                 mat[(r4, lay.p(0))] = C64::new(-g / b, 0.0);
             } else {
                 let lam = waves::gap_wavenumber(m, l);
-                let e2 = (-2.0 * lam * b).exp();
+                let e2 = libm::exp(-2.0 * lam * b);
                 mat[(r2, lay.p(m))] = C64::new(lam * g, 0.0);
                 mat[(r2, lay.q(m))] = C64::new(-lam * e2 * g, 0.0);
                 mat[(r4, lay.p(m))] = C64::new(lam * e2 * g, 0.0);
@@ -154,7 +154,7 @@ pub fn solve(geometry: &Geometry, period: f64) -> FluidSolution {
     let xr: Vec<C64> = sol.column(1).iter().copied().collect();
     let lay = Layout { n };
     let k = setup.modes.k;
-    let inc = C64::from_polar(1.0, -k * geometry.half_width);
+    let inc = waves::polar(1.0, -k * geometry.half_width);
     FluidSolution {
         period,
         omega: setup.omega,

@@ -145,7 +145,7 @@ pub struct FrequencyFit {
 fn check_points(lo: f64, hi: f64, round: usize) -> Vec<f64> {
     let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
     let phase = (0.5 + 0.618_033_988_749_894_9 * round as f64).fract().clamp(0.05, 0.95);
-    (0..CHECK_POINTS).map(|j| mid + half * (std::f64::consts::PI * (j as f64 + phase) / CHECK_POINTS as f64).cos()).collect()
+    (0..CHECK_POINTS).map(|j| mid + half * libm::cos(std::f64::consts::PI * (j as f64 + phase) / CHECK_POINTS as f64)).collect()
 }
 
 /// The quantities the check compares, as groups of complex values.
@@ -334,7 +334,7 @@ pub const PROBE_POINTS: usize = 8192;
 
 /// x = ln k(σ) of the fit.
 fn log_k(omega: f64, depth: f64, gravity: f64) -> f64 {
-    waves::propagating_wavenumber(omega, depth, gravity).ln()
+    libm::log(waves::propagating_wavenumber(omega, depth, gravity))
 }
 
 impl FrequencyFit {
@@ -350,7 +350,7 @@ impl FrequencyFit {
         let mut xs: Vec<f64> = Vec::new();
         let solve = |x: f64, nodes: &mut Vec<FluidSolution>, xs: &mut Vec<f64>| {
             // The range ends exactly as given.
-            let omega = if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(x.exp(), h, g) };
+            let omega = if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(libm::exp(x), h, g) };
             let mut f = problem.solve_lean(two_pi / omega);
             prepare(&mut f);
             nodes.push(f);

@@ -66,8 +66,8 @@ impl GapDecay {
     /// The factors of modes 0..`modes` at x (|x| ≤ b, m).
     pub fn new(x: f64, half_width: f64, gap_length: f64, modes: usize) -> Self {
         let lam = |m: usize| waves::gap_wavenumber(m, gap_length);
-        let left = (0..modes).map(|m| (-lam(m) * (x + half_width)).exp()).collect();
-        let right = (0..modes).map(|m| (lam(m) * (x - half_width)).exp()).collect();
+        let left = (0..modes).map(|m| libm::exp(-lam(m) * (x + half_width))).collect();
+        let right = (0..modes).map(|m| libm::exp(lam(m) * (x - half_width))).collect();
         GapDecay { x, half_width, gap_length, left, right }
     }
 }
@@ -178,7 +178,7 @@ impl OuterAmplitudes {
         if n == 0 {
             waves::cosh_over_cosh(kn, z + depth, depth)
         } else {
-            (kn * (z + depth)).cos()
+            libm::cos(kn * (z + depth))
         }
     }
 
@@ -209,18 +209,18 @@ impl OuterAmplitudes {
         let (sa, ra) = if left { (&self.scatter_left, &self.radiation_left) } else { (&self.scatter_right, &self.radiation_right) };
         let z1 = modes_at_z[0];
         // Outgoing propagating wave e^{ik·dist}.
-        let out = C64::from_polar(1.0, k * dist) * z1;
+        let out = waves::polar(1.0, k * dist) * z1;
         let mut s = sa[0] * out;
         let mut r = ra[0] * out;
         if left {
-            s += C64::from_polar(z1, k * x); // incident A e^{ikx}, A = 1
+            s += waves::polar(z1, k * x); // incident A e^{ikx}, A = 1
         }
         for n in 1..self.len() {
             let decay = -self.wavenumbers[n] * dist;
             if decay < -39.0 {
                 break;
             }
-            let f = decay.exp() * modes_at_z[n];
+            let f = libm::exp(decay) * modes_at_z[n];
             s += sa[n] * f;
             r += ra[n] * f;
         }
@@ -270,12 +270,12 @@ pub struct FluidSolution {
 impl FluidSolution {
     /// Fixed-body reflection coefficient |a_1|/A.
     pub fn fixed_reflection(&self) -> f64 {
-        self.scatter_reflected.norm()
+        waves::modulus(self.scatter_reflected)
     }
 
     /// Fixed-body transmission coefficient |c_1|/A.
     pub fn fixed_transmission(&self) -> f64 {
-        self.scatter_transmitted.norm()
+        waves::modulus(self.scatter_transmitted)
     }
 
     /// Excitation force per unit wave amplitude, F_exc/A (N/m per m of

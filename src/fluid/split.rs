@@ -49,8 +49,8 @@ fn gap_slope(parity: Parity, m: usize, half_width: f64, gap_length: f64) -> f64 
         };
     }
     let lam = waves::gap_wavenumber(m, gap_length);
-    let e = (-2.0 * lam * half_width).exp();
-    let om = -(-2.0 * lam * half_width).exp_m1(); // 1 - e, accurate for small λb
+    let e = libm::exp(-2.0 * lam * half_width);
+    let om = -libm::expm1(-2.0 * lam * half_width); // 1 - e, accurate for small λb
     match parity {
         Parity::Even => lam * om / (1.0 + e), // λ tanh λb
         Parity::Odd => lam * (1.0 + e) / om,  // λ coth λb
@@ -130,8 +130,8 @@ fn gap_flow(even: Option<&[C64]>, odd: &[C64], half_width: f64, gap_length: f64)
     let mut right = vec![C64::new(0.0, 0.0); n];
     for m in 1..n {
         let lam = waves::gap_wavenumber(m, gap_length);
-        let e = (-2.0 * lam * half_width).exp();
-        let om = -(-2.0 * lam * half_width).exp_m1();
+        let e = libm::exp(-2.0 * lam * half_width);
+        let om = -libm::expm1(-2.0 * lam * half_width);
         let o = odd[m] * (lam / om); // cosh λx / sinh λb
         left[m] += o;
         right[m] += o;
@@ -156,7 +156,7 @@ pub(crate) fn solve_with(setup: &PeriodSetup, geometry: &Geometry, period: f64) 
     let l = geometry.gap();
     let g = geometry.gravity;
     let zero = C64::new(0.0, 0.0);
-    let phase = C64::from_polar(0.5, -k * b); // ½ e^{-ikb}
+    let phase = waves::polar(0.5, -k * b); // ½ e^{-ikb}
     let even = solve_half(setup, geometry, Parity::Even, &[phase], &[zero]);
     let odd = solve_half(setup, geometry, Parity::Odd, &[-phase, zero], &[zero, C64::new(1.0, 0.0)]);
     let (e_s, o_s, o_r) = (&even.outer[0], &odd.outer[0], &odd.outer[1]);

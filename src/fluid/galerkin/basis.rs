@@ -7,6 +7,7 @@
 
 use super::*;
 use crate::bessel;
+use crate::waves;
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
@@ -71,7 +72,7 @@ impl BasisFunction {
     /// w(t) for 0 ≤ t < 1 (dimensionless; singular at t = 1 for family A).
     pub fn value(&self, t: f64) -> f64 {
         let one_minus = (1.0 - t) * (1.0 + t);
-        one_minus.powf(self.nu - 0.5) * gegenbauer(2 * self.degree, self.nu, t)
+        libm::pow(one_minus, self.nu - 0.5) * gegenbauer(2 * self.degree, self.nu, t)
     }
 
     /// `∫_0^1 w(t) cos κt dt = a (2κ)^{-ν} J_μ(κ)` given J_μ(κ).
@@ -79,13 +80,13 @@ impl BasisFunction {
         if kappa == 0.0 {
             return self.cos_transform_at_zero();
         }
-        self.scale * (2.0 * kappa).powf(-self.nu) * j_mu
+        self.scale * libm::pow(2.0 * kappa, -self.nu) * j_mu
     }
 
     /// κ = 0 limit: δ_{j0} a 2^{-2ν}/Γ(ν+1) (= ∫_0^1 w dt).
     pub(super) fn cos_transform_at_zero(&self) -> f64 {
         if self.degree == 0 {
-            self.scale * 2f64.powf(-2.0 * self.nu) / bessel::gamma(self.nu + 1.0)
+            self.scale * libm::pow(2.0, -2.0 * self.nu) / bessel::gamma(self.nu + 1.0)
         } else {
             0.0
         }
@@ -102,13 +103,13 @@ impl BasisFunction {
             return self.cos_transform_at_zero();
         }
         let sign = if self.degree.is_multiple_of(2) { 1.0 } else { -1.0 };
-        sign * self.scale * (2.0 * y).powf(-self.nu) * bessel::bessel_i_scaled(self.order, y)
+        sign * self.scale * libm::pow(2.0 * y, -self.nu) * bessel::bessel_i_scaled(self.order, y)
     }
 
     /// Hankel coefficients β_k = e^{-i(μπ/2+π/4)} i^k a_k(μ) of
     /// `J_μ(x) = √(2/(πx)) Re[e^{ix} Σ β_k x^{-k}]`.
     pub(super) fn hankel_betas(&self) -> [C64; HANKEL_TERMS] {
-        let base = C64::from_polar(1.0, -(0.5 * self.order + 0.25) * PI);
+        let base = waves::polar(1.0, -(0.5 * self.order + 0.25) * PI);
         let mut out = [C64::new(0.0, 0.0); HANKEL_TERMS];
         let mut ik = C64::new(1.0, 0.0);
         for (k, o) in out.iter_mut().enumerate() {
@@ -181,14 +182,14 @@ impl Projector {
             return;
         }
         let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
-        let sc = kappa.sin_cos();
-        let ln2k = (2.0 * kappa).ln();
+        let sc = libm::sincos(kappa);
+        let ln2k = libm::log(2.0 * kappa);
         let mut pow = [0.0; 3]; // (2κ)^{-ν} per family
         for fam in 0..3 {
             if self.orders[fam] > 0 {
                 buf[fam].resize(self.orders[fam], 0.0);
                 bessel::bessel_j_orders_with(nus[fam], kappa, sc, &mut buf[fam]);
-                pow[fam] = (-nus[fam] * ln2k).exp();
+                pow[fam] = libm::exp(-nus[fam] * ln2k);
             }
         }
         for (o, f) in out.iter_mut().zip(&self.funcs) {
@@ -216,7 +217,7 @@ impl Projector {
                     long[fam] = vec![0.0; n];
                     bessel::bessel_i_scaled_orders(nus[fam], y, &mut long[fam]);
                 }
-                pow[fam] = (2.0 * y).powf(-nus[fam]);
+                pow[fam] = libm::pow(2.0 * y, -nus[fam]);
             }
         }
         self.funcs

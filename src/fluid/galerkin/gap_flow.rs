@@ -88,8 +88,8 @@ impl GapSource for GalerkinGapFlow {
             }
             let ev = dot(&p, &self.even_scatter) / lm;
             let lam = waves::gap_wavenumber(m, l);
-            let e = (-2.0 * lam * b).exp();
-            let om = -(-2.0 * lam * b).exp_m1();
+            let e = libm::exp(-2.0 * lam * b);
+            let om = -libm::expm1(-2.0 * lam * b);
             // cosh λx/cosh λb and sinh λx/sinh λb in e^{-λ(x+b)}, e^{λ(x-b)}.
             let co = 1.0 / (1.0 + e);
             let si = 1.0 / om;
@@ -127,8 +127,8 @@ impl GapSource for GalerkinGapFlow {
                 continue;
             }
             let lam = waves::gap_wavenumber(m, l);
-            let e = (-2.0 * lam * b).exp();
-            let om = -(-2.0 * lam * b).exp_m1();
+            let e = libm::exp(-2.0 * lam * b);
+            let om = -libm::expm1(-2.0 * lam * b);
             let co = 1.0 / (1.0 + e);
             let si = 1.0 / om;
             for i in 0..nf {
@@ -184,7 +184,7 @@ impl GapSource for GalerkinGapFlow {
         for (idx, &e) in eps.iter().enumerate() {
             let m = idx + 1;
             let (kk, dn, eh) = outer_mode(h, c, m, m as f64 * PI - e);
-            let wn = (eh.im - (kk * l).sin()) / kk;
+            let wn = (eh.im - libm::sin(kk * l)) / kk;
             self.projections.projector.cos_transforms(kk * l, &mut buf, &mut fin);
             let ev = -dn * l * dot(&fin, &self.even_scatter);
             let od = -dn * l * dot(&fin[..mo], &self.odd_scatter);

@@ -67,8 +67,8 @@ fn gap_gram_sums(table: &[f64], nf: usize, b: f64, l: f64, gap_exact: usize) -> 
     }
     for m in 1..gap_exact {
         let lam = waves::gap_wavenumber(m, l);
-        let e = (-2.0 * lam * b).exp();
-        let om = -(-2.0 * lam * b).exp_m1();
+        let e = libm::exp(-2.0 * lam * b);
+        let om = -libm::expm1(-2.0 * lam * b);
         let wo = 2.0 / l * (om / (1.0 + e)) / lam; // (g/L) odd
         let we = 2.0 / l * ((1.0 + e) / om) / lam; // (g/L) even
         let p = &table[m * nf..(m + 1) * nf];
@@ -97,8 +97,8 @@ fn band_data(reach: &[f64], h: f64, l: f64, nsum_outer: usize, outer_modes: usiz
         counts[r] = counts[r].max(counts[r + 1]);
     }
     let ms = nsum_outer + 1..=outer_modes;
-    let t0 = ms.clone().map(|m| (m as f64 * PI / h).powf(-1.0 / 3.0)).collect();
-    let (zs, zc) = ms.map(|m| (m as f64 * PI * l / h).sin_cos()).unzip();
+    let t0 = ms.clone().map(|m| libm::pow(m as f64 * PI / h, -1.0 / 3.0)).collect();
+    let (zs, zc) = ms.map(|m| libm::sincos(m as f64 * PI * l / h)).unzip();
     BandData { t0, zc, zs, counts }
 }
 
@@ -157,7 +157,7 @@ impl GalerkinProblem {
         // (relative size BAND_TOL against the leading Hankel term).
         let mut reach = vec![0.0f64; NR];
         let mut need = |r: usize, p: usize, mag: f64| {
-            let x = if p == 0 { f64::INFINITY } else { (mag / BAND_TOL).powf(1.0 / p as f64) };
+            let x = if p == 0 { f64::INFINITY } else { libm::pow(mag / BAND_TOL, 1.0 / p as f64) };
             reach[r] = reach[r].max(x);
         };
         for j in 0..nf {
@@ -168,9 +168,9 @@ impl GalerkinProblem {
                 let mut s = 0.0;
                 for p in 0..NP {
                     let q = sig + 2.0 + p as f64;
-                    s += (co[p] + cs[p]).re * 2.0 * PI.powf(-q) * hurwitz_zeta(q, gap_exact as f64);
+                    s += (co[p] + cs[p]).re * 2.0 * libm::pow(PI, -q) * hurwitz_zeta(q, gap_exact as f64);
                 }
-                let pre = l * l * fi.scale * fj.scale * 2f64.powf(-sig) / PI;
+                let pre = l * l * fi.scale * fj.scale * libm::pow(2.0, -sig) / PI;
                 let tail = pre * s;
                 odd[(i, j)] += tail;
                 even[(i, j)] += tail;
@@ -178,8 +178,8 @@ impl GalerkinProblem {
                 let r0 = (3.0 * (sig + 1.0)).round() as usize;
                 let mut pc = PairCoef { i, j, r0, co: [C64::new(0.0, 0.0); NP], cs: [C64::new(0.0, 0.0); NP] };
                 for p in 0..NP {
-                    need(r0 + 3 * p, p, co[p].norm().max(cs[p].norm()));
-                    let lq = l.powf(-(sig + 1.0 + p as f64));
+                    need(r0 + 3 * p, p, waves::modulus(co[p]).max(waves::modulus(cs[p])));
+                    let lq = libm::pow(l, -(sig + 1.0 + p as f64));
                     pc.co[p] = co[p] * (pre * lq);
                     pc.cs[p] = cs[p] * (pre * lq);
                 }
@@ -196,13 +196,13 @@ impl GalerkinProblem {
             .iter()
             .zip(&hankel)
             .map(|(f, beta)| {
-                let pre = l * f.scale * 2f64.powf(-f.nu) * (2.0 / PI).sqrt() * 0.5;
+                let pre = l * f.scale * libm::pow(2.0, -f.nu) * (2.0 / PI).sqrt() * 0.5;
                 for (k, bk) in beta.iter().enumerate() {
-                    need((3.0 * (f.nu + 1.5)).round() as usize + 3 * k, k, bk.norm());
+                    need((3.0 * (f.nu + 1.5)).round() as usize + 3 * k, k, waves::modulus(*bk));
                 }
                 let mut vc = VCoef { r0: (3.0 * (f.nu + 1.5)).round() as usize, b1: [C64::new(0.0, 0.0); HANKEL_TERMS], b2: [C64::new(0.0, 0.0); HANKEL_TERMS] };
                 for k in 0..HANKEL_TERMS {
-                    let lq = l.powf(-(f.nu + 0.5 + k as f64));
+                    let lq = libm::pow(l, -(f.nu + 0.5 + k as f64));
                     vc.b1[k] = beta[k] * (pre * lq);
                     vc.b2[k] = beta[k].conj() * (pre * lq);
                 }
@@ -273,7 +273,7 @@ impl GalerkinProblem {
         for (idx, &e) in eps[..self.nsum].iter().enumerate() {
             let m = idx + 1;
             let (kk, dn, eh) = outer_mode(h, c, m, m as f64 * PI - e);
-            let wn = (eh.im - (kk * l).sin()) / kk;
+            let wn = (eh.im - libm::sin(kk * l)) / kk;
             self.projector.cos_transforms(kk * l, &mut buf, &mut fin);
             for (i, fv) in fin.iter_mut().enumerate() {
                 *fv *= l;
@@ -339,19 +339,19 @@ impl GalerkinProblem {
         let nu = omega * omega / g;
         let k = waves::propagating_wavenumber(omega, h, g);
         // Propagating mode: N_1, W_1, F_i1 (scaled I: no overflow).
-        let e2 = (-2.0 * k * h).exp();
+        let e2 = libm::exp(-2.0 * k * h);
         let sech2 = 4.0 * e2 / ((1.0 + e2) * (1.0 + e2));
-        let tanh = (-(-2.0 * k * h).exp_m1()) / (1.0 + e2);
+        let tanh = (-libm::expm1(-2.0 * k * h)) / (1.0 + e2);
         let norm1 = 0.5 * h * sech2 + tanh / (2.0 * k);
         let wall1 = (tanh - waves::sinh_over_cosh(k, l, h)) / k;
         let c1 = 1.0 / (k * norm1);
-        let shift = 2.0 * (-k * d).exp() / (1.0 + e2);
+        let shift = 2.0 * libm::exp(-k * d) / (1.0 + e2);
         let f1 = self.projector.cosh_transforms_scaled(k * l, l * shift);
         let (outer, vsum, wself) = self.outer_sums(nu);
         let i1 = C64::new(0.0, 1.0);
         let v: Vec<C64> = (0..nf).map(|i| C64::new(vsum[i], 0.0) + i1 * c1 * f1[i] * wall1).collect();
         let w_self = C64::new(wself, 0.0) + i1 * c1 * wall1 * wall1;
-        let phase = C64::from_polar(1.0, -k * b); // e^{-ikb}
+        let phase = waves::polar(1.0, -k * b); // e^{-ikb}
         // Odd part: M functions, scattering and radiation.
         let kr_odd = DMatrix::from_fn(m_odd, m_odd, |i, j| outer[(i, j)] + self.gap_gram_odd[(i, j)]);
         let f1o = &f1[..m_odd];
@@ -364,7 +364,7 @@ impl GalerkinProblem {
         // Even part: M+1 functions restricted to flux·α = 0; r = +e^{-ikb} F_1.
         let kr_even = outer + &self.gap_gram_even;
         let q = &self.null_q;
-        let kr_e = q.tr_mul(&(kr_even * q));
+        let kr_e = congruence(q, &kr_even);
         let f1e: Vec<f64> = (0..nf - 1).map(|c| (0..nf).map(|i| q[(i, c)] * f1[i]).sum()).collect();
         let even = solve_rank_one(&kr_e, &f1e, c1, &[]);
         let f_alpha_e = phase * even.g / (C64::new(1.0, 0.0) + i1 * c1 * even.g);
@@ -419,6 +419,31 @@ pub(super) fn null_space(c: &[f64]) -> DMatrix<f64> {
         }
     }
     q
+}
+
+/// `Qᵀ K Q` by plain loops in a fixed order: nalgebra's `*` for dynamic
+/// f64 matrices calls matrixmultiply, whose native kernels fuse
+/// multiply-adds (FMA) where the wasm build does not, and the even solve
+/// amplifies that last-bit difference to ~1e-9 (cond(K^R) ~ 1e15).
+pub(super) fn congruence(q: &DMatrix<f64>, k: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, m) = q.shape();
+    let mut kq = DMatrix::<f64>::zeros(n, m);
+    for c in 0..m {
+        for i in 0..n {
+            let mut s = 0.0;
+            for j in 0..n {
+                s += k[(i, j)] * q[(j, c)];
+            }
+            kq[(i, c)] = s;
+        }
+    }
+    DMatrix::from_fn(m, m, |a, c| {
+        let mut s = 0.0;
+        for i in 0..n {
+            s += q[(i, a)] * kq[(i, c)];
+        }
+        s
+    })
 }
 
 /// Solution of `(K^R + i c_1 f fᵀ) α = r` for r = f and for extra

@@ -5,6 +5,7 @@
 //! `galerkin` header).
 
 use super::*;
+use crate::waves;
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
@@ -14,7 +15,7 @@ pub fn hurwitz_zeta(s: f64, a: f64) -> f64 {
     let mut sum = 0.0;
     let mut x = a;
     for _ in 0..10 {
-        sum += x.powf(-s);
+        sum += libm::pow(x, -s);
         x += 1.0;
     }
     // Bernoulli B_{2j}/(2j)!
@@ -27,10 +28,10 @@ pub fn hurwitz_zeta(s: f64, a: f64) -> f64 {
         -691.0 / 1307674368000.0,
         1.0 / 74724249600.0,
     ];
-    sum += x.powf(1.0 - s) / (s - 1.0) + 0.5 * x.powf(-s);
+    sum += libm::pow(x, 1.0 - s) / (s - 1.0) + 0.5 * libm::pow(x, -s);
     // (s)_{2j-1} x^{-s-2j+1}
     let mut poch = s; // (s)_1
-    let mut xp = x.powf(-s - 1.0);
+    let mut xp = libm::pow(x, -s - 1.0);
     for (j, b) in B.iter().enumerate() {
         let term = b * poch * xp;
         sum += term;
@@ -90,15 +91,15 @@ pub(super) fn oscillating_sum(s: f64, theta: f64, n0: usize) -> C64 {
     if th.min(2.0 * PI - th) < 1e-12 {
         return C64::new(hurwitz_zeta(s, n), 0.0);
     }
-    let z = C64::from_polar(1.0, th);
+    let z = waves::polar(1.0, th);
     let one_minus = C64::new(1.0, 0.0) - z;
     let w = z / one_minus;
-    let zn = C64::from_polar(1.0, (n * th).rem_euclid(2.0 * PI));
+    let zn = waves::polar(1.0, (n * th).rem_euclid(2.0 * PI));
     let st = &STIRLING;
     // f^{(r)}(n) = (-1)^r (s)_r n^{-s-r}
     let nr = 20;
     let mut deriv = vec![0.0; nr + 1];
-    let mut d = n.powf(-s);
+    let mut d = libm::pow(n, -s);
     for (r, dv) in deriv.iter_mut().enumerate() {
         *dv = d;
         d *= -(s + r as f64) / n;
@@ -188,7 +189,7 @@ impl OuterTail {
                 }
             }
         }
-        let pref = (0..NR).map(|r| (2.0 / depth) * (PI / depth).powf(-1.0 - r as f64 / 3.0)).collect();
+        let pref = (0..NR).map(|r| (2.0 / depth) * libm::pow(PI / depth, -1.0 - r as f64 / 3.0)).collect();
         OuterTail { depth, ys, e, pref }
     }
 
@@ -276,7 +277,7 @@ pub(super) fn outer_mode(h: f64, c: f64, m: usize, x: f64) -> (f64, f64, C64) {
 #[inline]
 pub(super) fn small_cos_sin(phi: f64) -> (f64, f64) {
     if phi.abs() > 0.2 {
-        let (s, c) = phi.sin_cos();
+        let (s, c) = libm::sincos(phi);
         return (c, s);
     }
     let p2 = phi * phi;
@@ -358,7 +359,7 @@ pub(super) fn band_sums(h: f64, l: f64, c: f64, m0: usize, eps: &[f64], band: &B
             }
             band.t0[idx] * ser
         } else {
-            1.0 / kk.cbrt()
+            1.0 / libm::cbrt(kk)
         };
         let t2 = t * t;
         p[idx] = dn * t2 * t2; // r = 4

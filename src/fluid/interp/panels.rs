@@ -54,7 +54,7 @@ impl PanelFit {
         let (xa, xb) = (log_k(lo, h, g), log_k(hi, h, g));
         let count = ((xb - xa) / PANEL_WIDTH).ceil().max(1.0) as usize;
         let edge = |i: usize| xa + (xb - xa) * i as f64 / count as f64;
-        let omega = |x: f64| if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(x.exp(), h, g) };
+        let omega = |x: f64| if x == xa { lo } else if x == xb { hi } else { waves::omega_of_k(libm::exp(x), h, g) };
         let opts = InterpOptions { max_solves: PANEL_MAX_SOLVES, ..*opts };
         // Depth-first, left to right: the panels come out ascending.
         let mut stack: Vec<(f64, f64, usize)> = (0..count).rev().map(|i| (edge(i), edge(i + 1), 0)).collect();
