@@ -290,9 +290,35 @@ pub(super) struct GapProjections {
     pub(super) gap_length: f64,
     pub(super) rows: usize,
     pub(super) table: Vec<f64>,
+    /// [`gap_mode_ratios`] of the modes m < rows (period independent).
+    pub(super) ratios: Vec<[f64; 2]>,
+    pub(super) half_width: f64,
+}
+
+/// `[1/(1 + e^{-2λb}), 1/(1 - e^{-2λb})]`: cosh λx/cosh λb and sinh λx/sinh λb
+/// of a gap mode of wavenumber λ > 0 are these times e^{-λ(b-x)} ± e^{-λ(b+x)}.
+pub(super) fn gap_mode_ratios(lam: f64, half_width: f64) -> [f64; 2] {
+    let e = libm::exp(-2.0 * lam * half_width);
+    let om = -libm::expm1(-2.0 * lam * half_width);
+    [1.0 / (1.0 + e), 1.0 / om]
 }
 
 impl GapProjections {
+    pub(super) fn new(projector: Projector, gap_length: f64, half_width: f64, table: Vec<f64>) -> Self {
+        let rows = table.len() / projector.funcs.len();
+        let ratios = (0..rows).map(|m| if m == 0 { [1.0, 0.0] } else { gap_mode_ratios(waves::gap_wavenumber(m, gap_length), half_width) }).collect();
+        GapProjections { projector, gap_length, rows, table, ratios, half_width }
+    }
+
+    /// [`gap_mode_ratios`] of mode m ≥ 1 (0-based).
+    pub(super) fn ratios(&self, m: usize) -> [f64; 2] {
+        if m < self.rows {
+            self.ratios[m]
+        } else {
+            gap_mode_ratios(waves::gap_wavenumber(m, self.gap_length), self.half_width)
+        }
+    }
+
     pub(super) fn nfuncs(&self) -> usize {
         self.projector.funcs.len()
     }

@@ -17,7 +17,6 @@ use std::sync::Arc;
 #[derive(Debug)]
 pub struct GalerkinGapFlow {
     pub(super) projections: Arc<GapProjections>,
-    pub(super) half_width: f64,
     pub(super) gap_length: f64,
     /// h (m).
     pub(super) depth: f64,
@@ -52,7 +51,6 @@ impl GalerkinGapFlow {
         let gravity = nodes[w[0].0].geometry.gravity;
         Some(GalerkinGapFlow {
             projections: first.projections.clone(),
-            half_width: first.half_width,
             gap_length: first.gap_length,
             depth: first.depth,
             nu: omega * omega / gravity,
@@ -66,7 +64,6 @@ impl GalerkinGapFlow {
 impl GapSource for GalerkinGapFlow {
     fn flows(&self, modes: usize) -> (GapFlow, GapFlow) {
         let modes = modes.max(1);
-        let b = self.half_width;
         let l = self.gap_length;
         let nf = self.projections.nfuncs();
         let mo = self.odd_scatter.len();
@@ -87,12 +84,8 @@ impl GapSource for GalerkinGapFlow {
                 continue;
             }
             let ev = dot(&p, &self.even_scatter) / lm;
-            let lam = waves::gap_wavenumber(m, l);
-            let e = libm::exp(-2.0 * lam * b);
-            let om = -libm::expm1(-2.0 * lam * b);
             // cosh λx/cosh λb and sinh λx/sinh λb in e^{-λ(x+b)}, e^{λ(x-b)}.
-            let co = 1.0 / (1.0 + e);
-            let si = 1.0 / om;
+            let [co, si] = self.projections.ratios(m);
             sc.left[m] = o * co - ev * si;
             sc.right[m] = o * co + ev * si;
             ra.left[m] = r * co;
@@ -110,7 +103,7 @@ impl GapSource for GalerkinGapFlow {
     /// [`Self::flows`], one function at a time.
     fn basis_flows(&self, modes: usize) -> Option<Vec<GapFlow>> {
         let modes = modes.max(1);
-        let (b, l) = (self.half_width, self.gap_length);
+        let l = self.gap_length;
         let nf = self.projections.nfuncs();
         let mo = self.odd_scatter.len();
         let zero = C64::new(0.0, 0.0);
@@ -126,11 +119,7 @@ impl GapSource for GalerkinGapFlow {
                 }
                 continue;
             }
-            let lam = waves::gap_wavenumber(m, l);
-            let e = libm::exp(-2.0 * lam * b);
-            let om = -libm::expm1(-2.0 * lam * b);
-            let co = 1.0 / (1.0 + e);
-            let si = 1.0 / om;
+            let [co, si] = self.projections.ratios(m);
             for i in 0..nf {
                 let v = p[i] / lm * si;
                 out[i].left[m] = C64::new(-v, 0.0);

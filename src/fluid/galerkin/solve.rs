@@ -156,6 +156,11 @@ impl GalerkinProblem {
         // Largest x = Kℓ at which the term of exponent r/3 still matters
         // (relative size BAND_TOL against the leading Hankel term).
         let mut reach = vec![0.0f64; NR];
+        // Every exponent is a multiple of 1/3: 2π^{-q} ζ(q, gap_exact) and
+        // ℓ^{-q} once per q = r/3, not once per pair.
+        let mut zeta_tail = vec![None; NR + 3];
+        let mut zeta_of = |r: usize| *zeta_tail[r].get_or_insert_with(|| 2.0 * libm::pow(PI, -(r as f64) / 3.0) * hurwitz_zeta(r as f64 / 3.0, gap_exact as f64));
+        let l_pow: Vec<f64> = (0..NR + 3).map(|r| libm::pow(l, -(r as f64) / 3.0)).collect();
         let mut need = |r: usize, p: usize, mag: f64| {
             let x = if p == 0 { f64::INFINITY } else { libm::pow(mag / BAND_TOL, 1.0 / p as f64) };
             reach[r] = reach[r].max(x);
@@ -165,21 +170,21 @@ impl GalerkinProblem {
                 let (fi, fj) = (&funcs[i], &funcs[j]);
                 let sig = fi.nu + fj.nu;
                 let (co, cs) = hankel_products(&hankel[i], &hankel[j]);
+                // q = σ+1+p is r/3 with r = r0 + 3p.
+                let r0 = (3.0 * (sig + 1.0)).round() as usize;
                 let mut s = 0.0;
                 for p in 0..NP {
-                    let q = sig + 2.0 + p as f64;
-                    s += (co[p] + cs[p]).re * 2.0 * libm::pow(PI, -q) * hurwitz_zeta(q, gap_exact as f64);
+                    s += (co[p] + cs[p]).re * zeta_of(r0 + 3 + 3 * p);
                 }
                 let pre = l * l * fi.scale * fj.scale * libm::pow(2.0, -sig) / PI;
                 let tail = pre * s;
                 odd[(i, j)] += tail;
                 even[(i, j)] += tail;
                 // Outer asymptotic kernel coefficients.
-                let r0 = (3.0 * (sig + 1.0)).round() as usize;
                 let mut pc = PairCoef { i, j, r0, co: [C64::new(0.0, 0.0); NP], cs: [C64::new(0.0, 0.0); NP] };
                 for p in 0..NP {
                     need(r0 + 3 * p, p, waves::modulus(co[p]).max(waves::modulus(cs[p])));
-                    let lq = libm::pow(l, -(sig + 1.0 + p as f64));
+                    let lq = l_pow[r0 + 3 * p];
                     pc.co[p] = co[p] * (pre * lq);
                     pc.cs[p] = cs[p] * (pre * lq);
                 }
@@ -212,7 +217,7 @@ impl GalerkinProblem {
         let null_q = null_space(p0);
         let band = if exact { BandData::default() } else { band_data(&reach, h, l, nsum_outer, outer_modes) };
         let tail = OuterTail::new(h, [0.0, 2.0 * l, h + l, d, 2.0 * h], outer_modes + 1);
-        let projections = Arc::new(GapProjections { projector: projector.clone(), gap_length: l, rows: gap_exact, table });
+        let projections = Arc::new(GapProjections::new(projector.clone(), l, b, table));
         GalerkinProblem {
             geometry: *geometry,
             basis,
@@ -379,7 +384,7 @@ impl GalerkinProblem {
         let v_dot = |x: &[C64]| -> C64 { v[..m_odd].iter().zip(x).map(|(a, b)| a * b).sum() };
         let excitation = i2g * (-phase * wall1 - v_dot(&alpha_o));
         let radiation = i2g * (-v_dot(&alpha_r) - i1 * nu * w_self);
-        let source = GalerkinGapFlow { projections: self.projections.clone(), half_width: b, gap_length: l, depth: h, nu, even_scatter: alpha_e, odd_scatter: alpha_o, odd_radiation: alpha_r };
+        let source = GalerkinGapFlow { projections: self.projections.clone(), gap_length: l, depth: h, nu, even_scatter: alpha_e, odd_scatter: alpha_o, odd_radiation: alpha_r };
         let count = modes.unwrap_or_else(|| source.wanted_modes(0.1)).max(1);
         let (gs, gr) = source.flows(count);
         FluidSolution {
