@@ -530,3 +530,63 @@ fn exact_sums_at_an_explicit_nsum_agree_with_the_fast_band() {
     assert!(band < 5e-11, "fast band vs exact sums {band:e}");
     assert!(across < 1.5e-11, "exact sums across Nsum {across:e}");
 }
+
+/// Source lines of the fluid solvers and their special functions, comments
+/// removed: (file, line number, code).
+fn solver_code_lines() -> Vec<(String, usize, String)> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).expect("src/fluid is readable") {
+            let p = e.expect("directory entry").path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("src/bessel.rs"), root.join("src/waves.rs")];
+    walk(&root.join("src/fluid"), &mut files);
+    let mut lines = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("source file is readable");
+        let name = f.strip_prefix(root).unwrap_or(&f).display().to_string();
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("").to_string();
+            lines.push((name.clone(), n + 1, code));
+        }
+    }
+    lines
+}
+
+/// The Galerkin solve is ill-conditioned (cond K^R ~ 1e15 at M = 9): a
+/// last-bit difference in any matrix entry moves μ_a, λ_r, |F_exc| and T by
+/// ~1e-10 relative. Native and wasm builds give the same bits only if every
+/// operation that is not exactly rounded by IEEE 754 runs the same code on
+/// both: the transcendental functions from the libm crate (glibc's and
+/// wasm32's std differ by an ulp at many arguments), e^{iθ} and |z| through
+/// `waves::polar`/`waves::modulus` (num-complex's call the platform's), and
+/// no nalgebra matrix-matrix product (matrixmultiply's native kernels fuse
+/// multiply-adds). Fails on any platform call left in src/fluid, bessel.rs,
+/// waves.rs.
+#[test]
+fn solver_arithmetic_is_the_same_on_every_target() {
+    let platform_calls = [
+        ".sin(", ".cos(", ".tan(", ".sin_cos(", ".asin(", ".acos(", ".atan(", ".atan2(", ".sinh(", ".cosh(", ".tanh(", ".asinh(", ".acosh(", ".atanh(", ".exp(", ".exp2(", ".exp_m1(", ".ln(",
+        ".log(", ".log2(", ".log10(", ".ln_1p(", ".powf(", ".powi(", ".cbrt(", ".hypot(", "from_polar(", "to_polar(", ".norm()", ".arg()", ".tr_mul(", ".mul_to(", ".gemm(",
+    ];
+    let lines = solver_code_lines();
+    let mut found = Vec::new();
+    let mut libm_calls = 0;
+    for (file, n, code) in &lines {
+        libm_calls += code.matches("libm::").count();
+        for pat in &platform_calls {
+            if code.contains(pat) {
+                found.push(format!("{file}:{n}: {pat} in `{}`", code.trim()));
+            }
+        }
+    }
+    eprintln!("{} source lines, {libm_calls} libm calls, {} platform-dependent calls", lines.len(), found.len());
+    assert!(found.is_empty(), "platform-dependent arithmetic in the fluid solver:\n{}", found.join("\n"));
+    assert!(libm_calls > 50, "the scan found the solver's libm calls ({libm_calls})");
+}

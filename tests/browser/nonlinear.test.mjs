@@ -13,16 +13,13 @@ import { execFileSync } from 'node:child_process';
 import { useBrowser, open, idle, until, flagOf, ensureOut, distUrl, TLP, IDLE } from './helpers.mjs';
 
 // The page's numbers against the native CLI's, relative to each series'
-// largest value: wasm's and glibc's libm differ in the last bits.
+// largest value, drag peaks included. The fluid solver computes the same
+// bits in wasm and natively (tests/galerkin.rs
+// `solver_arithmetic_is_the_same_on_every_target`); the tethers and the
+// balance differ in the last bits of wasm's and glibc's libm and are well
+// conditioned. Measured: 3.4e-15 at most (the curve's s3; its drag peaks
+// 8e-16, the series' 1.0e-15), so the bound is the issue's 1e-8, far above.
 const RTOL = Number(process.env.TLP_NONLINEAR_RTOL || 1e-8);
-// The drag forces on tether 1 (the curve's peaks, max over a period of κV²
-// at the top and mid-length, and the series' drag in time, exact and
-// Lorentz) differ more: the curve's mid-length peak by 1.1e-7 of its largest
-// value (at T = 2 s, 1.5e-6 of that point's own), the series' by 1.1e-8,
-// while |S_1| and ζ(t) agree to 4e-10 and 1e-12: 3x the largest measured,
-// until the solver's tether state at a height is as well conditioned as
-// its surge.
-const DRAG_PEAK_RTOL = Number(process.env.TLP_NONLINEAR_DRAG_RTOL || 3e-7);
 // One page: the base case with a heavier wave (A = 0.5 m), the view open, K = 11.
 let page, context, problems;
 const env = useBrowser(async (e) => {
@@ -93,8 +90,8 @@ function compareCurves(label, page, cli) {
   console.log(`${label} against the CLI: ${dev.map(([k, v]) => `${k} ${v.toExponential(1)}${v > RTOL ? ` (at ${at(k)})` : ''}`).join(', ')}`);
   let worst = 0;
   for (const k of Object.keys(a)) {
-    const w = compare(`${label} ${k}`, a[k], b[k], k.startsWith('drag') ? DRAG_PEAK_RTOL : RTOL);
-    if (!k.startsWith('drag')) worst = Math.max(worst, w);
+    const w = compare(`${label} ${k}`, a[k], b[k]);
+    worst = Math.max(worst, w);
   }
   return worst;
 }
@@ -123,12 +120,12 @@ test('the view\'s curve, its series and its balance at the selected period equal
   const seriesDev = SERIES_KEYS.map(([k, f]) => `${k} ${deviation(f(r.series.data), f(ref)).toExponential(1)}`);
   console.log(`series against the CLI: ${seriesDev.join(', ')}`);
   for (const [k, f] of SERIES_KEYS) {
-    const w = compare(`series ${k}`, f(r.series.data), f(ref), k.startsWith('drag') ? DRAG_PEAK_RTOL : RTOL);
-    if (!k.startsWith('drag')) wSeries = Math.max(wSeries, w);
+    const w = compare(`series ${k}`, f(r.series.data), f(ref));
+    wSeries = Math.max(wSeries, w);
   }
   const wPoint = compareCurves('point', [r.point.data], tlpNonlinear(sendOf('point')).points);
   const times = r.landed.map((l) => `${l.what} ${Math.round(l.ms)} ms`).join(', ');
-  console.log(`nonlinear view against tlp nonlinear: curve ${wCurve.toExponential(2)}, series ${wSeries.toExponential(2)}, point ${wPoint.toExponential(2)} of the largest value (tolerance ${RTOL}; drag peaks ${DRAG_PEAK_RTOL}); in the worker: ${times}`);
+  console.log(`nonlinear view against tlp nonlinear: curve ${wCurve.toExponential(2)}, series ${wSeries.toExponential(2)}, point ${wPoint.toExponential(2)} of the largest value (tolerance ${RTOL}); in the worker: ${times}`);
   // The plots draw these numbers: the three curves at the view's periods, the difference, the bars, one closed period.
   const sorted = [...r.job.points].sort((a, b) => a.period - b.period);
   const col = (data, k) => sorted.map((p) => data[k][data[0].indexOf(p.period)]);
