@@ -2,7 +2,9 @@
 //! (docs/model.md §10.5): `J_{ν+k}(x)` and the exponentially scaled
 //! `e^{-x} I_{ν+k}(x)` for real x ≥ 0 and a run of orders ν, ν+1, ν+2, …
 //! (0 ≤ ν < 1), plus the Γ function and the Hankel coefficients a_k(μ).
-//! Everything is dimensionless; pure Rust, no allocation in the hot paths.
+//! Everything is dimensionless; pure Rust, no allocation in the hot paths;
+//! elementary functions from the `libm` crate, the same bits on every target
+//! (the Galerkin solve amplifies a last-bit difference to ~1e-10).
 //!
 //! Methods:
 //! * `J`, x < [`HANKEL_MIN_X`] or orders reaching past x: Miller's backward

@@ -19,6 +19,10 @@
 //!
 //! * Chebyshev–Lobatto nodes on an interval ([`chebyshev_lobatto`]), the
 //!   samples of the frequency fits.
+//! * `r e^{iθ}` and |z| ([`polar`], [`modulus`]) from libm.
+//!
+//! Elementary functions come from the `libm` crate, the same bits on every
+//! target (the Galerkin solve amplifies a last-bit difference to ~1e-10).
 //!
 //! Failure modes: none for finite positive σ, h, g; callers validate inputs.
 

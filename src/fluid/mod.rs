@@ -22,6 +22,9 @@
 //! * the paper's monolithic (4N+1) system with the platform row lives in
 //!   [`crate::monolithic`] because it needs the tethers.
 //!
+//! Elementary functions come from the `libm` crate, as in the Galerkin
+//! solver ([`galerkin`], "Arithmetic"), so every target computes the same bits.
+//!
 //! Known failure modes: plain matching converges only like N^(-4/3) at the
 //! corner singularities (x = ±b, z = -d); nothing here is singular for valid
 //! inputs (K_n = λ_m is handled in closed form).

@@ -57,6 +57,18 @@
 //! decomposed, eigenvalues below 1e-15 λ_max dropped, and the rank-one
 //! propagating term i c_1 F_1 F_1ᵀ added by Sherman–Morrison.
 //!
+//! Arithmetic: K^R is ill-conditioned (cond ~1e14–1e15 at M = 9), so a
+//! last-bit change in any of its entries moves μ_a, λ_r, |F_exc| and T by
+//! ~1e-10 relative. To give the same bits natively and in wasm, every
+//! transcendental function of the fluid solvers, [`crate::bessel`] and
+//! [`crate::waves`] is the `libm` crate's (the code wasm32's std runs;
+//! glibc's differs from it by an ulp at many arguments), complex e^{iθ} and
+//! |z| are [`crate::waves::polar`] and [`crate::waves::modulus`], and the
+//! even part's QᵀK^RQ is summed in plain loops (nalgebra's product of
+//! dynamic f64 matrices calls matrixmultiply, whose native kernels fuse
+//! multiply-adds). tests/galerkin.rs `solver_arithmetic_is_the_same_on_every_target`
+//! keeps it so.
+//!
 //! Outputs: far-field amplitudes, wall forces (variational, errors quadratic
 //! in the basis error), and the gap flow as exact projections of the solved u
 //! on any number of gap modes ([`GalerkinGapFlow`], a [`GapSource`]).
