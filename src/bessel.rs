@@ -133,43 +133,66 @@ fn check_order(nu: f64, x: f64) {
 
 /// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
-    bessel_j_orders_with(nu, x, libm::sincos(x), out)
+    BesselJOrders::new(nu).eval_with(x, libm::sincos(x), out)
 }
 
-/// As [`bessel_j_orders`], with `sin_cos = (sin x, cos x)` supplied by a
-/// caller that evaluates several families at the same x.
-pub fn bessel_j_orders_with(nu: f64, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
-    check_order(nu, x);
-    let count = out.len();
-    if count == 0 {
-        return;
-    }
-    if x == 0.0 {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        if nu == 0.0 {
-            out[0] = 1.0;
-        }
-        return;
-    }
-    let top = nu + (count - 1) as f64;
-    if x >= HANKEL_MIN_X && top + 1.0 < x {
-        // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
-        let (sp, cp) = libm::sincos((0.5 * nu + 0.25) * PI);
-        out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
-        if count > 1 {
-            out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
-        }
-        for k in 2..count {
-            let mu = nu + (k - 1) as f64;
-            out[k] = 2.0 * mu / x * out[k - 1] - out[k - 2];
-        }
-        return;
-    }
-    miller_j(nu, x, out);
+/// The runs `J_{ν+k}(x)`, k = 0, 1, …, of one base order ν (0 ≤ ν < 1) at
+/// many x: what depends on ν alone (Γ(ν+1) of the Neumann sum, the Hankel
+/// phase (ν/2 + 1/4)π) is computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct BesselJOrders {
+    nu: f64,
+    /// Γ(ν+1).
+    gamma_nu1: f64,
+    /// (sin, cos) of (ν/2 + 1/4)π.
+    phase: (f64, f64),
 }
 
-/// Miller's backward recurrence for J with the Neumann-sum normalisation.
-fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
+impl BesselJOrders {
+    /// The run of base order ν (panics unless 0 ≤ ν < 1: a programming error).
+    pub fn new(nu: f64) -> Self {
+        check_order(nu, 0.0);
+        BesselJOrders { nu, gamma_nu1: gamma(nu + 1.0), phase: libm::sincos((0.5 * nu + 0.25) * PI) }
+    }
+
+    /// Writes `J_{ν+k}(x)` for k = 0..out.len() (x ≥ 0), with
+    /// `sin_cos = (sin x, cos x)` supplied by a caller that evaluates
+    /// several base orders at the same x.
+    pub fn eval_with(&self, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
+        let nu = self.nu;
+        check_order(nu, x);
+        let count = out.len();
+        if count == 0 {
+            return;
+        }
+        if x == 0.0 {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            if nu == 0.0 {
+                out[0] = 1.0;
+            }
+            return;
+        }
+        let top = nu + (count - 1) as f64;
+        if x >= HANKEL_MIN_X && top + 1.0 < x {
+            // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
+            let (sp, cp) = self.phase;
+            out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
+            if count > 1 {
+                out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
+            }
+            for k in 2..count {
+                let mu = nu + (k - 1) as f64;
+                out[k] = 2.0 * mu / x * out[k - 1] - out[k - 2];
+            }
+            return;
+        }
+        miller_j(nu, self.gamma_nu1, x, out);
+    }
+}
+
+/// Miller's backward recurrence for J with the Neumann-sum normalisation
+/// (`g1` = Γ(ν+1)).
+fn miller_j(nu: f64, g1: f64, x: f64, out: &mut [f64]) {
     let count = out.len();
     let reach = (count as f64).max(x);
     // Start well past the turning point: the minimal solution then
@@ -182,7 +205,6 @@ fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
     // (c_0 = νΓ(ν) = Γ(ν+1)), from g_k = Γ(ν+k)/k!, g_1 = Γ(ν+1).
     let kmax = start / 2;
     let mut coef = Vec::with_capacity(kmax + 1);
-    let g1 = gamma(nu + 1.0);
     coef.push(g1);
     let mut g = g1;
     for k in 1..=kmax {

@@ -157,6 +157,8 @@ pub(super) struct Projector {
     pub(super) funcs: Vec<BasisFunction>,
     /// Orders needed per family (0: family unused).
     pub(super) orders: [usize; 3],
+    /// The J runs of the families' base orders.
+    pub(super) bessel: [bessel::BesselJOrders; 3],
 }
 
 impl Projector {
@@ -166,7 +168,8 @@ impl Projector {
             let i = f.family.index();
             orders[i] = orders[i].max(2 * f.degree + 1);
         }
-        Projector { funcs: funcs.to_vec(), orders }
+        let bessel = [Family::A, Family::B, Family::C].map(|f| bessel::BesselJOrders::new(f.nu()));
+        Projector { funcs: funcs.to_vec(), orders, bessel }
     }
 
     pub(super) fn max_order(&self) -> f64 {
@@ -188,7 +191,7 @@ impl Projector {
         for fam in 0..3 {
             if self.orders[fam] > 0 {
                 buf[fam].resize(self.orders[fam], 0.0);
-                bessel::bessel_j_orders_with(nus[fam], kappa, sc, &mut buf[fam]);
+                self.bessel[fam].eval_with(kappa, sc, &mut buf[fam]);
                 pow[fam] = libm::exp(-nus[fam] * ln2k);
             }
         }
@@ -250,7 +253,6 @@ pub struct GapBesselTable {
 /// mode m, rows 0..rows, row-major m * nfuncs + i.
 pub(super) fn gap_projection_table(proj: &Projector, gap_length: f64, rows: usize, t: &mut GapBesselTable) -> Vec<f64> {
     let nf = proj.funcs.len();
-    let nus = [Family::A.nu(), Family::B.nu(), Family::C.nu()];
     for fam in 0..3 {
         let need = proj.orders[fam];
         if need == 0 {
@@ -265,7 +267,8 @@ pub(super) fn gap_projection_table(proj: &Projector, gap_length: f64, rows: usiz
         if rows > t.rows[fam] {
             let mut buf = vec![0.0; ord];
             for m in t.rows[fam]..rows {
-                bessel::bessel_j_orders(nus[fam], m as f64 * PI, &mut buf);
+                let x = m as f64 * PI;
+                proj.bessel[fam].eval_with(x, libm::sincos(x), &mut buf);
                 t.values[fam].extend_from_slice(&buf);
             }
             t.rows[fam] = rows;
