@@ -131,6 +131,24 @@ fn check_order(nu: f64, x: f64) {
     assert!(x >= 0.0 && x.is_finite(), "bessel: argument x = {x} must be finite and ≥ 0");
 }
 
+/// Checks (ν, x) and fills the runs that need no recurrence: none asked
+/// for, or x = 0 (J and e^{-x}I alike: 1 for order 0, else 0). True when
+/// `out` is done.
+fn trivial_run(nu: f64, x: f64, out: &mut [f64]) -> bool {
+    check_order(nu, x);
+    if out.is_empty() {
+        return true;
+    }
+    if x == 0.0 {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        if nu == 0.0 {
+            out[0] = 1.0;
+        }
+        return true;
+    }
+    false
+}
+
 /// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
     BesselJOrders::new(nu).eval_with(x, libm::sincos(x), out)
@@ -160,18 +178,10 @@ impl BesselJOrders {
     /// several base orders at the same x.
     pub fn eval_with(&self, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
         let nu = self.nu;
-        check_order(nu, x);
+        if trivial_run(nu, x, out) {
+            return;
+        }
         let count = out.len();
-        if count == 0 {
-            return;
-        }
-        if x == 0.0 {
-            out.iter_mut().for_each(|v| *v = 0.0);
-            if nu == 0.0 {
-                out[0] = 1.0;
-            }
-            return;
-        }
         let top = nu + (count - 1) as f64;
         if x >= HANKEL_MIN_X && top + 1.0 < x {
             // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
@@ -245,18 +255,10 @@ fn miller_j(nu: f64, g1: f64, x: f64, out: &mut [f64]) {
 
 /// Writes `e^{-x} I_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_i_scaled_orders(nu: f64, x: f64, out: &mut [f64]) {
-    check_order(nu, x);
+    if trivial_run(nu, x, out) {
+        return;
+    }
     let count = out.len();
-    if count == 0 {
-        return;
-    }
-    if x == 0.0 {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        if nu == 0.0 {
-            out[0] = 1.0;
-        }
-        return;
-    }
     // I_{ν+k}(x) e^{-x} ~ e^{-k²/(2x)}/√(2πx) for k ≪ x, and decays like
     // (x/2)^k/k! for k ≫ x: start where both are below e^{-45}.
     let start = count + 40 + (90.0 * x).sqrt().ceil() as usize;
