@@ -2,7 +2,9 @@
 //! (docs/model.md §10.5): `J_{ν+k}(x)` and the exponentially scaled
 //! `e^{-x} I_{ν+k}(x)` for real x ≥ 0 and a run of orders ν, ν+1, ν+2, …
 //! (0 ≤ ν < 1), plus the Γ function and the Hankel coefficients a_k(μ).
-//! Everything is dimensionless; pure Rust, no allocation in the hot paths.
+//! Everything is dimensionless; pure Rust, no allocation in the hot paths;
+//! elementary functions from the `libm` crate, the same bits on every target
+//! (the Galerkin solve amplifies a last-bit difference to ~1e-10).
 //!
 //! Methods:
 //! * `J`, x < [`HANKEL_MIN_X`] or orders reaching past x: Miller's backward
@@ -48,7 +50,7 @@ const LANCZOS: [f64; 9] = [
 /// Γ(x) for real x (Lanczos, g = 7; about 1e-15 relative). Poles give ±inf.
 pub fn gamma(x: f64) -> f64 {
     if x < 0.5 {
-        let s = (PI * x).sin();
+        let s = libm::sin(PI * x);
         if s == 0.0 {
             return f64::INFINITY;
         }
@@ -70,7 +72,7 @@ pub fn gamma(x: f64) -> f64 {
     for (i, c) in LANCZOS.iter().enumerate().skip(1) {
         a += c / (x + i as f64);
     }
-    (2.0 * PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+    (2.0 * PI).sqrt() * libm::pow(t, x + 0.5) * libm::exp(-t) * a
 }
 
 /// Hankel coefficient `a_k(μ) = Π_{l=1}^{k} (4μ² - (2l-1)²) / (k! 8^k)`.
@@ -129,45 +131,78 @@ fn check_order(nu: f64, x: f64) {
     assert!(x >= 0.0 && x.is_finite(), "bessel: argument x = {x} must be finite and ≥ 0");
 }
 
-/// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
-pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
-    bessel_j_orders_with(nu, x, x.sin_cos(), out)
-}
-
-/// As [`bessel_j_orders`], with `sin_cos = (sin x, cos x)` supplied by a
-/// caller that evaluates several families at the same x.
-pub fn bessel_j_orders_with(nu: f64, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
+/// Checks (ν, x) and fills the runs that need no recurrence: none asked
+/// for, or x = 0 (J and e^{-x}I alike: 1 for order 0, else 0). True when
+/// `out` is done.
+fn trivial_run(nu: f64, x: f64, out: &mut [f64]) -> bool {
     check_order(nu, x);
-    let count = out.len();
-    if count == 0 {
-        return;
+    if out.is_empty() {
+        return true;
     }
     if x == 0.0 {
         out.iter_mut().for_each(|v| *v = 0.0);
         if nu == 0.0 {
             out[0] = 1.0;
         }
-        return;
+        return true;
     }
-    let top = nu + (count - 1) as f64;
-    if x >= HANKEL_MIN_X && top + 1.0 < x {
-        // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
-        let (sp, cp) = ((0.5 * nu + 0.25) * PI).sin_cos();
-        out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
-        if count > 1 {
-            out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
-        }
-        for k in 2..count {
-            let mu = nu + (k - 1) as f64;
-            out[k] = 2.0 * mu / x * out[k - 1] - out[k - 2];
-        }
-        return;
-    }
-    miller_j(nu, x, out);
+    false
 }
 
-/// Miller's backward recurrence for J with the Neumann-sum normalisation.
-fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
+/// Writes `J_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
+pub fn bessel_j_orders(nu: f64, x: f64, out: &mut [f64]) {
+    BesselJOrders::new(nu).eval_with(x, libm::sincos(x), out)
+}
+
+/// The runs `J_{ν+k}(x)`, k = 0, 1, …, of one base order ν (0 ≤ ν < 1) at
+/// many x: what depends on ν alone (Γ(ν+1) of the Neumann sum, the Hankel
+/// phase (ν/2 + 1/4)π) is computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct BesselJOrders {
+    nu: f64,
+    /// Γ(ν+1).
+    gamma_nu1: f64,
+    /// (sin, cos) of (ν/2 + 1/4)π.
+    phase: (f64, f64),
+}
+
+impl BesselJOrders {
+    /// The run of base order ν (panics unless 0 ≤ ν < 1: a programming error).
+    pub fn new(nu: f64) -> Self {
+        check_order(nu, 0.0);
+        BesselJOrders { nu, gamma_nu1: gamma(nu + 1.0), phase: libm::sincos((0.5 * nu + 0.25) * PI) }
+    }
+
+    /// Writes `J_{ν+k}(x)` for k = 0..out.len() (x ≥ 0), with
+    /// `sin_cos = (sin x, cos x)` supplied by a caller that evaluates
+    /// several base orders at the same x.
+    pub fn eval_with(&self, x: f64, sin_cos: (f64, f64), out: &mut [f64]) {
+        let nu = self.nu;
+        if trivial_run(nu, x, out) {
+            return;
+        }
+        let count = out.len();
+        let top = nu + (count - 1) as f64;
+        if x >= HANKEL_MIN_X && top + 1.0 < x {
+            // Phase (ν/2 + 1/4)π; for ν + 1 it advances by π/2.
+            let (sp, cp) = self.phase;
+            out[0] = bessel_j_hankel(nu, x, sin_cos, (sp, cp));
+            if count > 1 {
+                out[1] = bessel_j_hankel(nu + 1.0, x, sin_cos, (cp, -sp));
+            }
+            for k in 2..count {
+                let mu = nu + (k - 1) as f64;
+                out[k] = 2.0 * mu / x * out[k - 1] - out[k - 2];
+            }
+            return;
+        }
+        miller_j(nu, self.gamma_nu1, x, out);
+    }
+}
+
+/// Miller's backward recurrence for J with the Neumann-sum normalisation
+/// (`g1` = Γ(ν+1)).
+fn miller_j(nu: f64, g1: f64, x: f64, out: &mut [f64]) {
     let count = out.len();
     let reach = (count as f64).max(x);
     // Start well past the turning point: the minimal solution then
@@ -180,7 +215,6 @@ fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
     // (c_0 = νΓ(ν) = Γ(ν+1)), from g_k = Γ(ν+k)/k!, g_1 = Γ(ν+1).
     let kmax = start / 2;
     let mut coef = Vec::with_capacity(kmax + 1);
-    let g1 = gamma(nu + 1.0);
     coef.push(g1);
     let mut g = g1;
     for k in 1..=kmax {
@@ -215,24 +249,16 @@ fn miller_j(nu: f64, x: f64, out: &mut [f64]) {
             }
         }
     }
-    let norm = (0.5 * x).powf(nu) / sum;
+    let norm = libm::pow(0.5 * x, nu) / sum;
     out.iter_mut().for_each(|v| *v *= norm);
 }
 
 /// Writes `e^{-x} I_{ν+k}(x)` for k = 0..out.len() (0 ≤ ν < 1, x ≥ 0).
 pub fn bessel_i_scaled_orders(nu: f64, x: f64, out: &mut [f64]) {
-    check_order(nu, x);
+    if trivial_run(nu, x, out) {
+        return;
+    }
     let count = out.len();
-    if count == 0 {
-        return;
-    }
-    if x == 0.0 {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        if nu == 0.0 {
-            out[0] = 1.0;
-        }
-        return;
-    }
     // I_{ν+k}(x) e^{-x} ~ e^{-k²/(2x)}/√(2πx) for k ≪ x, and decays like
     // (x/2)^k/k! for k ≫ x: start where both are below e^{-45}.
     let start = count + 40 + (90.0 * x).sqrt().ceil() as usize;
@@ -278,7 +304,7 @@ pub fn bessel_i_scaled_orders(nu: f64, x: f64, out: &mut [f64]) {
             }
         }
     }
-    let rhs = if nu > 0.0 { gamma(2.0 * nu) / gamma(nu) * (0.5 * x).powf(nu) } else { 1.0 };
+    let rhs = if nu > 0.0 { gamma(2.0 * nu) / gamma(nu) * libm::pow(0.5 * x, nu) } else { 1.0 };
     let norm = rhs / sum;
     out.iter_mut().for_each(|v| *v *= norm);
 }
