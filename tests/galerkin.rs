@@ -567,21 +567,26 @@ fn solver_code_lines() -> Vec<(String, usize, String)> {
 /// wasm32's std differ by an ulp at many arguments), e^{iθ} and |z| through
 /// `waves::polar`/`waves::modulus` (num-complex's call the platform's), and
 /// no nalgebra matrix-matrix product (matrixmultiply's native kernels fuse
-/// multiply-adds). Fails on any platform call left in src/fluid, bessel.rs,
-/// waves.rs.
+/// multiply-adds). Fails on any platform call (as a method or as `f64::f(x)`)
+/// left in the source of src/fluid, bessel.rs, waves.rs; the dependencies'
+/// own code is outside the scan (nalgebra's SVD in the frequency fits'
+/// weights calls the platform's hypot: a fit may differ by target within its
+/// tolerance).
 #[test]
-fn solver_arithmetic_is_the_same_on_every_target() {
-    let platform_calls = [
-        ".sin(", ".cos(", ".tan(", ".sin_cos(", ".asin(", ".acos(", ".atan(", ".atan2(", ".sinh(", ".cosh(", ".tanh(", ".asinh(", ".acosh(", ".atanh(", ".exp(", ".exp2(", ".exp_m1(", ".ln(",
-        ".log(", ".log2(", ".log10(", ".ln_1p(", ".powf(", ".powi(", ".cbrt(", ".hypot(", "from_polar(", "to_polar(", ".norm()", ".arg()", ".tr_mul(", ".mul_to(", ".gemm(",
+fn the_fluid_solver_source_calls_no_platform_math() {
+    let functions = [
+        "sin", "cos", "tan", "sin_cos", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "exp", "exp2", "exp_m1", "ln", "log", "log2", "log10", "ln_1p", "powf", "powi",
+        "cbrt", "hypot",
     ];
+    let mut platform_calls: Vec<String> = functions.iter().flat_map(|f| [format!(".{f}("), format!("f64::{f}(")]).collect();
+    platform_calls.extend(["from_polar(", "to_polar(", ".norm()", ".arg()", ".tr_mul(", ".mul_to(", ".gemm("].map(String::from));
     let lines = solver_code_lines();
     let mut found = Vec::new();
     let mut libm_calls = 0;
     for (file, n, code) in &lines {
         libm_calls += code.matches("libm::").count();
         for pat in &platform_calls {
-            if code.contains(pat) {
+            if code.contains(pat.as_str()) {
                 found.push(format!("{file}:{n}: {pat} in `{}`", code.trim()));
             }
         }

@@ -499,13 +499,11 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
     // (`Solver::nonlinear_at`): together they are the whole curve, each point
     // at its own period, with the same Lorentz answer, to the same tolerance.
     let mut share_worst = 0.0f64;
-    let mut seen = vec![0; periods.len()];
     for part in 0..2 {
         let indices: Vec<usize> = (part..periods.len()).step_by(2).collect();
         let share = Solver::new().nonlinear_at(&g, &d, &periods, 15, &indices).unwrap();
         assert_eq!(share.points.len(), indices.len());
         for (p, &i) in share.points.iter().zip(&indices) {
-            seen[i] += 1;
             let whole = &curve.points[i];
             assert_eq!(p.period, whole.period);
             assert_eq!(p.lorentz, whole.lorentz, "T = {}: the Lorentz answer differs", p.period);
@@ -515,6 +513,5 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         }
     }
     eprintln!("interleaved shares against the whole curve: {share_worst:.1e} relative (S_n of K = 15)");
-    assert!(seen.iter().all(|&k| k == 1), "every period in exactly one share");
     assert!(share_worst < 1.5e-12);
 }

@@ -71,7 +71,9 @@ const pct = (a, b) => (a == null || b == null || !(b > 0) ? null : 100 * (a / b 
 
 // ------------------------------------------------------------------ the lane
 function lane() {
-  nl.lane ??= SolverClient.create('worker').catch(() => SolverClient.create('direct'));
+  // The page's worker count (`?workers=K` as for the curves' pool).
+  const workers = Number(new URLSearchParams(location.search).get('workers')) || undefined;
+  nl.lane ??= SolverClient.create('worker', { workers }).catch(() => SolverClient.create('direct'));
   return nl.lane;
 }
 

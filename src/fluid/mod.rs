@@ -23,7 +23,10 @@
 //!   [`crate::monolithic`] because it needs the tethers.
 //!
 //! Elementary functions come from the `libm` crate, as in the Galerkin
-//! solver ([`galerkin`], "Arithmetic"), so every target computes the same bits.
+//! solver ([`galerkin`], "Arithmetic"), so every target computes the same bits
+//! for one period (the frequency fits' weights in [`interp`] come from
+//! nalgebra's SVD, which calls the platform's hypot: within the fit's
+//! tolerance, not bitwise).
 //!
 //! Known failure modes: plain matching converges only like N^(-4/3) at the
 //! corner singularities (x = ±b, z = -d); nothing here is singular for valid

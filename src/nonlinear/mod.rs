@@ -14,10 +14,11 @@
 //! The fluid at ω_n: n = 1 is the curve's own solution
 //! ([`Solver::solution_at`]); n ≥ 3 is the exact solution at ω_n, kept by
 //! the Solver per geometry and frequency ([`Solver::harmonic_fluid`]): a
-//! 60-period curve needs 7 × 60 of them, fewer solves than a frequency fit
-//! over their range (the sea's holds 227 nodes in the base case, and the
-//! harmonics past its top ω_b would be solved anyway), and a single period
-//! needs 7. The fluid solver has no upper frequency bound: past ω_b (k_b d
+//! 60-period curve needs 7 × 60 of them, and costs fewer instructions so
+//! than through a frequency fit over their range (the sea's holds 227 nodes
+//! in the base case, its weights cost an SVD per step, and the harmonics
+//! past its top ω_b are solved anyway; docs/model.md §16.4), and a single
+//! period needs 7. The fluid solver has no upper frequency bound: past ω_b (k_b d
 //! = 24) the waves no longer reach under the platform (e^{-k d} ≤ e^{-24}),
 //! but the surge radiation's gap flow and added mass still change with ω
 //! (measured: 4 % from ω_b to 8ω_b), so no high-frequency limit is

@@ -13,12 +13,14 @@ import { execFileSync } from 'node:child_process';
 import { useBrowser, open, idle, until, flagOf, ensureOut, distUrl, TLP, IDLE } from './helpers.mjs';
 
 // The page's numbers against the native CLI's, relative to each series'
-// largest value, drag peaks included. The fluid solver computes the same
-// bits in wasm and natively (tests/galerkin.rs
-// `solver_arithmetic_is_the_same_on_every_target`); the tethers and the
+// largest value, drag peaks included. One period's fluid solution has the
+// same bits in wasm and natively (tests/galerkin.rs
+// `the_fluid_solver_source_calls_no_platform_math`); the tethers and the
 // balance differ in the last bits of wasm's and glibc's libm and are well
-// conditioned. Measured: 3.4e-15 at most (the curve's s3; its drag peaks
-// 8e-16, the series' 1.0e-15), so the bound is the issue's 1e-8, far above.
+// conditioned, and the view's two workers share the curve's periods with
+// other warm starts than the CLI's sequence. Measured: 2.2e-11 on the curve
+// (its s3; |S_1| 4e-13, the drag peaks 2.1e-12), 2.4e-15 at one period,
+// 8.7e-16 on the series; the bound is 1e-8, the view's stated agreement.
 const RTOL = Number(process.env.TLP_NONLINEAR_RTOL || 1e-8);
 // One page: the base case with a heavier wave (A = 0.5 m), the view open, K = 11.
 let page, context, problems;

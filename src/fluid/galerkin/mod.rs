@@ -66,7 +66,7 @@
 //! |z| are [`crate::waves::polar`] and [`crate::waves::modulus`], and the
 //! even part's QᵀK^RQ is summed in plain loops (nalgebra's product of
 //! dynamic f64 matrices calls matrixmultiply, whose native kernels fuse
-//! multiply-adds). tests/galerkin.rs `solver_arithmetic_is_the_same_on_every_target`
+//! multiply-adds). tests/galerkin.rs `the_fluid_solver_source_calls_no_platform_math`
 //! keeps it so.
 //!
 //! Outputs: far-field amplitudes, wall forces (variational, errors quadratic
