@@ -100,12 +100,18 @@ function currentJob() {
  * Asks for the sea response of the current state. After a new curve the
  * request waits until the curve inputs have rested for SEA_DELAY_MS (the
  * curves come first: no sea work while a curve slider is dragged); a move
- * of Hs, Tp or γ (`now`) is sent at once. A job that needs another table
- * than the one being built abandons that build (the lane's worker is
- * restarted). Only the newest current-state job waits (the queue coalesces).
+ * of Hs, Tp or γ (`now`) is sent at once. A final curve of another table's
+ * geometry abandons a table build in flight at once (the lane's worker is
+ * restarted: the build is of no use and would take a core from the
+ * curves). Only the newest current-state job waits (the queue coalesces).
  */
 export function wantSea({ now = false } = {}) {
   if (!sea.curve) return;
+  const f = sea.inflight;
+  if (f && f.building && !f.pin && f.seaTable !== sea.curve.seaTable) {
+    f.building = false; // abandoned: once
+    restartLane();
+  }
   clearTimeout(sea.timer);
   sea.timer = setTimeout(function send() {
     if (!now && app.client && app.client.curvesBusy) {
