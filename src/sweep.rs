@@ -228,14 +228,7 @@ pub struct Solver {
     pub fluid_solves: u64,
     /// Number of curve evaluations that reused the cached fluid solutions.
     pub cache_hits: u64,
-    /// Lean exact solutions at single frequencies (the harmonics nσ of
-    /// [`crate::nonlinear`]) by `f64::to_bits` of ω, and their geometry.
-    exact_at: (Option<Geometry>, std::collections::HashMap<u64, FluidSolution>),
 }
-
-/// Most single-frequency solutions [`Solver::exact_lean_at`] keeps (the
-/// harmonics of a few 60-period views; then it starts again).
-const EXACT_KEPT: usize = 4096;
 
 impl Solver {
     /// An empty solver.
@@ -244,18 +237,12 @@ impl Solver {
     }
 
     /// The lean exact fluid solution of `geometry` at ω (rad/s), solved
-    /// once per geometry and frequency ([`EXACT_KEPT`] at most are kept;
-    /// a new geometry drops them), counted in `fluid_solves`.
+    /// once per geometry and frequency (the planner's
+    /// [`crate::fluid::FluidPlanner::exact_at`]), counted in `fluid_solves`.
     pub fn exact_lean_at(&mut self, geometry: &Geometry, omega: f64) -> FluidSolution {
-        if self.exact_at.0.as_ref() != Some(geometry) || self.exact_at.1.len() >= EXACT_KEPT {
-            self.exact_at = (Some(*geometry), Default::default());
-        }
-        if let Some(f) = self.exact_at.1.get(&omega.to_bits()) {
-            return f.clone();
-        }
-        let f = self.planner.problem(geometry).solve_lean(2.0 * std::f64::consts::PI / omega);
-        self.fluid_solves += 1;
-        self.exact_at.1.insert(omega.to_bits(), f.clone());
+        let mut solves = 0;
+        let f = self.planner.exact_at(geometry, omega, &mut solves).clone();
+        self.fluid_solves += solves;
         f
     }
 

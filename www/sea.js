@@ -88,6 +88,14 @@ async function restartLane() {
   (c.workers || []).forEach((w) => w.terminate());
 }
 
+/** Restarts the lane when the current state's table build in flight is not of the tables `seaTable` (once per build). */
+function abandonBuildOtherThan(seaTable) {
+  const f = sea.inflight;
+  if (!f || !f.building || f.pin || f.seaTable === seaTable) return;
+  f.building = false;
+  restartLane();
+}
+
 // ------------------------------------------------------------------ requests
 /** The sea job of the page's current state at the last final curve's inputs and periods. */
 function currentJob() {
@@ -107,11 +115,7 @@ function currentJob() {
  */
 export function wantSea({ now = false } = {}) {
   if (!sea.curve) return;
-  const f = sea.inflight;
-  if (f && f.building && !f.pin && f.seaTable !== sea.curve.seaTable) {
-    f.building = false; // abandoned: once
-    restartLane();
-  }
+  abandonBuildOtherThan(sea.curve.seaTable);
   clearTimeout(sea.timer);
   sea.timer = setTimeout(function send() {
     if (!now && app.client && app.client.curvesBusy) {
@@ -120,8 +124,7 @@ export function wantSea({ now = false } = {}) {
     }
     sea.timer = 0;
     const job = currentJob();
-    const f = sea.inflight;
-    if (f && f.building && !f.pin && f.seaTable !== job.seaTable) restartLane();
+    abandonBuildOtherThan(job.seaTable);
     sea.queue.request(job, { coalesce: true }).then(settle);
   }, now ? 0 : SEA_DELAY_MS);
 }

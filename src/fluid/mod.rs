@@ -435,6 +435,44 @@ pub struct FluidPlanner {
     pub problems_built: u64,
     /// The wide-range frequency fit of the last geometry ([`FluidPlanner::spectral_fit`]).
     spectral: Option<SpectralEntry>,
+    /// Exact solutions of the last geometry at single frequencies
+    /// ([`FluidPlanner::exact_at`]).
+    single: Option<(Geometry, ExactSolutions)>,
+}
+
+/// Most single-frequency solutions an [`ExactSolutions`] keeps (the
+/// harmonics of a few 60-period nonlinear views; then it starts again).
+pub const EXACT_KEPT: usize = 4096;
+
+/// Lean exact solutions of one problem at single σ, each solved once,
+/// keyed by the bits of σ (at most [`EXACT_KEPT`]).
+#[derive(Debug, Default)]
+pub struct ExactSolutions {
+    by_omega: std::collections::HashMap<u64, FluidSolution>,
+}
+
+impl ExactSolutions {
+    /// The lean exact solution of `problem` at σ (rad/s), solved once
+    /// (`solves` counts it).
+    pub fn at(&mut self, problem: &FluidProblem, omega: f64, solves: &mut u64) -> &FluidSolution {
+        if self.by_omega.len() >= EXACT_KEPT && !self.by_omega.contains_key(&omega.to_bits()) {
+            self.by_omega.clear();
+        }
+        self.by_omega.entry(omega.to_bits()).or_insert_with(|| {
+            *solves += 1;
+            problem.solve_lean(2.0 * std::f64::consts::PI / omega)
+        })
+    }
+
+    /// Frequencies held.
+    pub fn len(&self) -> usize {
+        self.by_omega.len()
+    }
+
+    /// Whether none is held.
+    pub fn is_empty(&self) -> bool {
+        self.by_omega.is_empty()
+    }
 }
 
 /// The frequency fit of one geometry over one σ range
@@ -451,8 +489,8 @@ pub struct SpectralEntry {
     pub problem: FluidProblem,
     /// The fit.
     pub fit: interp::PanelFit,
-    /// Lean exact solutions at single σ, keyed by the bits of σ.
-    pub exact: std::collections::HashMap<u64, FluidSolution>,
+    /// Lean exact solutions at single σ.
+    pub exact: ExactSolutions,
     /// Data a caller builds from this entry, reset with it.
     pub derived: Option<Box<dyn std::any::Any + Send>>,
 }
@@ -466,15 +504,23 @@ impl std::fmt::Debug for SpectralEntry {
 impl SpectralEntry {
     /// The lean exact solution at σ, solved once (`solves` counts it).
     pub fn exact_at(&mut self, omega: f64, solves: &mut u64) -> &FluidSolution {
-        let problem = &self.problem;
-        self.exact.entry(omega.to_bits()).or_insert_with(|| {
-            *solves += 1;
-            problem.solve_lean(2.0 * std::f64::consts::PI / omega)
-        })
+        self.exact.at(&self.problem, omega, solves)
     }
 }
 
 impl FluidPlanner {
+    /// The lean exact solution of `geometry` at σ (rad/s), solved once per
+    /// geometry and frequency (a new geometry drops the others; `solves`
+    /// counts a solve).
+    pub fn exact_at(&mut self, geometry: &Geometry, omega: f64, solves: &mut u64) -> &FluidSolution {
+        let problem = self.problem(geometry);
+        if !matches!(&self.single, Some((g, _)) if g == geometry) {
+            self.single = Some((*geometry, ExactSolutions::default()));
+        }
+        let (_, cache) = self.single.as_mut().expect("set above");
+        cache.at(&problem, omega, solves)
+    }
+
     /// An empty planner.
     pub fn new() -> Self {
         Self::default()

@@ -13,7 +13,7 @@
 //!
 //! The fluid at ω_n: n = 1 is the curve's own solution
 //! ([`Solver::solution_at`]); n ≥ 3 is the exact solution at ω_n, kept by
-//! the Solver per geometry and frequency ([`Solver::harmonic_fluid`]): a
+//! the fluid planner per geometry and frequency ([`Solver::harmonic_fluid`]): a
 //! 60-period curve needs 7 × 60 of them, and costs fewer instructions so
 //! than through a frequency fit over their range (the sea's holds 227 nodes
 //! in the base case, its weights cost an SVD per step, and the harmonics
