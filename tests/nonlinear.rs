@@ -476,9 +476,11 @@ fn the_semiseparable_green_products_equal_the_dense_ones() {
 
 #[test]
 fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() {
-    // `Solver::nonlinear` starts each period from the last two converged
-    // ones (extrapolated); every period solved alone from its Lorentz
-    // solution must give the same answers to the balance's tolerance.
+    // `Solver::nonlinear` starts each period from the last converged one
+    // (moved by the change of the fundamental); every period solved alone
+    // from its Lorentz solution must give the same answers to the balance's
+    // tolerance (a relative residual of 1e-10, so the answers' relative
+    // difference is bounded here by 1e-10 too), in fewer Newton steps.
     let (g, d, periods) = case(&[("periods", "9,9.3,9.6,9.9,10.2,10.5"), ("cd", "3"), ("amplitude", "3")]);
     let curve = Solver::new().nonlinear(&g, &d, &periods, 15).unwrap();
     let (mut worst, mut steps_range, mut steps_alone) = (0.0f64, 0, 0);
@@ -494,7 +496,8 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         steps_alone += pb.full.iterations + pb.first.iterations;
     }
     eprintln!("range against each period alone: {worst:.1e} relative (S_n of K = 15 and |S_1| of K = 1); Newton steps {steps_range} against {steps_alone}");
-    assert!(worst < 1.5e-12);
+    assert!(worst < 1e-10);
+    assert!(steps_range < steps_alone, "the neighbour's start saves no Newton step");
     // The page's workers each solve an interleaved share of the periods
     // (`Solver::nonlinear_at`): together they are the whole curve, each point
     // at its own period, with the same Lorentz answer, to the same tolerance.
@@ -513,5 +516,5 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         }
     }
     eprintln!("interleaved shares against the whole curve: {share_worst:.1e} relative (S_n of K = 15)");
-    assert!(share_worst < 1.5e-12);
+    assert!(share_worst < 1e-10);
 }

@@ -9,9 +9,9 @@
 //! `δ(κ|V|V)_n = κ Σ_m (c_{n−m} δV_m + c_{n+m} conj δV_m)` with c_k the
 //! coefficients of 2|V| ([`super::harmonics`]); GMRES works on ℂ^N as ℝ^{2N}
 //! (inner product Re x^H y) with its matrix-free action. Inexact Newton
-//! (GMRES to a tenth of the relative residual r, within 1e-3, but not
-//! below 0.01·[`TOLERANCE`]/r, so that a step from a close start converges
-//! at once; at most [`KRYLOV_MAX`] vectors) with a
+//! (GMRES to a tenth of the relative residual r, within 1e-3; from a close
+//! start, r ≤ [`CLOSE_START`], to 0.01·[`TOLERANCE`]/r, so that the step
+//! converges at once; at most [`KRYLOV_MAX`] vectors) with a
 //! backtracking line search; converged when ‖R‖ ≤ [`TOLERANCE`]·‖κ(|V|V)‖
 //! (2-norms over all nodes and harmonics).
 //!
@@ -27,6 +27,10 @@ use num_complex::Complex64 as C64;
 pub const TOLERANCE: f64 = 1e-10;
 /// Most Newton steps.
 pub const NEWTON_MAX: usize = 40;
+/// A relative residual from which one Newton step is solved to converge:
+/// the step's own (quadratic) error was measured at about 1e-5 r² in the
+/// base case (r = 2e-2 → 5e-9), so from here it is 1e-11 and below.
+pub const CLOSE_START: f64 = 1e-3;
 /// Most Krylov vectors per Newton step.
 pub const KRYLOV_MAX: usize = 80;
 
@@ -260,11 +264,12 @@ impl BalanceProblem<'_> {
             }
             iterations += 1;
             // GMRES to a tenth of the relative residual (the step's own
-            // quadratic error is of its square), within 1e-3, and no further
-            // than a hundredth of the tolerance: then a close start converges
-            // in one step, well inside the tolerance.
+            // quadratic error is of its square), within 1e-3; from a close
+            // start (r ≤ [`CLOSE_START`]) to a hundredth of the tolerance,
+            // so that the step converges at once, well inside it.
             let r = rel(&s);
-            let (dx, used) = self.newton_step(&s, (0.01 * TOLERANCE / r).max(0.1 * r).clamp(1e-12, 1e-3));
+            let forcing = if r <= CLOSE_START { 0.01 * TOLERANCE / r } else { 0.1 * r };
+            let (dx, used) = self.newton_step(&s, forcing.clamp(1e-12, 1e-3));
             krylov += used;
             let mut alpha = 1.0;
             let mut accepted = None;

@@ -253,24 +253,49 @@ impl PeriodBalance {
     }
 }
 
-/// The extra loads on `operators` (this period's) whose total drag force
-/// P_n + b_n V_n and velocity are the weighted sums of those of nearby
-/// periods' balances (`pick` of each; the same grid): the start of this
-/// period's balance (one period: its forces; two: their linear
-/// extrapolation in the period).
-fn warm_loads(warm: &[(&PeriodBalance, f64)], pick: fn(&PeriodBalance) -> &Balance, operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
-    let half = warm[0].0.grid.len();
-    let mut out: Vec<Vec<C64>> = pick(warm[0].0).loads.iter().map(|p| vec![C64::new(0.0, 0.0); p.len()]).collect();
-    for (h, row) in out.iter_mut().enumerate() {
-        let new = &operators[h].tethers;
-        for &(pb, w) in warm {
-            let (b, old) = (pick(pb), &pb.operators[h].tethers);
-            for (q, (o, (p, v))) in row.iter_mut().zip(b.loads[h].iter().zip(&b.velocity[h])).enumerate() {
-                *o += (p + v * (old[q / half].reference_drag - new[q / half].reference_drag)) * w;
-            }
-        }
-    }
-    out
+/// The start of this period's balance from a nearby period's converged
+/// one (`old`, its balance `b`, on the same grid and K), moved by the
+/// change of the fundamental at each node: with ρ = V_1/V_1^old (`v1`,
+/// `v1_old`: this period's and the old one's fundamental at the nodes, from
+/// a balance already solved), V is taken as the old V scaled by |ρ| and
+/// shifted in time by arg ρ, so its harmonic n moves by |ρ| u^n (u =
+/// ρ/|ρ|) and that of the drag force Q = κ(|V|V) by |ρ|² u^n (|V|V is
+/// quadratic); the extra loads are then P_n = Q_n − b_j V_n with this
+/// period's reference drag b_j (`operators`). The old period's force is
+/// Q_n = P_n + b_j^old V_n. Where V_1^old = 0 the old values are kept.
+fn moved_loads(old: &PeriodBalance, b: &Balance, v1: &[C64], v1_old: &[C64], operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
+    let half = old.grid.len();
+    // Per node: |ρ| and u = ρ/|ρ|.
+    let moves: Vec<(f64, C64)> = v1
+        .iter()
+        .zip(v1_old)
+        .map(|(new, was)| {
+            let rho = if was.norm_sqr() > 0.0 { new / was } else { C64::new(1.0, 0.0) };
+            let r = rho.norm_sqr().sqrt();
+            if r > 0.0 && r.is_finite() { (r, rho / r) } else { (1.0, C64::new(1.0, 0.0)) }
+        })
+        .collect();
+    b.loads
+        .iter()
+        .zip(&b.velocity)
+        .enumerate()
+        .map(|(h, (loads, velocity))| {
+            let (new, was) = (&operators[h].tethers, &old.operators[h].tethers);
+            let n = (2 * h + 1) as i32;
+            loads
+                .iter()
+                .zip(velocity)
+                .zip(&moves)
+                .enumerate()
+                .map(|(q, ((p, v), &(r, u)))| {
+                    let t = q / half;
+                    let un = u.powi(n);
+                    let force = (p + v * was[t].reference_drag) * (r * r);
+                    (force - v * (r * new[t].reference_drag)) * un
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Σ Re(c_n e^{-inθ}) over the odd harmonics c.
@@ -336,15 +361,16 @@ impl Solver {
     /// on the same inputs, on the curve's Lorentz point there). `Ok(None)`
     /// at a tether resonance (of the Lorentz point or of a harmonic).
     pub fn balance_at(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize) -> Result<Option<PeriodBalance>, ParamError> {
-        self.balance_from(geometry, dynamics, periods, period, harmonics, &[])
+        self.balance_from(geometry, dynamics, periods, period, harmonics, None)
     }
 
-    /// [`Solver::balance_at`] with the balances started from nearby
-    /// periods' converged drag forces and velocities, weighted (`warm`:
-    /// one period with weight 1, or two with the weights of the linear
-    /// extrapolation), when they are on the same grid and K; otherwise from
-    /// the Lorentz solution as there.
-    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: &[(&PeriodBalance, f64)]) -> Result<Option<PeriodBalance>, ParamError> {
+    /// [`Solver::balance_at`] with the balances started from a nearby
+    /// period's converged ones (`warm`) moved to this period by the change
+    /// of the fundamental at each node (`moved_loads`: K = 1 by the
+    /// Lorentz velocities' change, K by that of the K = 1 balances), when
+    /// it is on the same grid and K; otherwise from the Lorentz solution as
+    /// there.
+    pub fn balance_from(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], period: f64, harmonics: usize, warm: Option<&PeriodBalance>) -> Result<Option<PeriodBalance>, ParamError> {
         check_harmonics(harmonics)?;
         let (fluid, lorentz) = self.solution_at(geometry, dynamics, periods, period)?;
         if !lorentz.rd.iter().all(|r| r.is_finite()) {
@@ -361,7 +387,7 @@ impl Solver {
         // The panel length, then every harmonic's string wavenumber and its
         // end layers, in one refinement of the curve's grid; the grids of
         // the latest warm period where they are the same (no new table).
-        let previous = warm.last().map(|&(p, _)| p).filter(|p| p.setup.dynamics.inset == dynamics.inset);
+        let previous = warm.filter(|p| p.setup.dynamics.inset == dynamics.inset);
         let base = match previous {
             Some(p) if p.base_grid.fits(geometry.gap(), modes, dynamics.inset) => p.base_grid.clone(),
             _ => Arc::new(TetherGrid::for_inset(geometry.gap(), modes, dynamics.inset)),
@@ -397,10 +423,10 @@ impl Solver {
         // from K = 1 (padded with zero loads at the new harmonics), or both
         // from `warm`; K − 2 from K truncated (a close start: one Newton
         // step, whose residual is checked as any other).
-        let warm = (!warm.is_empty() && warm.iter().all(|(w, _)| w.grid.s == grid.s && w.operators.len() == count)).then_some(warm);
-        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve_past(warm.map(|w| warm_loads(w, |b| &b.first, &operators)), FIRST_HARMONIC_EXTRA_STEPS);
+        let warm = warm.filter(|w| w.grid.s == grid.s && w.operators.len() == count);
+        let first = BalanceProblem { harmonics: &operators[..1], kappa }.solve_past(warm.map(|w| moved_loads(w, &w.first, &operators[0].velocity_free, &w.operators[0].velocity_free, &operators)), FIRST_HARMONIC_EXTRA_STEPS);
         let full = if count > 1 {
-            let p = warm.map(|w| warm_loads(w, |b| &b.full, &operators)).unwrap_or_else(|| {
+            let p = warm.map(|w| moved_loads(w, &w.full, &first.velocity[0], &w.first.velocity[0], &operators)).unwrap_or_else(|| {
                 let mut p = first.loads.clone();
                 p.resize(count, vec![C64::new(0.0, 0.0); first.loads[0].len()]);
                 p
@@ -414,7 +440,7 @@ impl Solver {
     }
 
     /// `tlp nonlinear`: the three answers at every period, in order, each
-    /// period's balances started from the last two converged periods
+    /// period's balances started from the last converged period
     /// ([`Solver::balance_from`]; the answers agree with each period alone
     /// to the tolerance).
     pub fn nonlinear(&mut self, geometry: &Geometry, dynamics: &Dynamics, periods: &[f64], harmonics: usize) -> Result<NonlinearCurve, ParamError> {
@@ -431,21 +457,13 @@ impl Solver {
         let curve = self.curve(geometry, dynamics, periods)?;
         let amp = dynamics.amplitude;
         let mut points = Vec::with_capacity(indices.len());
-        // The last two converged periods (the later last), for the start.
-        let mut previous: Vec<PeriodBalance> = Vec::new();
+        // The last converged period, for the start.
+        let mut previous: Option<PeriodBalance> = None;
         for &i in indices.iter().filter(|&&i| i < periods.len()) {
             let t = periods[i];
             let lorentz = LorentzAnswer { surge_over_a: curve[i].response, rd: curve[i].rd1.zip(curve[i].rd2).map(|(a, b)| [a, b]) };
-            let warm: Vec<(&PeriodBalance, f64)> = match previous.as_slice() {
-                [a, b] if a.lorentz.period != b.lorentz.period => {
-                    let x = (t - b.lorentz.period) / (b.lorentz.period - a.lorentz.period);
-                    vec![(a, -x), (b, 1.0 + x)]
-                }
-                [.., b] => vec![(b, 1.0)],
-                [] => vec![],
-            };
-            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, &warm)? else {
-                previous.clear();
+            let Some(pb) = self.balance_from(geometry, dynamics, periods, t, harmonics, previous.as_ref())? else {
+                previous = None;
                 points.push(NonlinearPoint {
                     period: t,
                     status: "tether_resonance",
@@ -476,14 +494,7 @@ impl Solver {
                     truncation_estimate: pb.lower.as_ref().map(|l| (b.surge[0].norm() - l.surge[0].norm()) / amp),
                 },
             });
-            if pb.full.converged && pb.first.converged {
-                if previous.len() == 2 {
-                    previous.remove(0);
-                }
-                previous.push(pb);
-            } else {
-                previous.clear();
-            }
+            previous = (pb.full.converged && pb.first.converged).then_some(pb);
         }
         Ok(NonlinearCurve { method: geometry.method.name(), harmonics, points })
     }
