@@ -475,6 +475,39 @@ fn the_semiseparable_green_products_equal_the_dense_ones() {
 }
 
 #[test]
+fn the_flows_velocities_at_the_nodes_equal_the_modal_sums() {
+    // Each operator's V at the nodes per unit A (scattering, n = 1) and per
+    // unit S_n (radiation), built as U + iω(G[f U] + S sinh(as)/sinh(aℓ)),
+    // against the modal reference Σ_m (u_m + iω α_m) cos λ_m s plus the
+    // homogeneous part (`StringResponse::relative_velocity_nodes`), every
+    // harmonic of K = 15, short, resonant and long periods, base case and
+    // heavy drag.
+    let mut worst = 0.0f64;
+    for pairs in [&[][..], &[("cd", "3"), ("amplitude", "3")][..]] {
+        let (g, d, _) = case(pairs);
+        let periods: Vec<f64> = (0..60).map(|i| 2.0 + 18.0 * i as f64 / 59.0).collect();
+        let mut solver = Solver::new();
+        for t in [2.0, periods[25], 20.0] {
+            let pb = solver.balance_at(&g, &d, &periods, t, 15).unwrap().unwrap();
+            for op in &pb.operators {
+                for part in &op.tethers {
+                    for k in 0..2 {
+                        if op.n > 1 && k == 0 {
+                            continue;
+                        }
+                        let mut modal = vec![C64::new(0.0, 0.0); pb.grid.len()];
+                        part.string.relative_velocity_nodes(&pb.grid, &part.flow[k], &part.deflections[k], |q, v| modal[q] = v);
+                        worst = worst.max(max_rel(&modal, &part.velocity[k]));
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("V at the nodes by the Green's product against the modal sums: {worst:.1e} relative");
+    assert!(worst < 1e-11, "{worst:e}");
+}
+
+#[test]
 fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() {
     // `Solver::nonlinear` starts each period from the last converged one
     // (moved by the change of the fundamental); every period solved alone

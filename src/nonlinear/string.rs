@@ -375,6 +375,33 @@ impl TetherGreen {
     }
 }
 
+/// U(s_q) = Σ_m u_m cos(λ_m s_q) at every node of `grid` (m/s).
+fn flow_at_nodes(grid: &TetherGrid, u: &[C64]) -> Vec<C64> {
+    let n = grid.len();
+    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+    grid.add_mode_sums(&mut [(re.as_mut_slice(), im.as_mut_slice())], 0, [u.len().min(grid.modes)], |_, m| u[m]);
+    re.into_iter().zip(im).map(|(r, i)| C64::new(r, i)).collect()
+}
+
+/// V = U + iω Z at the nodes for the flow `u_nodes` (U at the nodes) and
+/// the top motion `top` (m): Z = G[f U] + top sinh(a s)/sinh(aℓ), the
+/// string's particular solution by the Green's product on the grid (f the
+/// string's flow forcing, [`StringResponse::forcing`]) instead of the modal
+/// sum of its deflection (the same to 2e-12 relative, tests/nonlinear.rs:
+/// the flow is resolved on the drag grid as the drag loads are).
+fn relative_velocity_nodes(string: &StringResponse, grid: &TetherGrid, green: &TetherGreen, u_nodes: Vec<C64>, top: C64) -> Vec<C64> {
+    let load: Vec<C64> = u_nodes.iter().map(|u| u * string.forcing).collect();
+    let mut v = u_nodes;
+    green.apply(&load, &mut v);
+    if top != C64::new(0.0, 0.0) {
+        // sinh(a s)/sinh(aℓ) = (e^{-a(ℓ-s)} − e^{-as} e^{-aℓ})/(1 − e^{-2aℓ}).
+        let c = C64::new(0.0, string.omega) * top / string.denom;
+        let e_l = (-string.a * grid.length).exp();
+        grid.for_each_node(string.a, |q, xq, yq| v[q] += c * (yq - xq * e_l));
+    }
+    v
+}
+
 /// One tether's part of a harmonic (module header).
 #[derive(Clone, Debug)]
 pub struct TetherPart {
@@ -432,6 +459,10 @@ impl HarmonicOperator {
         let mut greens = Vec::with_capacity(2);
         let (mut load_sc, mut load_rad) = (zero, zero);
         let mut coupling = vec![zero; 2 * nodes];
+        // The flows at the nodes: the radiation flow once when it is the
+        // same at both tethers (surge radiation is odd in x, so ∂ψ/∂x is even).
+        let rad_nodes = flow_at_nodes(grid, &flow.radiation[0]);
+        let rad_nodes = [rad_nodes.clone(), if flow.radiation[1] == flow.radiation[0] { rad_nodes } else { flow_at_nodes(grid, &flow.radiation[1]) }];
         for j in 0..2 {
             // No incident wave above n = 1: the scattered flow, its
             // deflection and its velocity are zero there.
@@ -441,16 +472,15 @@ impl HarmonicOperator {
             // (Above n = 1 the zero flow's deflection is zero: no solve.)
             let d_sc = if n == 1 { string.solve(&sc, zero) } else { Deflection { alpha: vec![zero; sc.len()], top: zero, zp_bottom: zero, zp_top: zero } };
             let d_rad = string.solve(&rad, one);
-            let mut v_sc = vec![zero; nodes];
-            let mut v_rad = vec![zero; nodes];
-            if n == 1 {
-                load_sc += string.load(&sc, &d_sc);
-                string.relative_velocity_nodes(grid, &sc, &d_sc, |q, v| v_sc[q] = v);
-            }
-            load_rad += string.load(&rad, &d_rad);
-            string.relative_velocity_nodes(grid, &rad, &d_rad, |q, v| v_rad[q] = v);
             let kernel = GreenKernel::new(string.a, setup.tether.pretension, string.length());
             let green = TetherGreen::new(grid, &kernel, iw);
+            let mut v_sc = vec![zero; nodes];
+            if n == 1 {
+                load_sc += string.load(&sc, &d_sc);
+                v_sc = relative_velocity_nodes(&string, grid, &green, flow_at_nodes(grid, &sc), zero);
+            }
+            load_rad += string.load(&rad, &d_rad);
+            let v_rad = relative_velocity_nodes(&string, grid, &green, rad_nodes[j].clone(), one);
             // ∂F_j/∂P_q = w_q + deflection_load Σ_p w_p G_pq.
             let dl = string.deflection_load;
             for (c, (col, w)) in coupling[j * nodes..(j + 1) * nodes].iter_mut().zip(green.weighted_columns(&grid.weights).iter().zip(&grid.weights)) {
