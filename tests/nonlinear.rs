@@ -481,23 +481,30 @@ fn the_flows_velocities_at_the_nodes_equal_the_modal_sums() {
     // against the modal reference Σ_m (u_m + iω α_m) cos λ_m s plus the
     // homogeneous part (`StringResponse::relative_velocity_nodes`), every
     // harmonic of K = 15, short, resonant and long periods, base case and
-    // heavy drag.
+    // heavy drag; the radiation flow U summed over the gap modes (one period
+    // alone) and from the Galerkin basis tables (a period started from a
+    // neighbour).
     let mut worst = 0.0f64;
     for pairs in [&[][..], &[("cd", "3"), ("amplitude", "3")][..]] {
         let (g, d, _) = case(pairs);
         let periods: Vec<f64> = (0..60).map(|i| 2.0 + 18.0 * i as f64 / 59.0).collect();
         let mut solver = Solver::new();
-        for t in [2.0, periods[25], 20.0] {
-            let pb = solver.balance_at(&g, &d, &periods, t, 15).unwrap().unwrap();
-            for op in &pb.operators {
-                for part in &op.tethers {
-                    for k in 0..2 {
-                        if op.n > 1 && k == 0 {
-                            continue;
+        for t in [2.0, periods[25], 19.9] {
+            let alone = solver.balance_at(&g, &d, &periods, t, 15).unwrap().unwrap();
+            assert!(alone.node_flows.is_none());
+            let next = solver.balance_from(&g, &d, &periods, t + 0.1, 15, Some(&alone)).unwrap().unwrap();
+            assert!(next.node_flows.is_some(), "T = {t}: no basis tables along a range");
+            for pb in [alone, next] {
+                for op in &pb.operators {
+                    for part in &op.tethers {
+                        for k in 0..2 {
+                            if op.n > 1 && k == 0 {
+                                continue;
+                            }
+                            let mut modal = vec![C64::new(0.0, 0.0); pb.grid.len()];
+                            part.string.relative_velocity_nodes(&pb.grid, &part.flow[k], &part.deflections[k], |q, v| modal[q] = v);
+                            worst = worst.max(max_rel(&modal, &part.velocity[k]));
                         }
-                        let mut modal = vec![C64::new(0.0, 0.0); pb.grid.len()];
-                        part.string.relative_velocity_nodes(&pb.grid, &part.flow[k], &part.deflections[k], |q, v| modal[q] = v);
-                        worst = worst.max(max_rel(&modal, &part.velocity[k]));
                     }
                 }
             }

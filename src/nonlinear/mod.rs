@@ -43,6 +43,7 @@ use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, ParamError};
 use crate::platform::{DynamicSetup, PointResponse};
 use crate::sweep::Solver;
+use crate::tether::tables::BasisTables;
 use crate::tether::{TetherGrid, LAYER_STEP};
 use balance::{Balance, BalanceProblem};
 use num_complex::Complex64 as C64;
@@ -226,6 +227,10 @@ pub struct PeriodBalance {
     pub grid: Arc<TetherGrid>,
     /// The curve's grid it refines ([`TetherGrid::for_inset`]).
     pub base_grid: Arc<TetherGrid>,
+    /// The Galerkin basis flows tabulated at the nodes of `grid`, for the
+    /// geometry (the harmonics' radiation flows there; kept along a period
+    /// range, None for one period).
+    pub node_flows: Option<(Geometry, Arc<BasisTables>)>,
     /// One operator per odd harmonic up to K.
     pub operators: Vec<HarmonicOperator>,
     /// K = 1.
@@ -410,10 +415,23 @@ impl Solver {
                 _ => Arc::new(base.with_layout(panels, levels)),
             }
         };
+        // The radiation flows at the nodes from the Galerkin basis tables on
+        // this grid (one mode sum per basis flow, then a combination per
+        // harmonic): the previous period's on the same geometry and grid,
+        // built anew from the second period of a range on; a single period
+        // sums its flows over the gap modes (8 sums against the tables' 19).
+        let node_flows = match previous {
+            Some(p) => match &p.node_flows {
+                Some((g, t)) if g == geometry && Arc::ptr_eq(&p.grid, &grid) => Some((*g, t.clone())),
+                _ => BasisTables::with_low_modes(&fluids[0], dynamics.inset, &grid, usize::MAX).map(|t| (*geometry, Arc::new(t))),
+            },
+            None => None,
+        };
         let mut operators = Vec::with_capacity(count);
         let decay = setup.tether_positions().map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes));
         for (h, f) in fluids.iter().enumerate() {
-            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay) {
+            let radiation = node_flows.as_ref().and_then(|(_, t)| t.radiation_at_nodes(f));
+            match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay, radiation) {
                 Ok(op) => operators.push(op),
                 Err(_) => return Ok(None),
             }
@@ -436,7 +454,7 @@ impl Solver {
             first.clone()
         };
         let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(Some(full.loads[..count - 1].to_vec())));
-        Ok(Some(PeriodBalance { lorentz, grid, base_grid: base, operators, first, lower, full, setup }))
+        Ok(Some(PeriodBalance { lorentz, grid, base_grid: base, node_flows, operators, first, lower, full, setup }))
     }
 
     /// `tlp nonlinear`: the three answers at every period, in order, each

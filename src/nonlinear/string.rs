@@ -446,7 +446,11 @@ impl HarmonicOperator {
     /// grid holds), the Lorentz Rd of the fundamental and the grid;
     /// `decay`: the gap modes' factors at the two tethers
     /// ([`DynamicSetup::tether_positions`]), shared by the harmonics.
-    pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid, decay: &[GapDecay; 2]) -> Result<Self, TetherError> {
+    /// `radiation_nodes`: this harmonic's radiation flow U at the nodes of
+    /// each tether (from the Galerkin basis tables,
+    /// [`crate::tether::tables::BasisTables::radiation_at_nodes`]), else
+    /// summed over the gap modes here, as the scattering flow always is.
+    pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid, decay: &[GapDecay; 2], radiation_nodes: Option<[Vec<C64>; 2]>) -> Result<Self, TetherError> {
         let omega = fluid.omega;
         let amp = setup.dynamics.amplitude;
         // The scattered flow only at n = 1 (no incident wave above).
@@ -461,8 +465,13 @@ impl HarmonicOperator {
         let mut coupling = vec![zero; 2 * nodes];
         // The flows at the nodes: the radiation flow once when it is the
         // same at both tethers (surge radiation is odd in x, so ∂ψ/∂x is even).
-        let rad_nodes = flow_at_nodes(grid, &flow.radiation[0]);
-        let rad_nodes = [rad_nodes.clone(), if flow.radiation[1] == flow.radiation[0] { rad_nodes } else { flow_at_nodes(grid, &flow.radiation[1]) }];
+        let rad_nodes = match radiation_nodes {
+            Some(t) => t,
+            None => {
+                let first = flow_at_nodes(grid, &flow.radiation[0]);
+                [first.clone(), if flow.radiation[1] == flow.radiation[0] { first } else { flow_at_nodes(grid, &flow.radiation[1]) }]
+            }
+        };
         for j in 0..2 {
             // No incident wave above n = 1: the scattered flow, its
             // deflection and its velocity are zero there.
