@@ -76,6 +76,11 @@ impl GapDecay {
         let right = (0..modes).map(|m| libm::exp(lam(m) * (x - half_width))).collect();
         GapDecay { x, half_width, gap_length, left, right }
     }
+
+    /// Whether these are the factors [`GapDecay::new`] gives for the same arguments.
+    pub fn is_for(&self, x: f64, half_width: f64, gap_length: f64, modes: usize) -> bool {
+        self.x == x && self.half_width == half_width && self.gap_length == gap_length && self.left.len() == modes
+    }
 }
 
 impl GapFlow {

@@ -231,6 +231,8 @@ pub struct PeriodBalance {
     /// geometry (the harmonics' radiation flows there; kept along a period
     /// range, None for one period).
     pub node_flows: Option<(Geometry, Arc<BasisTables>)>,
+    /// The gap modes' decay factors at the two tethers.
+    pub decay: Arc<[crate::fluid::GapDecay; 2]>,
     /// One operator per odd harmonic up to K.
     pub operators: Vec<HarmonicOperator>,
     /// K = 1.
@@ -428,7 +430,12 @@ impl Solver {
             None => None,
         };
         let mut operators = Vec::with_capacity(count);
-        let decay = setup.tether_positions().map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes));
+        // The gap modes' decay factors at the tethers: the previous period's when they are for the same.
+        let positions = setup.tether_positions();
+        let decay = match previous {
+            Some(p) if p.decay.iter().zip(positions).all(|(d, x)| d.is_for(x, geometry.half_width, geometry.gap(), modes)) => p.decay.clone(),
+            _ => Arc::new(positions.map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes))),
+        };
         for (h, f) in fluids.iter().enumerate() {
             let radiation = node_flows.as_ref().and_then(|(_, t)| t.radiation_at_nodes(f));
             match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay, radiation) {
@@ -454,7 +461,7 @@ impl Solver {
             first.clone()
         };
         let lower = (count > 1).then(|| BalanceProblem { harmonics: &operators[..count - 1], kappa }.solve(Some(full.loads[..count - 1].to_vec())));
-        Ok(Some(PeriodBalance { lorentz, grid, base_grid: base, node_flows, operators, first, lower, full, setup }))
+        Ok(Some(PeriodBalance { lorentz, grid, base_grid: base, node_flows, decay, operators, first, lower, full, setup }))
     }
 
     /// `tlp nonlinear`: the three answers at every period, in order, each
