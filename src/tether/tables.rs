@@ -161,8 +161,11 @@ impl BasisTables {
     pub fn with_low_modes(f: &FluidSolution, inset: f64, grid: &TetherGrid, low: usize) -> Option<Self> {
         let basis = f.gap_source.as_ref()?.basis_flows(f.gap_modes())?;
         let (b, l) = (f.geometry.half_width, f.geometry.gap());
-        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(-b + inset, b, l)).collect();
-        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx(b - inset, b, l)).collect();
+        // The decay factors at each tether once for all the basis flows.
+        let modes = basis.iter().map(|g| g.left.len()).max().unwrap_or(0);
+        let (e1, e2) = (crate::fluid::GapDecay::new(-b + inset, b, l, modes), crate::fluid::GapDecay::new(b - inset, b, l, modes));
+        let d1: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx_at(&e1)).collect();
+        let d2: Vec<Vec<num_complex::Complex64>> = basis.iter().map(|g| g.dpsi_dx_at(&e2)).collect();
         let signs: Option<Vec<f64>> = d1
             .iter()
             .zip(&d2)
