@@ -217,11 +217,14 @@ impl LevelRule {
     }
 }
 
-/// (cosh z, sinh z), sharing the real parts' sinh, cosh and one sincos.
+/// (cosh z, sinh z) from sinh x, one sincos of y and cosh x = √(1 + sinh² x)
+/// (three elementary functions instead of four; √ is correctly rounded,
+/// so cosh x is within an ulp or two).
 #[inline]
 fn cosh_sinh(z: C64) -> (C64, C64) {
-    let (sy, cy) = z.im.sin_cos();
-    let (shx, chx) = (z.re.sinh(), z.re.cosh());
+    let (sy, cy) = libm::sincos(z.im);
+    let shx = libm::sinh(z.re);
+    let chx = (1.0 + shx * shx).sqrt();
     (C64::new(chx * cy, shx * sy), C64::new(shx * cy, chx * sy))
 }
 
