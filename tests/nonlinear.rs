@@ -493,7 +493,12 @@ fn the_flows_velocities_at_the_nodes_equal_the_modal_sums() {
             let alone = solver.balance_at(&g, &d, &periods, t, 15).unwrap().unwrap();
             assert!(alone.node_flows.is_none());
             let next = solver.balance_from(&g, &d, &periods, t + 0.1, 15, Some(&alone)).unwrap().unwrap();
-            assert!(next.node_flows.is_some(), "T = {t}: no basis tables along a range");
+            // Along a range every harmonic's radiation flow comes from the tables.
+            let (_, tables) = next.node_flows.clone().expect("basis tables along a range");
+            for op in &next.operators[1..] {
+                let f = solver.harmonic_fluid(&g, op.omega, next.grid.modes);
+                assert!(tables.radiation_at_nodes(&f).is_some(), "T = {t}, n = {}: no radiation flow from the tables", op.n);
+            }
             for pb in [alone, next] {
                 for op in &pb.operators {
                     for part in &op.tethers {
@@ -519,8 +524,9 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
     // `Solver::nonlinear` starts each period from the last converged one
     // (moved by the change of the fundamental); every period solved alone
     // from its Lorentz solution must give the same answers to the balance's
-    // tolerance (a relative residual of 1e-10, so the answers' relative
-    // difference is bounded here by 1e-10 too), in fewer Newton steps.
+    // tolerance (a relative residual of 1e-10; measured 1.6e-12 here and
+    // 2.2e-11 for the interleaved shares below, asserted with a margin of
+    // about 3), in fewer Newton steps.
     let (g, d, periods) = case(&[("periods", "9,9.3,9.6,9.9,10.2,10.5"), ("cd", "3"), ("amplitude", "3")]);
     let curve = Solver::new().nonlinear(&g, &d, &periods, 15).unwrap();
     let (mut worst, mut steps_range, mut steps_alone) = (0.0f64, 0, 0);
@@ -536,7 +542,7 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         steps_alone += pb.full.iterations + pb.first.iterations;
     }
     eprintln!("range against each period alone: {worst:.1e} relative (S_n of K = 15 and |S_1| of K = 1); Newton steps {steps_range} against {steps_alone}");
-    assert!(worst < 1e-10);
+    assert!(worst < 5e-12);
     assert!(steps_range < steps_alone, "the neighbour's start saves no Newton step");
     // The page's workers each solve an interleaved share of the periods
     // (`Solver::nonlinear_at`): together they are the whole curve, each point
@@ -556,5 +562,5 @@ fn a_period_range_started_from_its_neighbours_equals_each_period_solved_alone() 
         }
     }
     eprintln!("interleaved shares against the whole curve: {share_worst:.1e} relative (S_n of K = 15)");
-    assert!(share_worst < 1e-10);
+    assert!(share_worst < 7e-11);
 }

@@ -65,6 +65,10 @@ const PANELS_AT_LEAST: usize = 16;
 /// harmonic), they take its residual from ≤ 1e-10 to about 1e-12
 /// (tests/nonlinear.rs, against the independent integration).
 const FIRST_HARMONIC_EXTRA_STEPS: usize = 1;
+/// Largest change |ρ| of the fundamental at a node (either way) by which a
+/// nearby period's balance is moved (`moved_loads`); past it the node keeps
+/// the old values.
+const MOVE_LIMIT: f64 = 100.0;
 /// Time samples of one period for the peaks.
 const PEAK_SAMPLES: usize = 720;
 /// Sampled local maxima within this fraction of the largest sample are
@@ -229,7 +233,9 @@ pub struct PeriodBalance {
     pub base_grid: Arc<TetherGrid>,
     /// The Galerkin basis flows tabulated at the nodes of `grid`, for the
     /// geometry (the harmonics' radiation flows there; kept along a period
-    /// range, None for one period).
+    /// range). None for one period alone, the first period of a range or
+    /// the one after a resonance or a balance that did not converge, and
+    /// without a Galerkin basis (plain matching).
     pub node_flows: Option<(Geometry, Arc<BasisTables>)>,
     /// The gap modes' decay factors at the two tethers.
     pub decay: Arc<[crate::fluid::GapDecay; 2]>,
@@ -269,7 +275,9 @@ impl PeriodBalance {
 /// ρ/|ρ|) and that of the drag force Q = κ(|V|V) by |ρ|² u^n (|V|V is
 /// quadratic); the extra loads are then P_n = Q_n − b_j V_n with this
 /// period's reference drag b_j (`operators`). The old period's force is
-/// Q_n = P_n + b_j^old V_n. Where V_1^old = 0 the old values are kept.
+/// Q_n = P_n + b_j^old V_n. Where ρ is not a modest change (|ρ| outside
+/// [`MOVE_LIMIT`]⁻¹..[`MOVE_LIMIT`], or not finite: V_1 or V_1^old at a
+/// zero) the old values are kept at that node.
 fn moved_loads(old: &PeriodBalance, b: &Balance, v1: &[C64], v1_old: &[C64], operators: &[HarmonicOperator]) -> Vec<Vec<C64>> {
     let half = old.grid.len();
     // Per node: |ρ| and u = ρ/|ρ|.
@@ -277,9 +285,9 @@ fn moved_loads(old: &PeriodBalance, b: &Balance, v1: &[C64], v1_old: &[C64], ope
         .iter()
         .zip(v1_old)
         .map(|(new, was)| {
-            let rho = if was.norm_sqr() > 0.0 { new / was } else { C64::new(1.0, 0.0) };
+            let rho = new / was;
             let r = rho.norm_sqr().sqrt();
-            if r > 0.0 && r.is_finite() { (r, rho / r) } else { (1.0, C64::new(1.0, 0.0)) }
+            if r.is_finite() && (1.0 / MOVE_LIMIT..=MOVE_LIMIT).contains(&r) { (r, rho / r) } else { (1.0, C64::new(1.0, 0.0)) }
         })
         .collect();
     b.loads

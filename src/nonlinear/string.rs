@@ -390,7 +390,7 @@ fn flow_at_nodes(grid: &TetherGrid, u: &[C64]) -> Vec<C64> {
 /// the top motion `top` (m): Z = G[f U] + top sinh(a s)/sinh(aℓ), the
 /// string's particular solution by the Green's product on the grid (f the
 /// string's flow forcing, [`StringResponse::forcing`]) instead of the modal
-/// sum of its deflection (the same to 2e-12 relative, tests/nonlinear.rs:
+/// sum of its deflection (the same to 3.9e-12 relative, tests/nonlinear.rs:
 /// the flow is resolved on the drag grid as the drag loads are).
 fn relative_velocity_nodes(string: &StringResponse, grid: &TetherGrid, green: &TetherGreen, u_nodes: Vec<C64>, top: C64) -> Vec<C64> {
     let load: Vec<C64> = u_nodes.iter().map(|u| u * string.forcing).collect();

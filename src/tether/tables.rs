@@ -244,7 +244,9 @@ impl BasisTables {
             }
             out
         };
-        Some([0, 1].map(|j| mix(j, &r)))
+        let first = mix(0, &r);
+        let second = if self.radiation_shared { first.clone() } else { mix(1, &r) };
+        Some([first, second])
     }
 
     pub fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
