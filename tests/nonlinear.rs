@@ -497,7 +497,7 @@ fn the_flows_velocities_at_the_nodes_equal_the_modal_sums() {
             let (_, tables) = next.node_flows.clone().expect("basis tables along a range");
             for op in &next.operators[1..] {
                 let f = solver.harmonic_fluid(&g, op.omega, next.grid.modes);
-                assert!(tables.radiation_at_nodes(&f).is_some(), "T = {t}, n = {}: no radiation flow from the tables", op.n);
+                assert!(tables.at(&f).is_some(), "T = {t}, n = {}: no radiation flow from the tables", op.n);
             }
             for pb in [alone, next] {
                 for op in &pb.operators {

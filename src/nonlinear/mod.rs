@@ -43,7 +43,7 @@ use crate::fluid::FluidSolution;
 use crate::params::{Dynamics, Geometry, ParamError};
 use crate::platform::{DynamicSetup, PointResponse};
 use crate::sweep::Solver;
-use crate::tether::tables::BasisTables;
+use crate::tether::tables::RadiationNodeTables;
 use crate::tether::{TetherGrid, LAYER_STEP};
 use balance::{Balance, BalanceProblem};
 use num_complex::Complex64 as C64;
@@ -231,12 +231,12 @@ pub struct PeriodBalance {
     pub grid: Arc<TetherGrid>,
     /// The curve's grid it refines ([`TetherGrid::for_inset`]).
     pub base_grid: Arc<TetherGrid>,
-    /// The Galerkin basis flows tabulated at the nodes of `grid`, for the
-    /// geometry (the harmonics' radiation flows there; kept along a period
-    /// range). None for one period alone, the first period of a range or
-    /// the one after a resonance or a balance that did not converge, and
-    /// without a Galerkin basis (plain matching).
-    pub node_flows: Option<(Geometry, Arc<BasisTables>)>,
+    /// The radiation's Galerkin basis flows tabulated at the nodes of
+    /// `grid`, for the geometry (the harmonics' radiation flows there; kept
+    /// along a period range). None for one period alone, the first period
+    /// of a range or the one after a resonance or a balance that did not
+    /// converge, and without a Galerkin basis (plain matching).
+    pub node_flows: Option<(Geometry, Arc<RadiationNodeTables>)>,
     /// The gap modes' decay factors at the two tethers.
     pub decay: Arc<[crate::fluid::GapDecay; 2]>,
     /// One operator per odd harmonic up to K.
@@ -425,27 +425,28 @@ impl Solver {
                 _ => Arc::new(base.with_layout(panels, levels)),
             }
         };
-        // The radiation flows at the nodes from the Galerkin basis tables on
-        // this grid (one mode sum per basis flow, then a combination per
-        // harmonic): the previous period's on the same geometry and grid,
-        // built anew from the second period of a range on; a single period
-        // sums its flows over the gap modes (8 sums against the tables' 19).
-        let node_flows = match previous {
-            Some(p) => match &p.node_flows {
-                Some((g, t)) if g == geometry && Arc::ptr_eq(&p.grid, &grid) => Some((*g, t.clone())),
-                _ => BasisTables::with_low_modes(&fluids[0], dynamics.inset, &grid, usize::MAX).map(|t| (*geometry, Arc::new(t))),
-            },
-            None => None,
-        };
-        let mut operators = Vec::with_capacity(count);
         // The gap modes' decay factors at the tethers: the previous period's when they are for the same.
         let positions = setup.tether_positions();
         let decay = match previous {
             Some(p) if p.decay.iter().zip(positions).all(|(d, x)| d.is_for(x, geometry.half_width, geometry.gap(), modes)) => p.decay.clone(),
             _ => Arc::new(positions.map(|x| crate::fluid::GapDecay::new(x, geometry.half_width, geometry.gap(), modes))),
         };
+        // The radiation flows at the nodes from the radiation's basis flows
+        // tabulated on this grid (one mode sum per basis flow, then a
+        // combination per harmonic): the previous period's on the same
+        // geometry and grid, built anew from the second period of a range
+        // on; a single period sums its radiation flow over the gap modes per
+        // harmonic instead (fewer sums than the tables' one per basis flow).
+        let node_flows = match previous {
+            Some(p) => match &p.node_flows {
+                Some((g, t)) if g == geometry && Arc::ptr_eq(&p.grid, &grid) => Some((*g, t.clone())),
+                _ => RadiationNodeTables::new(&fluids[0], &grid, &decay).map(|t| (*geometry, Arc::new(t))),
+            },
+            None => None,
+        };
+        let mut operators = Vec::with_capacity(count);
         for (h, f) in fluids.iter().enumerate() {
-            let radiation = node_flows.as_ref().and_then(|(_, t)| t.radiation_at_nodes(f));
+            let radiation = node_flows.as_ref().and_then(|(_, t)| t.at(f));
             match HarmonicOperator::new(2 * h + 1, f, &setup, lorentz.rd, &grid, &decay, radiation) {
                 Ok(op) => operators.push(op),
                 Err(_) => return Ok(None),

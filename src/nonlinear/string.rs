@@ -378,14 +378,6 @@ impl TetherGreen {
     }
 }
 
-/// U(s_q) = Σ_m u_m cos(λ_m s_q) at every node of `grid` (m/s).
-fn flow_at_nodes(grid: &TetherGrid, u: &[C64]) -> Vec<C64> {
-    let n = grid.len();
-    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
-    grid.add_mode_sums(&mut [(re.as_mut_slice(), im.as_mut_slice())], 0, [u.len().min(grid.modes)], |_, m| u[m]);
-    re.into_iter().zip(im).map(|(r, i)| C64::new(r, i)).collect()
-}
-
 /// V = U + iω Z at the nodes for the flow `u_nodes` (U at the nodes) and
 /// the top motion `top` (m): Z = G[f U] + top sinh(a s)/sinh(aℓ), the
 /// string's particular solution by the Green's product on the grid (f the
@@ -451,7 +443,7 @@ impl HarmonicOperator {
     /// ([`DynamicSetup::tether_positions`]), shared by the harmonics.
     /// `radiation_nodes`: this harmonic's radiation flow U at the nodes of
     /// each tether (from the Galerkin basis tables,
-    /// [`crate::tether::tables::BasisTables::radiation_at_nodes`]), else
+    /// [`crate::tether::tables::RadiationNodeTables`]), else
     /// summed over the gap modes here, as the scattering flow always is.
     pub fn new(n: usize, fluid: &FluidSolution, setup: &DynamicSetup, rd: [f64; 2], grid: &TetherGrid, decay: &[GapDecay; 2], radiation_nodes: Option<[Vec<C64>; 2]>) -> Result<Self, TetherError> {
         let omega = fluid.omega;
@@ -468,11 +460,12 @@ impl HarmonicOperator {
         let mut coupling = vec![zero; 2 * nodes];
         // The flows at the nodes: the radiation flow once when it is the
         // same at both tethers (surge radiation is odd in x, so ∂ψ/∂x is even).
-        let rad_nodes = match radiation_nodes {
+        let mut rad_nodes = match radiation_nodes {
             Some(t) => t,
             None => {
-                let first = flow_at_nodes(grid, &flow.radiation[0]);
-                [first.clone(), if flow.radiation[1] == flow.radiation[0] { first } else { flow_at_nodes(grid, &flow.radiation[1]) }]
+                let first = grid.mode_sum_at_nodes(&flow.radiation[0]);
+                let second = if flow.radiation[1] == flow.radiation[0] { first.clone() } else { grid.mode_sum_at_nodes(&flow.radiation[1]) };
+                [first, second]
             }
         };
         for j in 0..2 {
@@ -489,10 +482,10 @@ impl HarmonicOperator {
             let mut v_sc = vec![zero; nodes];
             if n == 1 {
                 load_sc += string.load(&sc, &d_sc);
-                v_sc = relative_velocity_nodes(&string, grid, &green, flow_at_nodes(grid, &sc), zero);
+                v_sc = relative_velocity_nodes(&string, grid, &green, grid.mode_sum_at_nodes(&sc), zero);
             }
             load_rad += string.load(&rad, &d_rad);
-            let v_rad = relative_velocity_nodes(&string, grid, &green, rad_nodes[j].clone(), one);
+            let v_rad = relative_velocity_nodes(&string, grid, &green, std::mem::take(&mut rad_nodes[j]), one);
             // ∂F_j/∂P_q = w_q + deflection_load Σ_p w_p G_pq.
             let dl = string.deflection_load;
             for (c, (col, w)) in coupling[j * nodes..(j + 1) * nodes].iter_mut().zip(green.weighted_columns(&grid.weights).iter().zip(&grid.weights)) {

@@ -45,6 +45,15 @@ impl TetherGrid {
         (m < self.tabulated_modes()).then(|| &self.cos_by_mode[m * n..(m + 1) * n])
     }
 
+    /// U(s_q) = Σ_m u_m cos(λ_m s_q) at every node q, for the first
+    /// min(u.len(), modes) modes of `u` (a flow's modes, m/s).
+    pub fn mode_sum_at_nodes(&self, u: &[num_complex::Complex64]) -> Vec<num_complex::Complex64> {
+        let n = self.len();
+        let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+        self.add_mode_sums(&mut [(re.as_mut_slice(), im.as_mut_slice())], 0, [u.len().min(self.modes)], |_, m| u[m]);
+        re.into_iter().zip(im).map(|(r, i)| num_complex::Complex64::new(r, i)).collect()
+    }
+
     /// `v[j] += Σ_{first ≤ m < modes[j]} c(j, m) cos(λ_m s_q)` at every node q, for
     /// `K` sums (re, im arrays of the node count) over the same rows: four
     /// tabulated rows per pass over the nodes (each node's sum loaded and

@@ -223,32 +223,6 @@ impl BasisTables {
         }
     }
 
-    /// U at the grid's nodes of `f`'s radiation flow per unit S (m/s), per
-    /// tether: the basis tables' node sums combined, without the mode
-    /// coefficients and tails of [`BasisTables::tethers`]. (Measured
-    /// against the sum over the gap modes: 4e-12 relative; the scattering
-    /// flow's combination, of more basis flows, lost 3e-11 at T = 2 s.)
-    pub fn radiation_at_nodes(&self, f: &FluidSolution) -> Option<[Vec<num_complex::Complex64>; 2]> {
-        let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
-        let scale = -f.geometry.gravity / f.omega;
-        let zero = num_complex::Complex64::new(0.0, 0.0);
-        let mix = |j: usize, c: &[num_complex::Complex64]| -> Vec<num_complex::Complex64> {
-            let mut out = vec![zero; self.tables[j].first().map_or(0, |t| t.nodes[0].len())];
-            for (t, &w) in self.tables[j].iter().zip(c) {
-                if w != zero {
-                    let w = w * scale;
-                    for (o, (x, y)) in out.iter_mut().zip(t.nodes[0].iter().zip(&t.nodes[1])) {
-                        *o += w * num_complex::Complex64::new(*x, *y);
-                    }
-                }
-            }
-            out
-        };
-        let first = mix(0, &r);
-        let second = if self.radiation_shared { first.clone() } else { mix(1, &r) };
-        Some([first, second])
-    }
-
     pub fn tethers(&self, f: &FluidSolution) -> Option<PreparedTethers> {
         let (s, r) = f.gap_source.as_ref()?.basis_coefficients()?;
         let scale = -f.geometry.gravity / f.omega;
@@ -257,6 +231,73 @@ impl BasisTables {
         let (rad1, rad2) = self.pair(&r, self.radiation_shared);
         let (sc1, sc2) = self.pair(&s, false);
         Some(PreparedTethers { flows: [[sc1, rad1], [sc2, rad2]] })
+    }
+}
+
+/// U at a grid's nodes of the Galerkin basis flows the surge radiation is
+/// made of, at both tethers: a period's radiation flow there is their
+/// combination with its coefficients ([`RadiationNodeTables::at`]), one
+/// mode sum per basis flow for a whole period range instead of one per
+/// period (the nonlinear balance's harmonics). The basis flows without a
+/// radiation coefficient (the scattering's) are not tabulated. Measured
+/// against the sum over the gap modes: 4e-12 relative (tests/nonlinear.rs);
+/// the scattering flow, combined from more basis flows, lost 3e-11 at
+/// T = 2 s, so it is not tabulated.
+pub struct RadiationNodeTables {
+    /// [tether][basis flow]: U at the nodes per unit coefficient (None:
+    /// no radiation coefficient at the solution the tables were built from).
+    nodes: [Vec<Option<Vec<num_complex::Complex64>>>; 2],
+    /// The grid's node count.
+    len: usize,
+}
+
+impl RadiationNodeTables {
+    /// The tables of `f`'s basis flows on `grid`, with `decay` the gap
+    /// modes' factors at the two tethers (None without a Galerkin basis).
+    pub fn new(f: &FluidSolution, grid: &TetherGrid, decay: &[crate::fluid::GapDecay; 2]) -> Option<Self> {
+        let source = f.gap_source.as_ref()?;
+        let basis = source.basis_flows(f.gap_modes())?;
+        let (_, r) = source.basis_coefficients()?;
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        let (mut one, mut two) = (Vec::with_capacity(basis.len()), Vec::with_capacity(basis.len()));
+        for (g, &c) in basis.iter().zip(&r) {
+            if c == zero {
+                one.push(None);
+                two.push(None);
+                continue;
+            }
+            let (u1, u2) = (g.dpsi_dx_at(&decay[0]), g.dpsi_dx_at(&decay[1]));
+            let n1 = grid.mode_sum_at_nodes(&u1);
+            // The radiation's flow is even in x: the same modes at both
+            // tethers, then one node sum for both.
+            two.push(Some(if u2 == u1 { n1.clone() } else { grid.mode_sum_at_nodes(&u2) }));
+            one.push(Some(n1));
+        }
+        Some(RadiationNodeTables { nodes: [one, two], len: grid.len() })
+    }
+
+    /// U at the nodes of `f`'s radiation flow per unit S (m/s), per tether;
+    /// None when `f` has no Galerkin basis or a radiation coefficient on a
+    /// basis flow these tables left out.
+    pub fn at(&self, f: &FluidSolution) -> Option<[Vec<num_complex::Complex64>; 2]> {
+        let (_, r) = f.gap_source.as_ref()?.basis_coefficients()?;
+        let scale = -f.geometry.gravity / f.omega;
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        let mix = |tables: &[Option<Vec<num_complex::Complex64>>]| -> Option<Vec<num_complex::Complex64>> {
+            let mut out = vec![zero; self.len];
+            for (t, &c) in tables.iter().zip(&r) {
+                if c == zero {
+                    continue;
+                }
+                let t = t.as_ref()?;
+                let w = c * scale;
+                for (o, x) in out.iter_mut().zip(t) {
+                    *o += w * x;
+                }
+            }
+            Some(out)
+        };
+        Some([mix(&self.nodes[0])?, mix(&self.nodes[1])?])
     }
 }
 
