@@ -31,6 +31,11 @@ const SPLIT = new Set(['curve', 'hydro', 'nonlinear']);
 // (queue.js `background`): the curves come first.
 export const VIEWS_REST_MS = 150;
 
+/** The worker count the page's URL asks for (`?workers=K`), else undefined (the default: the cores but one). */
+export function urlWorkerCount() {
+  return Number(new URLSearchParams(globalThis.location ? location.search : '').get('workers')) || undefined;
+}
+
 /** A part's answers so far (one per stage) for the request in flight. */
 function mergedPoints(parts, stage) {
   const out = [];

@@ -1,6 +1,6 @@
 // tlp-surge page entry: wiring only (the solver client, the controls, the
 // plots, the views, export, the URL hash).
-import { SolverClient } from './client.js';
+import { SolverClient, urlWorkerCount } from './client.js';
 import { app, debug, $, begin, end, on, emit, setSolverFields } from './state.js';
 import { redraw, resizePlots } from './plots.js';
 import { mountScene, togglePlay } from './scene.js';
@@ -64,7 +64,7 @@ async function main() {
   begin();
   try {
     const seaLane = idleViews.has('sea') ? Promise.resolve() : startSeaLane();
-    app.client = await SolverClient.create(mode, { workers: Number(params.get('workers')) || undefined });
+    app.client = await SolverClient.create(mode, { workers: urlWorkerCount() });
     await seaLane.catch(() => null); // the sea view reports its own failure
     if (app.client.workers) {
       const n = app.client.workers.length;

@@ -32,7 +32,7 @@
 // by tlpDebug.idle(). The plots of the selected period and the caption are
 // in views-nonlinear-plots.js.
 import { app, on, writeHash, toInputs } from './state.js';
-import { SolverClient } from './client.js';
+import { SolverClient, urlWorkerCount } from './client.js';
 import { joinTables } from './chart.js';
 import { nearestPoint, errorOf } from './page-helpers.js';
 import { V, el, fmt, clean, plotBox, lineSeries, draw } from './views-plot.js';
@@ -72,8 +72,7 @@ const pct = (a, b) => (a == null || b == null || !(b > 0) ? null : 100 * (a / b 
 // ------------------------------------------------------------------ the lane
 function lane() {
   // The page's worker count (`?workers=K` as for the curves' pool).
-  const workers = Number(new URLSearchParams(location.search).get('workers')) || undefined;
-  nl.lane ??= SolverClient.create('worker', { workers }).catch(() => SolverClient.create('direct'));
+  nl.lane ??= SolverClient.create('worker', { workers: urlWorkerCount() }).catch(() => SolverClient.create('direct'));
   return nl.lane;
 }
 

@@ -18,9 +18,10 @@ import { useBrowser, open, idle, until, flagOf, ensureOut, distUrl, TLP, IDLE } 
 // `the_fluid_solver_source_calls_no_platform_math`); the tethers and the
 // balance differ in the last bits of wasm's and glibc's libm and are well
 // conditioned, and the view's two workers share the curve's periods with
-// other warm starts than the CLI's sequence. Measured: 2.2e-11 on the curve
-// (its s3; |S_1| 4e-13, the drag peaks 2.1e-12), 2.4e-15 at one period,
-// 8.7e-16 on the series; the bound is 1e-8, the view's stated agreement.
+// other warm starts than the CLI's sequence. Measured: 4.8e-11 on the curve
+// (its Re S_3; |S_1| 6.9e-13, the drag peaks 3.3e-13), 2.3e-15 at one
+// period, 1.2e-15 on the series; the bound is 1e-8, the view's stated
+// agreement.
 const RTOL = Number(process.env.TLP_NONLINEAR_RTOL || 1e-8);
 // One page: the base case with a heavier wave (A = 0.5 m), the view open, K = 11.
 let page, context, problems;
